@@ -1,0 +1,137 @@
+cmake_minimum_required(VERSION 3.16)
+project(copycat_imitation CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(COPYCAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COPYCAT_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(COPYCAT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(COPYCAT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs
+  message_generation
+  rosbag
+  roscpp
+  rosgraph_msgs
+  sensor_msgs
+  std_msgs
+  std_srvs
+  tf2_msgs
+  tf2_ros
+)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED urdfdom)
+
+# MuJoCo: Debian's CMake config drags in OpenGL and qhull for the renderer, which the
+# project does not use, so locate the library and header directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+
+add_message_files(FILES FullState.msg Observation.msg StepInfo.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES copycat_core copycat_ros
+  CATKIN_DEPENDS geometry_msgs message_runtime rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
+                 std_srvs tf2_msgs tf2_ros
+  DEPENDS EIGEN3 URDFDOM
+)
+
+# ---------------------------------------------------------------------------------------
+# Core: ROS-free. It never sees catkin's include directories (no include_directories() in
+# this file: every target names its own).
+add_library(copycat_core
+  src/core/common/paths.cpp
+  src/core/common/table.cpp
+  src/core/common/thread_pool.cpp
+  src/core/sim/ant.cpp
+  src/core/sim/env.cpp
+  src/core/sim/humanoid.cpp
+  src/core/sim/mujoco_handle.cpp
+  src/core/sim/planar.cpp
+  src/core/sim/reacher.cpp
+  src/core/sim/task.cpp
+  src/core/sim/urdf_export.cpp
+  src/core/sim/vec_env.cpp
+)
+target_include_directories(copycat_core PUBLIC include)
+target_include_directories(copycat_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(copycat_core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp Threads::Threads)
+target_compile_definitions(copycat_core PRIVATE
+  COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COPYCAT_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"
+  COPYCAT_VERSION="${copycat_imitation_VERSION}")
+
+# ROS glue: messages, bags, node classes.
+add_library(copycat_ros
+  src/ros/conversions.cpp
+)
+target_include_directories(copycat_ros PUBLIC include)
+target_include_directories(copycat_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(copycat_ros PUBLIC copycat_core ${catkin_LIBRARIES})
+add_dependencies(copycat_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+# The `copycat` command: every job in-process, no roscore.
+add_executable(copycat
+  src/tools/cli_args.cpp
+  src/tools/copycat_main.cpp
+  src/tools/envs_command.cpp
+  src/tools/bench_command.cpp
+  bench/env_bench.cpp
+)
+target_include_directories(copycat PRIVATE src/tools bench)
+target_link_libraries(copycat PRIVATE copycat_core)
+
+install(TARGETS copycat_core copycat_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS copycat RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/copycat include/copycat_ros
+  DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config models launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  # Core tests link only the core.
+  catkin_add_gtest(core_tests
+    test/core/common/options_test.cpp
+    test/core/common/thread_pool_test.cpp
+    test/core/sim/env_test.cpp
+    test/core/sim/gym_semantics_test.cpp
+    test/core/sim/reference_model_test.cpp
+    test/core/sim/vec_env_test.cpp
+  )
+  target_link_libraries(core_tests copycat_core)
+  target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # URDF files parse with urdfdom and name the MJCF joints.
+  catkin_add_gtest(urdf_tests test/ros/urdf_test.cpp)
+  target_include_directories(urdf_tests SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
+  target_link_libraries(urdf_tests copycat_core ${URDFDOM_LIBRARIES})
+
+  # The command line, end to end.
+  catkin_add_gtest(cli_tests test/core/cli_test.cpp)
+  target_link_libraries(cli_tests copycat_core)
+  target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>")
+  add_dependencies(cli_tests copycat)
+endif()

@@ -1,0 +1,17 @@
+// Finding the package's data files (models, configs, shipped experts) without ROS.
+#pragma once
+
+#include <string>
+
+namespace copycat {
+
+// The package's data root: $COPYCAT_DATA_DIR if set, else the source tree the binary was
+// built from, else the install share directory.
+std::string DataRoot();
+
+// DataRoot() + "/" + relative; throws InvalidArgument naming the path if it does not exist.
+std::string FindDataFile(const std::string& relative);
+
+bool FileExists(const std::string& path);
+
+}  // namespace copycat

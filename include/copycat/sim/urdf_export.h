@@ -1,0 +1,23 @@
+// URDF description of a compiled MuJoCo model, so robot_state_publisher, rviz and the
+// JointState names line up with the simulator. The shipped models/urdf/*.urdf files are
+// this function's output (a test keeps them equal).
+//
+// Mapping: a link per body, named BodyFrameName(); each hinge/slide joint becomes a
+// revolute/continuous/prismatic joint about its MuJoCo anchor (virtual links "<body>__<joint>"
+// chain several joints of one body); a free joint becomes a floating joint from "world".
+// Joint values are MuJoCo's raw qpos (joint origins absorb `ref`). Inertials come from the
+// compiled model; no visual or collision geometry is emitted.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+
+namespace copycat::sim {
+
+// The body's name, or "body<id>" for an unnamed body; "world" for body 0.
+std::string BodyFrameName(const mjModel& m, int body);
+
+std::string ExportUrdf(const mjModel& m, const std::string& robot_name);
+
+}  // namespace copycat::sim

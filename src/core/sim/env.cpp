@@ -1,0 +1,153 @@
+#include "copycat/sim/env.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "copycat/common/check.h"
+#include "copycat/common/paths.h"
+
+namespace copycat::sim {
+namespace {
+
+// Warnings after which MuJoCo has reset or clamped the state: the episode is no longer
+// physically meaningful.
+constexpr int kInstabilityWarnings[] = {mjWARN_BADQACC, mjWARN_BADQPOS, mjWARN_BADQVEL,
+                                        mjWARN_BADCTRL};
+
+int InstabilityCount(const mjData& d) {
+  int n = 0;
+  for (int w : kInstabilityWarnings) n += d.warning[w].number;
+  return n;
+}
+
+}  // namespace
+
+void EnvOptions::Validate() const {
+  MakeTask(robot);  // throws for an unknown robot name
+  COPYCAT_CHECK_ARG(frame_skip >= 0, "env.frame_skip is ", frame_skip,
+                    "; expected >= 1, or 0 for the protocol's");
+  COPYCAT_CHECK_ARG(max_episode_steps >= 0, "env.max_episode_steps is ", max_episode_steps,
+                    "; expected >= 1, or 0 for the protocol's");
+}
+
+Timing ResolveTiming(const EnvOptions& options, const RobotSpec& spec, double timestep_s) {
+  Timing t;
+  const bool paper = options.protocol == Protocol::kPaper;
+  t.frame_skip = options.frame_skip > 0 ? options.frame_skip : (paper ? 1 : spec.gym_frame_skip);
+  t.max_episode_steps = options.max_episode_steps > 0
+                            ? options.max_episode_steps
+                            : (paper ? 500 * spec.gym_frame_skip : spec.gym_episode_steps);
+  t.reward_scale = paper ? 1.0 / spec.gym_frame_skip : 1.0;
+  t.dt_s = timestep_s * t.frame_skip;
+  return t;
+}
+
+std::string ResolveModelPath(const EnvOptions& options) {
+  if (!options.model_path.empty()) return options.model_path;
+  return FindDataFile(MakeTask(options.robot)->spec().model_file);
+}
+
+SharedMjModel LoadEnvModel(const EnvOptions& options) {
+  options.Validate();
+  UniqueMjModel model = LoadMjModel(ResolveModelPath(options));
+  MakeTask(options.robot)->Bind(*model);  // reject a model of another robot early
+  return SharedMjModel(model.release(), MjModelDeleter());
+}
+
+Env::Env(const EnvOptions& options) : Env(options, LoadEnvModel(options)) {}
+
+Env::Env(const EnvOptions& options, SharedMjModel model)
+    : options_(options), task_(MakeTask(options.robot)), model_(std::move(model)) {
+  options_.Validate();
+  COPYCAT_CHECK_ARG(model_ != nullptr, options_.robot, ": no model given");
+  task_->Bind(*model_);
+  data_ = MakeMjData(model_.get());
+  timing_ = ResolveTiming(options_, task_->spec(), model_->opt.timestep);
+  action_buffer_.assign(model_->nu, 0.0);
+}
+
+void Env::Reset(uint64_t seed) {
+  rng_.Seed(seed);
+  Reset();
+}
+
+void Env::ComputeDerived() {
+  if (options_.contact_forces == ContactForces::kMujoco150 && task_->spec().uses_contact_forces) {
+    mj_rnePostConstraint(model_.get(), data_.get());
+  }
+}
+
+void Env::Reset() {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  task_->ApplyResetNoise(*m, *d, rng_);
+  mj_forward(m, d);
+  ComputeDerived();
+  episode_step_ = 0;
+  done_ = false;
+}
+
+StepResult Env::Step(const double* action, int size) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  const std::string& name = task_->spec().name;
+  if (size != m->nu) {
+    throw InvalidArgument(StrCat(name, ": action has ", size, " elements; expected ", m->nu));
+  }
+  for (int i = 0; i < size; ++i) {
+    if (!std::isfinite(action[i])) {
+      throw InvalidArgument(StrCat(name, ": action[", i, "] is ", action[i],
+                                   "; expected a finite number"));
+    }
+  }
+  if (done_) {
+    throw FailedPrecondition(
+        StrCat(name, ": Step() called after the episode ended (or before the first Reset()); "
+                     "call Reset() first"));
+  }
+
+  const double* used = action;
+  if (options_.clip_actions) {
+    for (int i = 0; i < size; ++i) {
+      action_buffer_[i] = std::clamp(action[i], action_low(i), action_high(i));
+    }
+    used = action_buffer_.data();
+  }
+
+  const double before = task_->BeforeStep(*m, *d, used);
+  std::copy(used, used + size, d->ctrl);
+  const int warnings_before = InstabilityCount(*d);
+  for (int k = 0; k < timing_.frame_skip; ++k) mj_step(m, d);
+  ComputeDerived();
+
+  StepResult r;
+  r.reward = task_->Reward(*m, *d, used, before, timing_.dt_s) * timing_.reward_scale;
+  r.terminated = !task_->Healthy(*m, *d);
+  r.unstable = InstabilityCount(*d) != warnings_before;
+  ++episode_step_;
+  r.truncated = !r.terminated && (episode_step_ >= timing_.max_episode_steps || r.unstable);
+  if (r.unstable) ++unstable_steps_;
+  done_ = r.done();
+  return r;
+}
+
+int Env::obs_dim(ObsMode mode) const {
+  return mode == ObsMode::kFull ? task_->spec().full_obs_dim : task_->spec().positions_obs_dim;
+}
+
+void Env::Observe(ObsMode mode, double* out) const {
+  if (mode == ObsMode::kFull) {
+    task_->FullObservation(*model_, *data_, out);
+  } else {
+    task_->PositionObservation(*model_, *data_, out);
+  }
+}
+
+std::vector<double> Env::Observe(ObsMode mode) const {
+  std::vector<double> out(obs_dim(mode));
+  Observe(mode, out.data());
+  return out;
+}
+
+}  // namespace copycat::sim

@@ -1,0 +1,36 @@
+// `copycat bench <name>`: the benchmarks (bench/), each ending with one RESULT line.
+#include <iostream>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "copycat/common/check.h"
+#include "env_bench.h"
+
+namespace copycat::cli {
+
+int RunBench(const std::vector<std::string>& argv) {
+  Args args("bench",
+            "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up).\n"
+            "Progress goes to stderr; tables and the final RESULT line to stdout.",
+            {{"seconds", "target seconds per measured side and repeat", true, "0.5"},
+             {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
+             {"robots", "comma-separated robots (default: all)", true, ""},
+             {"seed", "random seed", true, "0"}});
+  args.Parse(argv);
+  if (args.help() || args.positional().empty()) {
+    std::cout << args.Usage();
+    return args.help() ? 0 : 2;
+  }
+  const std::string name = args.positional()[0];
+  if (name == "envs") {
+    bench::EnvBenchOptions o;
+    o.seconds = args.GetDouble("seconds");
+    o.repeats = static_cast<int>(args.GetInt("repeats"));
+    o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+    o.robots = args.Get("robots");
+    return bench::RunEnvBench(o, std::cout, std::cerr);
+  }
+  throw InvalidArgument(StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs"));
+}
+
+}  // namespace copycat::cli

@@ -1,0 +1,45 @@
+// A small command-line parser for the `copycat` subcommands: `--name value`, `--flag`,
+// positional arguments; unknown options are errors that list the known ones.
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace copycat::cli {
+
+class Args {
+ public:
+  struct Spec {
+    std::string name;  // without "--"
+    std::string help;
+    bool takes_value = true;
+    std::string default_value;  // shown in --help
+  };
+
+  Args(std::string command, std::string summary, std::vector<Spec> specs);
+
+  // Throws copycat::InvalidArgument for an unknown option or a missing value.
+  void Parse(const std::vector<std::string>& argv);
+
+  bool help() const { return help_; }
+  std::string Usage() const;
+
+  bool Has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string Get(const std::string& name) const;  // value or the spec's default
+  long GetInt(const std::string& name) const;
+  double GetDouble(const std::string& name) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+ private:
+  const Spec& Find(const std::string& name) const;
+
+  std::string command_, summary_;
+  std::vector<Spec> specs_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+}  // namespace copycat::cli

@@ -1,0 +1,13 @@
+// The `copycat` subcommands. Each takes the arguments after its name, writes results to
+// stdout and logs to stderr, and returns the process exit code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace copycat::cli {
+
+int RunEnvs(const std::vector<std::string>& args);
+int RunBench(const std::vector<std::string>& args);
+
+}  // namespace copycat::cli

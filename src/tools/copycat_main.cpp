@@ -1,0 +1,57 @@
+// `copycat`: every job of the package in-process, no roscore (DESIGN §1a).
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>&);
+};
+
+const Command kCommands[] = {
+    {"envs", "list the robots; --check self-checks them; --rollout prints a CSV rollout",
+     &copycat::cli::RunEnvs},
+    {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
+};
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: copycat <command> [options]\n\n"
+               "Imitation learning from observation histories on MuJoCo (copycat_imitation).\n\n"
+               "commands:\n");
+  for (const auto& c : kCommands) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
+  std::fprintf(out, "\nRun `copycat <command> --help` for a command's options.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.run(args);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "copycat %s: error: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "copycat: unknown command '%s'\n\n", name.c_str());
+  PrintUsage(stderr);
+  return 2;
+}

@@ -114,23 +114,25 @@ install(DIRECTORY config models launch
 if(CATKIN_ENABLE_TESTING)
   # Core tests link only the core.
   catkin_add_gtest(core_tests
+    test/gtest_main.cpp
     test/core/common/options_test.cpp
     test/core/common/thread_pool_test.cpp
     test/core/sim/env_test.cpp
     test/core/sim/gym_semantics_test.cpp
     test/core/sim/reference_model_test.cpp
+    test/core/sim/test_util.cpp
     test/core/sim/vec_env_test.cpp
   )
   target_link_libraries(core_tests copycat_core)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # URDF files parse with urdfdom and name the MJCF joints.
-  catkin_add_gtest(urdf_tests test/ros/urdf_test.cpp)
+  catkin_add_gtest(urdf_tests test/gtest_main.cpp test/ros/urdf_test.cpp)
   target_include_directories(urdf_tests SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
   target_link_libraries(urdf_tests copycat_core ${URDFDOM_LIBRARIES})
 
   # The command line, end to end.
-  catkin_add_gtest(cli_tests test/core/cli_test.cpp)
+  catkin_add_gtest(cli_tests test/gtest_main.cpp test/core/cli_test.cpp)
   target_link_libraries(cli_tests copycat_core)
   target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>")
   add_dependencies(cli_tests copycat)

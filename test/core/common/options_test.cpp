@@ -1,1 +1,90 @@
+#include "copycat/common/options.h"
+
 #include <gtest/gtest.h>
+
+#include <dirent.h>
+
+#include <fstream>
+
+#include "copycat/common/paths.h"
+#include "copycat/sim/env.h"
+
+namespace copycat {
+namespace {
+
+using sim::EnvOptions;
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadOptions<EnvOptions>(YAML::Load(yaml), "env");
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Options, MissingKeysKeepTheDefaults) {
+  const EnvOptions o = LoadOptions<EnvOptions>(YAML::Load("robot: ant"), "env");
+  EXPECT_EQ(o.robot, "ant");
+  EXPECT_EQ(o.protocol, sim::Protocol::kPaper);
+  EXPECT_EQ(o.frame_skip, 0);
+}
+
+TEST(Options, UnknownKeyIsAnErrorThatListsTheKnownKeys) {
+  const std::string e = ErrorOf("robot: ant\nframeskip: 2\n");
+  EXPECT_NE(e.find("unknown key 'frameskip'"), std::string::npos) << e;
+  EXPECT_NE(e.find("frame_skip"), std::string::npos) << e;
+}
+
+TEST(Options, WrongTypesAndValuesNameTheKey) {
+  std::string e = ErrorOf("frame_skip: two");
+  EXPECT_NE(e.find("env.frame_skip"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  e = ErrorOf("protocol: gymnasium");
+  EXPECT_NE(e.find("env.protocol"), std::string::npos) << e;
+  EXPECT_NE(e.find("gym, paper"), std::string::npos) << e;
+  e = ErrorOf("robot: spider");
+  EXPECT_NE(e.find("spider"), std::string::npos) << e;
+  e = ErrorOf("[1, 2]");
+  EXPECT_NE(e.find("expected a map"), std::string::npos) << e;
+}
+
+TEST(Options, SaveThenLoadRoundTrips) {
+  EnvOptions o;
+  o.robot = "humanoid";
+  o.protocol = sim::Protocol::kGym;
+  o.frame_skip = 3;
+  o.contact_forces = sim::ContactForces::kZero;
+  const EnvOptions back = LoadOptions<EnvOptions>(SaveOptions(o), "env");
+  EXPECT_EQ(OptionsToYamlString(back), OptionsToYamlString(o));
+  EXPECT_EQ(back.contact_forces, sim::ContactForces::kZero);
+}
+
+TEST(Options, FileSectionRejectsOtherTopLevelKeys) {
+  const std::string path = ::testing::TempDir() + "/env_section.yaml";
+  {
+    std::ofstream f(path);
+    f << "env:\n  robot: reacher\nextra: 1\n";
+  }
+  EXPECT_THROW(LoadOptionsFile<EnvOptions>(path, "env"), InvalidArgument);
+  EXPECT_THROW(LoadOptionsFile<EnvOptions>("/nonexistent.yaml", "env"), InvalidArgument);
+}
+
+// Every shipped config under config/envs loads.
+TEST(Options, EveryShippedEnvConfigLoads) {
+  const std::string dir = DataRoot() + "/config/envs";
+  DIR* d = opendir(dir.c_str());
+  ASSERT_NE(d, nullptr) << dir;
+  int loaded = 0;
+  while (dirent* entry = readdir(d)) {
+    const std::string name = entry->d_name;
+    if (name.size() < 5 || name.substr(name.size() - 5) != ".yaml") continue;
+    EXPECT_NO_THROW(LoadOptionsFile<EnvOptions>(dir + "/" + name, "env")) << name;
+    ++loaded;
+  }
+  closedir(d);
+  EXPECT_EQ(loaded, 6);
+}
+
+}  // namespace
+}  // namespace copycat

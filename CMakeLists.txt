@@ -52,12 +52,16 @@ catkin_package(
   LIBRARIES copycat_core copycat_ros
   CATKIN_DEPENDS geometry_msgs message_runtime rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_msgs tf2_ros
-  DEPENDS EIGEN3 URDFDOM
+  DEPENDS EIGEN3
 )
 
 # ---------------------------------------------------------------------------------------
-# Core: ROS-free. It never sees catkin's include directories (no include_directories() in
-# this file: every target names its own).
+add_library(copycat::mujoco SHARED IMPORTED)
+set_target_properties(copycat::mujoco PROPERTIES
+  IMPORTED_LOCATION "${MUJOCO_LIBRARY}"
+  INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${MUJOCO_INCLUDE_DIR}")
+
+# Core: ROS-free. It never sees catkin's include directories: only src/ros/ adds them.
 add_library(copycat_core
   src/core/common/paths.cpp
   src/core/common/table.cpp
@@ -73,21 +77,14 @@ add_library(copycat_core
   src/core/sim/vec_env.cpp
 )
 target_include_directories(copycat_core PUBLIC include)
-target_include_directories(copycat_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
-target_link_libraries(copycat_core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp Threads::Threads)
+target_link_libraries(copycat_core PUBLIC copycat::mujoco Eigen3::Eigen yaml-cpp Threads::Threads)
 target_compile_definitions(copycat_core PRIVATE
   COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COPYCAT_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"
   COPYCAT_VERSION="${copycat_imitation_VERSION}")
 
-# ROS glue: messages, bags, node classes.
-add_library(copycat_ros
-  src/ros/conversions.cpp
-)
-target_include_directories(copycat_ros PUBLIC include)
-target_include_directories(copycat_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(copycat_ros PUBLIC copycat_core ${catkin_LIBRARIES})
-add_dependencies(copycat_ros ${PROJECT_NAME}_generate_messages_cpp)
+# ROS glue and nodes: their own directory, the only one that sees catkin's include dirs.
+add_subdirectory(src/ros)
 
 # The `copycat` command: every job in-process, no roscore.
 add_executable(copycat
@@ -115,6 +112,7 @@ if(CATKIN_ENABLE_TESTING)
   # Core tests link only the core.
   catkin_add_gtest(core_tests
     test/gtest_main.cpp
+    test/core/layering_test.cpp
     test/core/common/options_test.cpp
     test/core/common/thread_pool_test.cpp
     test/core/sim/env_test.cpp
@@ -137,3 +135,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>")
   add_dependencies(cli_tests copycat)
 endif()
+
+install(PROGRAMS scripts/build.sh scripts/env.sh scripts/setup.sh scripts/summarize_tests.py
+                 scripts/test.sh
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -12,7 +12,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(COPYCAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COPYCAT_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# -Wmaybe-uninitialized: GCC 12 false positives inside Eigen's AVX-512 intrinsics.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 if(COPYCAT_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -66,6 +67,13 @@ add_library(copycat_core
   src/core/common/paths.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
+  src/core/il/fca.cpp
+  src/core/nn/adam.cpp
+  src/core/nn/bottleneck.cpp
+  src/core/nn/checkpoint.cpp
+  src/core/nn/layers.cpp
+  src/core/nn/loss.cpp
+  src/core/nn/mlp.cpp
   src/core/sim/ant.cpp
   src/core/sim/env.cpp
   src/core/sim/humanoid.cpp
@@ -78,6 +86,10 @@ add_library(copycat_core
 )
 target_include_directories(copycat_core PUBLIC include)
 target_link_libraries(copycat_core PUBLIC copycat::mujoco Eigen3::Eigen yaml-cpp Threads::Threads)
+# Eigen's GEMM packs blocks on the stack below this size; above it, it would allocate on
+# the heap inside every product of the 300-wide layers. 1 MiB keeps training steps
+# allocation-free (tested). PUBLIC: every translation unit must agree.
+target_compile_definitions(copycat_core PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 target_compile_definitions(copycat_core PRIVATE
   COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COPYCAT_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"
@@ -93,6 +105,7 @@ add_executable(copycat
   src/tools/envs_command.cpp
   src/tools/bench_command.cpp
   bench/env_bench.cpp
+  bench/nn_bench.cpp
 )
 target_include_directories(copycat PRIVATE src/tools bench)
 target_link_libraries(copycat PRIVATE copycat_core)
@@ -123,6 +136,23 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(core_tests copycat_core)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(nn_tests test/gtest_main.cpp test/core/nn/nn_test.cpp)
+  target_link_libraries(nn_tests copycat_core)
+
+  # Replaces the global operator new: its own binary.
+  catkin_add_gtest(nn_alloc_tests test/gtest_main.cpp test/core/nn/no_alloc_test.cpp)
+  target_link_libraries(nn_alloc_tests copycat_core)
+
+  # Gradient checks against a float64 build of the nn sources (nothing else linked in).
+  add_library(copycat_nn_f64 STATIC EXCLUDE_FROM_ALL
+    src/core/il/fca.cpp src/core/nn/adam.cpp src/core/nn/bottleneck.cpp src/core/nn/checkpoint.cpp
+    src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp)
+  target_include_directories(copycat_nn_f64 PUBLIC include)
+  target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp)
+  target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+  catkin_add_gtest(nn_gradcheck_tests test/gtest_main.cpp test/core/nn/gradcheck_test.cpp)
+  target_link_libraries(nn_gradcheck_tests copycat_nn_f64)
 
   # URDF files parse with urdfdom and name the MJCF joints.
   catkin_add_gtest(urdf_tests test/gtest_main.cpp test/ros/urdf_test.cpp)

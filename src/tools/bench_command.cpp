@@ -5,14 +5,17 @@
 #include "commands.h"
 #include "copycat/common/check.h"
 #include "env_bench.h"
+#include "nn_bench.h"
 
 namespace copycat::cli {
 
 int RunBench(const std::vector<std::string>& argv) {
   Args args("bench",
-            "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up).\n"
+            "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up),\n"
+            "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction).\n"
             "Progress goes to stderr; tables and the final RESULT line to stdout.",
-            {{"seconds", "target seconds per measured side and repeat", true, "0.5"},
+            {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
+             {"no-torch", "nn: skip the PyTorch peer", false, ""},
              {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
              {"robots", "comma-separated robots (default: all)", true, ""},
              {"seed", "random seed", true, "0"}});
@@ -24,13 +27,20 @@ int RunBench(const std::vector<std::string>& argv) {
   const std::string name = args.positional()[0];
   if (name == "envs") {
     bench::EnvBenchOptions o;
-    o.seconds = args.GetDouble("seconds");
+    if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
     o.repeats = static_cast<int>(args.GetInt("repeats"));
     o.seed = static_cast<uint64_t>(args.GetInt("seed"));
     o.robots = args.Get("robots");
     return bench::RunEnvBench(o, std::cout, std::cerr);
   }
-  throw InvalidArgument(StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs"));
+  if (name == "nn") {
+    bench::NnBenchOptions o;
+    if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
+    if (args.Has("repeats")) o.repeats = static_cast<int>(args.GetInt("repeats"));
+    o.torch = !args.Has("no-torch");
+    return bench::RunNnBench(o, std::cout, std::cerr);
+  }
+  throw InvalidArgument(StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn"));
 }
 
 }  // namespace copycat::cli

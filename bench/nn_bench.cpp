@@ -1,0 +1,220 @@
+#include "nn_bench.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_util.h"
+#include "copycat/common/paths.h"
+#include "copycat/common/table.h"
+#include "copycat/il/fca.h"
+
+namespace copycat::bench {
+namespace {
+
+using nn::Mat;
+
+// Hopper: positions observation 5, history 2, 3 actions; batch 64 (DESIGN §5).
+constexpr int kObs = 5, kHistory = 2, kAct = 3, kBatch = 64, kData = 4096;
+
+il::FcaOptions FcaConfig() { return il::FcaOptions{}; }
+il::FcaOptions BcConfig() {
+  il::FcaOptions o;
+  o.bottleneck = false;
+  o.adversary = false;
+  return o;
+}
+
+double LinearFlops(int in, int out, int b) { return 2.0 * in * out * b; }
+
+// FLOPs of the GEMMs one iteration performs (elementwise work not counted).
+double IterationFlops(const il::FcaOptions& o, int in, int act, int b) {
+  const int w = o.width, emb_out = o.bottleneck ? 2 * o.embedding : o.embedding;
+  double f = 0;
+  // E: forward, weight grads, input grads (not for the first layer).
+  std::vector<std::pair<int, int>> e_layers = {{in, w}};
+  for (int i = 1; i < o.encoder_depth; ++i) e_layers.push_back({w, w});
+  e_layers.push_back({w, emb_out});
+  for (size_t i = 0; i < e_layers.size(); ++i) {
+    const double l = LinearFlops(e_layers[i].first, e_layers[i].second, b);
+    f += 2 * l + (i > 0 ? l : 0);
+  }
+  // F: forward + weight grads + input grads.
+  f += 3 * (LinearFlops(o.embedding, w, b) + LinearFlops(w, act, b));
+  if (o.adversary) {
+    const int din = o.embedding + (o.target_conditioned ? act : 0);
+    const double d = LinearFlops(din, w, b) + LinearFlops(w, act, b);
+    f += 2 * d;  // D step: forward + weight grads
+    f += 2 * d;  // E/F step: forward + input grads
+  }
+  return f;
+}
+
+struct Data {
+  Mat x, a, a_prev;
+  Mat bx, ba, bp;
+  Rng rng{123};
+  Data() {
+    x = Mat::Random(kObs * kHistory, kData);
+    a = Mat::Random(kAct, kData);
+    a_prev = Mat::Random(kAct, kData);
+    bx.resize(x.rows(), kBatch);
+    ba.resize(kAct, kBatch);
+    bp.resize(kAct, kBatch);
+  }
+  void Sample() {
+    for (int j = 0; j < kBatch; ++j) {
+      const auto i = static_cast<Eigen::Index>(rng.Below(kData));
+      bx.col(j) = x.col(i);
+      ba.col(j) = a.col(i);
+      bp.col(j) = a_prev.col(i);
+    }
+  }
+};
+
+double OursItersPerSecond(const il::FcaOptions& options, double seconds) {
+  il::FcaModel model(kObs * kHistory, kAct, options, 0);
+  Data data;
+  for (int i = 0; i < 20; ++i) {
+    data.Sample();
+    model.TrainStep(data.bx, data.ba, data.bp);
+  }
+  int iters = 0;
+  const double start = NowSeconds();
+  double now = start;
+  while (now - start < seconds) {
+    for (int k = 0; k < 10; ++k) {
+      data.Sample();
+      model.TrainStep(data.bx, data.ba, data.bp);
+    }
+    iters += 10;
+    now = NowSeconds();
+  }
+  return iters / (now - start);
+}
+
+void OursInference(double seconds, double* p50, double* p99) {
+  il::FcaModel model(kObs * kHistory, kAct, FcaConfig(), 0);
+  Mat x = Mat::Random(kObs * kHistory, 1);
+  for (int i = 0; i < 200; ++i) model.Act(x);
+  std::vector<double> lat;
+  const double end = NowSeconds() + seconds;
+  while (NowSeconds() < end) {
+    const double t0 = NowSeconds();
+    model.Act(x);
+    lat.push_back((NowSeconds() - t0) * 1e6);
+  }
+  std::sort(lat.begin(), lat.end());
+  *p50 = lat[lat.size() / 2];
+  *p99 = lat[static_cast<size_t>(lat.size() * 0.99)];
+}
+
+double GemmRate() {
+  constexpr int n = 1024;
+  Mat a = Mat::Random(n, n), b = Mat::Random(n, n), c(n, n);
+  c.noalias() = a * b;
+  double best = 0;
+  for (int r = 0; r < 3; ++r) {
+    const double t0 = NowSeconds();
+    c.noalias() = a * b;
+    best = std::max(best, 2.0 * n * n * n / (NowSeconds() - t0) / 1e9);
+  }
+  return best;
+}
+
+// One PyTorch peer run; returns the number after `key` in its JSON line (0 on failure).
+double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, double seconds,
+                const std::string& key, std::string* json) {
+  const std::string script = FindDataFile("bench/torch_peer.py");
+  std::string cmd = unset_openblas_env ? "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " : "";
+  cmd += "/usr/bin/python3 " + script + " --mode " + mode + " --threads " +
+         std::to_string(threads) + " --seconds " + std::to_string(seconds) + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return 0;
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof(buf), p) != nullptr) text += buf;
+  pclose(p);
+  if (json != nullptr) *json = text;
+  const auto pos = text.find("\"" + key + "\":");
+  if (pos == std::string::npos) return 0;
+  return std::atof(text.c_str() + pos + key.size() + 3);
+}
+
+struct TorchConfig {
+  int threads = 1;
+  bool unset_env = false;
+  std::string Describe() const {
+    return Format("%d thread%s, OPENBLAS_CORETYPE/L2_SIZE %s", threads, threads > 1 ? "s" : "",
+                  unset_env ? "unset" : (std::getenv("OPENBLAS_CORETYPE") ? "as set" : "not set"));
+  }
+};
+
+}  // namespace
+
+int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
+  log << "bench nn: GEMM rate ..." << std::endl;
+  const double gemm = GemmRate();
+  const double fca_flops = IterationFlops(FcaConfig(), kObs * kHistory, kAct, kBatch);
+  const double bc_flops = IterationFlops(BcConfig(), kObs * kHistory, kAct, kBatch);
+
+  // Pick PyTorch's best configuration per mode (1 or 2 threads, OpenBLAS variables or not).
+  std::vector<TorchConfig> configs = {{1, false}, {2, false}, {1, true}, {2, true}};
+  TorchConfig best_fca, best_bc, best_infer;
+  double torch_fca = 0, torch_bc = 0, torch_p50 = 0, torch_p99 = 1e18;
+  Table torch_table({"PyTorch configuration", "FCA it/s", "BC-OH it/s", "infer p50 us", "infer p99 us"});
+  if (o.torch) {
+    for (const auto& c : configs) {
+      log << "bench nn: PyTorch peer, " << c.Describe() << " ..." << std::endl;
+      const double f = TorchRun("fca", c.threads, c.unset_env, o.seconds, "iters_per_s", nullptr);
+      const double b = TorchRun("bc_oh", c.threads, c.unset_env, o.seconds, "iters_per_s", nullptr);
+      const double p99 = TorchRun("infer", c.threads, c.unset_env, o.seconds, "p99_us", nullptr);
+      const double p50 = TorchRun("infer", c.threads, c.unset_env, 1.0, "p50_us", nullptr);
+      torch_table.AddRow({c.Describe(), Format("%.1f", f), Format("%.1f", b), Format("%.0f", p50),
+                          Format("%.0f", p99)});
+      if (f > torch_fca) torch_fca = f, best_fca = c;
+      if (b > torch_bc) torch_bc = b, best_bc = c;
+      if (p99 > 0 && p99 < torch_p99) torch_p99 = p99, torch_p50 = p50, best_infer = c;
+    }
+  }
+
+  // Alternate ours and PyTorch's best configuration.
+  std::vector<double> ours_fca, ours_bc, peer_fca, peer_bc;
+  for (int r = 0; r < o.repeats; ++r) {
+    log << "bench nn: repeat " << r + 1 << "/" << o.repeats << " ..." << std::endl;
+    ours_fca.push_back(OursItersPerSecond(FcaConfig(), o.seconds));
+    if (o.torch) peer_fca.push_back(TorchRun("fca", best_fca.threads, best_fca.unset_env, o.seconds, "iters_per_s", nullptr));
+    ours_bc.push_back(OursItersPerSecond(BcConfig(), o.seconds));
+    if (o.torch) peer_bc.push_back(TorchRun("bc_oh", best_bc.threads, best_bc.unset_env, o.seconds, "iters_per_s", nullptr));
+  }
+  double p50 = 0, p99 = 0;
+  OursInference(o.seconds, &p50, &p99);
+
+  const double fca = Median(ours_fca), bc = Median(ours_bc);
+  const double tf = o.torch ? Median(peer_fca) : 0, tb = o.torch ? Median(peer_bc) : 0;
+  const double fca_gflops = fca * fca_flops / 1e9, bc_gflops = bc * bc_flops / 1e9;
+
+  out << "## Neural-network core vs PyTorch (Hopper sizes: in 10, act 3, batch 64, width 300)\n\n";
+  if (o.torch) out << "PyTorch configurations tried (one run each):\n\n" << torch_table.ToMarkdown() << "\n";
+  Table t({"iteration", "ours it/s (1 thread)", "PyTorch it/s (best config)", "speed-up",
+           "ours GFLOP/s", "fraction of GEMM rate", "GEMM MFLOP/iter"});
+  t.AddRow({"FCA (D step + E/F step, bottleneck)", Format("%.0f [%.0f..%.0f]", fca, Min(ours_fca), Max(ours_fca)),
+            o.torch ? Format("%.1f [%.1f..%.1f] (%s)", tf, Min(peer_fca), Max(peer_fca), best_fca.Describe().c_str()) : "-",
+            o.torch ? Format("%.2f", fca / tf) : "-", Format("%.1f", fca_gflops),
+            Format("%.2f", fca_gflops / gemm), Format("%.1f", fca_flops / 1e6)});
+  t.AddRow({"BC-OH (E/F step)", Format("%.0f [%.0f..%.0f]", bc, Min(ours_bc), Max(ours_bc)),
+            o.torch ? Format("%.1f [%.1f..%.1f] (%s)", tb, Min(peer_bc), Max(peer_bc), best_bc.Describe().c_str()) : "-",
+            o.torch ? Format("%.2f", bc / tb) : "-", Format("%.1f", bc_gflops),
+            Format("%.2f", bc_gflops / gemm), Format("%.1f", bc_flops / 1e6)});
+  out << t.ToMarkdown() << "\n";
+  out << Format("Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s\n\n", gemm);
+  out << Format("Policy inference at batch 1 (E eval + F): ours p50 %.1f us, p99 %.1f us", p50, p99);
+  if (o.torch) out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99, best_infer.Describe().c_str());
+  out << "\n\n";
+  out << Format("RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f\n",
+                o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99);
+  return 0;
+}
+
+}  // namespace copycat::bench

@@ -1,0 +1,53 @@
+// One versioned binary checkpoint format for every trained model.
+//
+// Layout (little-endian):
+//   "COPYCATCKPT\n" (12 bytes) | u32 format version | u32 scalar bytes (4 or 8)
+//   | str kind | str metadata (YAML: architecture, obs mode, history, normaliser,
+//     resolved options, ...) | u64 tensor count | per tensor: str name, u64 rows, u64 cols,
+//     rows*cols scalars (column-major) | u64 FNV-1a checksum of every byte before it
+// (str = u64 length + bytes). Save writes a temporary file and renames it, so a crash never
+// leaves a half-written checkpoint under the final name. Load reports a wrong file type,
+// an unsupported version, truncation (with offsets), a checksum mismatch, or a missing /
+// mis-shaped tensor, always naming the file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "copycat/nn/types.h"
+
+namespace copycat::nn {
+
+inline constexpr uint32_t kCheckpointVersion = 1;
+
+struct NamedTensor {
+  std::string name;
+  Mat value;
+};
+
+class Checkpoint {
+ public:
+  std::string kind;      // e.g. "policy/fca", "expert/trpo"
+  std::string metadata;  // YAML text
+  std::vector<NamedTensor> tensors;
+
+  void Add(const std::string& name, const Mat& value) { tensors.push_back({name, value}); }
+  void AddAll(const std::vector<Param>& params);
+  // The tensor `name`; throws if absent or not rows x cols.
+  const Mat& Get(const std::string& name, Eigen::Index rows, Eigen::Index cols) const;
+  // Copies the stored tensors into params (each must be present with the same shape).
+  void LoadInto(const std::vector<Param>& params) const;
+
+  void Save(const std::string& path) const;
+  static Checkpoint Load(const std::string& path);
+  // Serialisation without a file (the policy node's hot swap validates before switching).
+  std::string Serialize() const;
+  static Checkpoint Parse(const std::string& bytes, const std::string& source);
+
+  std::string source;  // where it was loaded from (for messages)
+};
+
+uint64_t Fnv1a(const char* data, size_t size);
+
+}  // namespace copycat::nn

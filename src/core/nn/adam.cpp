@@ -1,0 +1,73 @@
+#include "copycat/nn/adam.h"
+
+#include <cmath>
+
+#include "copycat/common/check.h"
+
+namespace copycat::nn {
+
+void AdamOptions::Validate() const {
+  COPYCAT_CHECK_ARG(lr > 0, "adam.lr is ", lr, "; expected > 0");
+  COPYCAT_CHECK_ARG(beta1 >= 0 && beta1 < 1, "adam.beta1 is ", beta1, "; expected in [0, 1)");
+  COPYCAT_CHECK_ARG(beta2 >= 0 && beta2 < 1, "adam.beta2 is ", beta2, "; expected in [0, 1)");
+  COPYCAT_CHECK_ARG(eps > 0, "adam.eps is ", eps, "; expected > 0");
+}
+
+Adam::Adam(std::vector<Param> params, const AdamOptions& options)
+    : params_(std::move(params)), options_(options), lr_(options.lr) {
+  options_.Validate();
+  for (const auto& p : params_) {
+    m_.push_back(Mat::Zero(p.value->rows(), p.value->cols()));
+    v_.push_back(Mat::Zero(p.value->rows(), p.value->cols()));
+  }
+}
+
+void Adam::Step() {
+  ++t_;
+  const double b1 = options_.beta1, b2 = options_.beta2;
+  const Scalar step = static_cast<Scalar>(lr_ / (1.0 - std::pow(b1, static_cast<double>(t_))));
+  const Scalar inv_sqrt_bc2 = static_cast<Scalar>(1.0 / std::sqrt(1.0 - std::pow(b2, static_cast<double>(t_))));
+  const Scalar sb1 = static_cast<Scalar>(b1), sb2 = static_cast<Scalar>(b2);
+  const Scalar eps = static_cast<Scalar>(options_.eps);
+  for (size_t i = 0; i < params_.size(); ++i) {
+    auto g = params_[i].grad->array();
+    auto m = m_[i].array();
+    auto v = v_[i].array();
+    m = sb1 * m + (Scalar(1) - sb1) * g;
+    v = sb2 * v + (Scalar(1) - sb2) * g.square();
+    params_[i].value->array() -= step * m / (v.sqrt() * inv_sqrt_bc2 + eps);
+  }
+}
+
+std::vector<Param> Adam::State(const std::string& prefix) {
+  std::vector<Param> out;
+  for (size_t i = 0; i < params_.size(); ++i) {
+    out.push_back({prefix + params_[i].name + ".adam_m", &m_[i], nullptr});
+    out.push_back({prefix + params_[i].name + ".adam_v", &v_[i], nullptr});
+  }
+  return out;
+}
+
+void StepSchedule::Validate() const {
+  COPYCAT_CHECK_ARG(gamma > 0, "schedule.gamma is ", gamma, "; expected > 0");
+  for (size_t i = 1; i < milestones.size(); ++i) {
+    COPYCAT_CHECK_ARG(milestones[i] > milestones[i - 1], "schedule.milestones must increase; got ",
+                      milestones[i - 1], " then ", milestones[i]);
+  }
+}
+
+double StepSchedule::Factor(int64_t iteration) const {
+  double f = 1.0;
+  for (int64_t m : milestones) {
+    if (iteration >= m) f *= gamma;
+  }
+  return f;
+}
+
+StepSchedule StepSchedule::ThreeDecays(int64_t iterations) {
+  StepSchedule s;
+  s.milestones = {iterations / 3, 2 * iterations / 3, iterations};
+  return s;
+}
+
+}  // namespace copycat::nn

@@ -1,0 +1,360 @@
+#include "copycat/nn/layers.h"
+
+#include <cmath>
+
+#include "copycat/common/check.h"
+
+namespace copycat::nn {
+
+void LayerSpec::Validate() const {
+  const std::string what = "layer '" + EnumToString(type) + "'";
+  if (type == LayerType::kLinear) {
+    COPYCAT_CHECK_ARG(out >= 1, what, ": out is ", out, "; expected >= 1");
+  }
+  if (type == LayerType::kLeakyReLU) {
+    COPYCAT_CHECK_ARG(slope >= 0 && slope < 1, what, ": slope is ", slope, "; expected in [0, 1)");
+  }
+  if (type == LayerType::kBatchNorm) {
+    COPYCAT_CHECK_ARG(momentum > 0 && momentum <= 1, what, ": momentum is ", momentum,
+                      "; expected in (0, 1]");
+    COPYCAT_CHECK_ARG(eps > 0, what, ": eps is ", eps, "; expected > 0");
+  }
+  if (type == LayerType::kDropout) {
+    COPYCAT_CHECK_ARG(p >= 0 && p < 1, what, ": p is ", p, "; expected in [0, 1)");
+    COPYCAT_CHECK_ARG(slice_begin >= 0 && (slice_end < 0 || slice_end > slice_begin), what,
+                      ": slice [", slice_begin, ", ", slice_end, ") is empty or negative");
+  }
+}
+
+void Layer::Jvp(const Mat&, const std::vector<const Mat*>*, size_t*, Mat*) const {
+  throw FailedPrecondition(StrCat("layer '", EnumToString(spec_.type),
+                                  "' has no forward-mode derivative (not supported in TRPO policies)"));
+}
+
+// ---------------------------------------------------------------------------- Linear
+Linear::Linear(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim) {
+  w_.resize(spec.out, in_dim);
+  const double bound = std::sqrt(6.0 / (in_dim + spec.out));  // Xavier uniform
+  for (Eigen::Index i = 0; i < w_.size(); ++i) w_.data()[i] = static_cast<Scalar>(rng.Uniform(-bound, bound));
+  dw_.setZero(spec.out, in_dim);
+  if (spec.bias) {
+    b_.setZero(spec.out, 1);
+    db_.setZero(spec.out, 1);
+  }
+}
+
+const Mat& Linear::Forward(const Mat& x, Mode) {
+  x_ = &x;
+  EnsureShape(y_, spec_.out, x.cols());
+  y_.noalias() = w_ * x;
+  if (spec_.bias) y_.colwise() += b_.col(0);
+  return y_;
+}
+
+const Mat& Linear::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
+  if (need_param_grads) {
+    dw_.noalias() = dy * x_->transpose();
+    if (spec_.bias) db_.noalias() = dy.rowwise().sum();
+  }
+  if (need_input_grad) {
+    EnsureShape(dx_, in_dim_, dy.cols());
+    dx_.noalias() = w_.transpose() * dy;
+  }
+  return dx_;
+}
+
+void Linear::Jvp(const Mat& dx, const std::vector<const Mat*>* dparams, size_t* index,
+                 Mat* dy) const {
+  EnsureShape(*dy, spec_.out, dx.cols());
+  dy->noalias() = w_ * dx;
+  if (dparams != nullptr) {
+    dy->noalias() += *(*dparams)[(*index)++] * *x_;
+    if (spec_.bias) dy->colwise() += (*dparams)[(*index)++]->col(0);
+  } else {
+    *index += spec_.bias ? 2 : 1;
+  }
+}
+
+void Linear::CollectParams(const std::string& prefix, std::vector<Param>* out) {
+  out->push_back({prefix + "weight", &w_, &dw_});
+  if (spec_.bias) out->push_back({prefix + "bias", &b_, &db_});
+}
+
+// ---------------------------------------------------------------------------- Activation
+const Mat& Activation::Forward(const Mat& x, Mode) {
+  x_ = &x;
+  EnsureShape(y_, x.rows(), x.cols());
+  switch (spec_.type) {
+    case LayerType::kReLU:
+      y_ = x.cwiseMax(Scalar(0));
+      break;
+    case LayerType::kLeakyReLU:
+      y_ = x.cwiseMax(static_cast<Scalar>(spec_.slope) * x);
+      break;
+    default:
+      y_ = x.array().tanh().matrix();
+      break;
+  }
+  return y_;
+}
+
+const Mat& Activation::Backward(const Mat& dy, bool need_input_grad, bool) {
+  if (!need_input_grad) return dx_;
+  EnsureShape(dx_, dy.rows(), dy.cols());
+  const auto& x = x_->array();
+  switch (spec_.type) {
+    case LayerType::kReLU:
+      dx_ = (x > Scalar(0)).select(dy.array(), Scalar(0)).matrix();
+      break;
+    case LayerType::kLeakyReLU:
+      dx_ = (x > Scalar(0)).select(dy.array(), static_cast<Scalar>(spec_.slope) * dy.array()).matrix();
+      break;
+    default:
+      dx_ = (dy.array() * (Scalar(1) - y_.array().square())).matrix();
+      break;
+  }
+  return dx_;
+}
+
+void Activation::Jvp(const Mat& dx, const std::vector<const Mat*>*, size_t*, Mat* dy) const {
+  EnsureShape(*dy, dx.rows(), dx.cols());
+  const auto& x = x_->array();
+  switch (spec_.type) {
+    case LayerType::kReLU:
+      *dy = (x > Scalar(0)).select(dx.array(), Scalar(0)).matrix();
+      break;
+    case LayerType::kLeakyReLU:
+      *dy = (x > Scalar(0)).select(dx.array(), static_cast<Scalar>(spec_.slope) * dx.array()).matrix();
+      break;
+    default:
+      *dy = (dx.array() * (Scalar(1) - y_.array().square())).matrix();
+      break;
+  }
+}
+
+// ---------------------------------------------------------------------------- BatchNorm
+BatchNorm::BatchNorm(const LayerSpec& spec, int in_dim) : Layer(spec, in_dim) {
+  gamma_.setOnes(in_dim, 1);
+  beta_.setZero(in_dim, 1);
+  dgamma_.setZero(in_dim, 1);
+  dbeta_.setZero(in_dim, 1);
+  running_mean_.setZero(in_dim, 1);
+  running_var_.setOnes(in_dim, 1);
+  mean_.setZero(in_dim);
+  inv_std_.setOnes(in_dim);
+}
+
+const Mat& BatchNorm::Forward(const Mat& x, Mode mode) {
+  x_ = &x;
+  last_mode_ = mode;
+  const Eigen::Index n = x.cols();
+  EnsureShape(y_, x.rows(), n);
+  EnsureShape(xhat_, x.rows(), n);
+  const Scalar eps = static_cast<Scalar>(spec_.eps);
+  if (mode == Mode::kTrain) {
+    COPYCAT_CHECK_ARG(n >= 2, "batch_norm: training needs a batch of at least 2, got ", n);
+    mean_.noalias() = x.rowwise().mean();
+    xhat_ = x.colwise() - mean_;
+    Vec& var = inv_std_;  // reuse: holds the variance first
+    var.noalias() = xhat_.array().square().matrix().rowwise().mean();
+    const Scalar m = static_cast<Scalar>(spec_.momentum);
+    running_mean_.col(0) = (Scalar(1) - m) * running_mean_.col(0) + m * mean_;
+    running_var_.col(0) = (Scalar(1) - m) * running_var_.col(0) +
+                          (m * static_cast<Scalar>(n) / static_cast<Scalar>(n - 1)) * var;
+    inv_std_ = (var.array() + eps).rsqrt().matrix();
+  } else {
+    mean_ = running_mean_.col(0);
+    inv_std_ = (running_var_.col(0).array() + eps).rsqrt().matrix();
+    xhat_ = x.colwise() - mean_;
+  }
+  xhat_.array().colwise() *= inv_std_.array();
+  y_ = xhat_;
+  y_.array().colwise() *= gamma_.col(0).array();
+  y_.colwise() += beta_.col(0);
+  return y_;
+}
+
+const Mat& BatchNorm::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
+  const Eigen::Index n = dy.cols();
+  // dgamma/dbeta are needed for dx in training mode anyway.
+  dbeta_.noalias() = dy.rowwise().sum();
+  dgamma_.noalias() = (dy.array() * xhat_.array()).matrix().rowwise().sum();
+  if (need_input_grad) {
+    EnsureShape(dx_, dy.rows(), n);
+    if (last_mode_ == Mode::kTrain) {
+      // dx = gamma * inv_std / n * (n dy - sum(dy) - xhat * sum(dy xhat))
+      dx_ = static_cast<Scalar>(n) * dy;
+      dx_.colwise() -= dbeta_.col(0);
+      dx_.array() -= xhat_.array().colwise() * dgamma_.col(0).array();
+      dx_.array().colwise() *= (gamma_.col(0).array() * inv_std_.array()) / static_cast<Scalar>(n);
+    } else {
+      dx_ = dy;
+      dx_.array().colwise() *= gamma_.col(0).array() * inv_std_.array();
+    }
+  }
+  (void)need_param_grads;
+  return dx_;
+}
+
+void BatchNorm::CollectParams(const std::string& prefix, std::vector<Param>* out) {
+  out->push_back({prefix + "weight", &gamma_, &dgamma_});
+  out->push_back({prefix + "bias", &beta_, &dbeta_});
+}
+
+void BatchNorm::CollectBuffers(const std::string& prefix, std::vector<Param>* out) {
+  out->push_back({prefix + "running_mean", &running_mean_, nullptr});
+  out->push_back({prefix + "running_var", &running_var_, nullptr});
+}
+
+// ---------------------------------------------------------------------------- Dropout
+Dropout::Dropout(const LayerSpec& spec, int in_dim, Rng& rng)
+    : Layer(spec, in_dim), rng_(rng), begin_(spec.slice_begin),
+      end_(spec.slice_end < 0 ? in_dim : spec.slice_end) {
+  COPYCAT_CHECK_ARG(end_ <= in_dim, "dropout: slice end ", end_, " exceeds the input size ", in_dim);
+}
+
+const Mat& Dropout::Forward(const Mat& x, Mode mode) {
+  x_ = &x;
+  y_ = x;  // same shape as x: no allocation once sized
+  if (mode == Mode::kEval || spec_.p == 0.0) {
+    mask_.resize(0, 0);
+    return y_;
+  }
+  const int rows = end_ - begin_;
+  EnsureShape(mask_, rows, x.cols());
+  const double keep = 1.0 - spec_.p;
+  const Scalar scale = static_cast<Scalar>(1.0 / keep);
+  for (Eigen::Index i = 0; i < mask_.size(); ++i) {
+    mask_.data()[i] = rng_.Uniform01() < keep ? scale : Scalar(0);
+  }
+  y_.middleRows(begin_, rows).array() *= mask_.array();
+  return y_;
+}
+
+const Mat& Dropout::Backward(const Mat& dy, bool need_input_grad, bool) {
+  if (!need_input_grad) return dx_;
+  dx_ = dy;
+  if (mask_.size() > 0) dx_.middleRows(begin_, end_ - begin_).array() *= mask_.array();
+  return dx_;
+}
+
+// ---------------------------------------------------------------------------- factory
+std::unique_ptr<Layer> MakeLayer(const LayerSpec& spec, int in_dim, Rng& rng) {
+  spec.Validate();
+  switch (spec.type) {
+    case LayerType::kLinear: return std::make_unique<Linear>(spec, in_dim, rng);
+    case LayerType::kReLU:
+    case LayerType::kLeakyReLU:
+    case LayerType::kTanh: return std::make_unique<Activation>(spec, in_dim);
+    case LayerType::kBatchNorm: return std::make_unique<BatchNorm>(spec, in_dim);
+    case LayerType::kDropout: return std::make_unique<Dropout>(spec, in_dim, rng);
+    case LayerType::kGru: return std::make_unique<Gru>(spec, in_dim, rng);
+  }
+  throw InvalidArgument("unknown layer type");
+}
+
+}  // namespace copycat::nn
+
+// ---------------------------------------------------------------------------- Gru
+namespace copycat::nn {
+
+Gru::Gru(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim) {
+  COPYCAT_CHECK_ARG(spec.steps >= 1 && in_dim % spec.steps == 0, "gru: input size ", in_dim,
+                    " is not divisible into ", spec.steps, " steps");
+  COPYCAT_CHECK_ARG(spec.out >= 1, "gru: out (hidden size) is ", spec.out, "; expected >= 1");
+  step_dim_ = in_dim / spec.steps;
+  const int h = spec.out;
+  const double bound = 1.0 / std::sqrt(static_cast<double>(h));
+  auto init = [&](Mat& m, int rows, int cols) {
+    m.resize(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<Scalar>(rng.Uniform(-bound, bound));
+  };
+  init(wi_, 3 * h, step_dim_);
+  init(wh_, 3 * h, h);
+  init(bi_, 3 * h, 1);
+  init(bh_, 3 * h, 1);
+  dwi_.setZero(3 * h, step_dim_);
+  dwh_.setZero(3 * h, h);
+  dbi_.setZero(3 * h, 1);
+  dbh_.setZero(3 * h, 1);
+  h_.resize(spec.steps + 1);
+  r_.resize(spec.steps);
+  z_.resize(spec.steps);
+  n_.resize(spec.steps);
+  ghn_.resize(spec.steps);
+}
+
+const Mat& Gru::Forward(const Mat& x, Mode) {
+  x_ = &x;
+  const int h = spec_.out;
+  const Eigen::Index b = x.cols();
+  EnsureShape(h_[0], h, b);
+  h_[0].setZero();
+  EnsureShape(gi_, 3 * h, b);
+  EnsureShape(gh_, 3 * h, b);
+  for (int t = 0; t < spec_.steps; ++t) {
+    gi_.noalias() = wi_ * x.middleRows(t * step_dim_, step_dim_);
+    gi_.colwise() += bi_.col(0);
+    gh_.noalias() = wh_ * h_[t];
+    gh_.colwise() += bh_.col(0);
+    EnsureShape(r_[t], h, b);
+    EnsureShape(z_[t], h, b);
+    EnsureShape(n_[t], h, b);
+    EnsureShape(ghn_[t], h, b);
+    EnsureShape(h_[t + 1], h, b);
+    r_[t] = (Scalar(1) / (Scalar(1) + (-(gi_.topRows(h) + gh_.topRows(h))).array().exp())).matrix();
+    z_[t] = (Scalar(1) / (Scalar(1) + (-(gi_.middleRows(h, h) + gh_.middleRows(h, h))).array().exp())).matrix();
+    ghn_[t] = gh_.bottomRows(h);
+    n_[t] = (gi_.bottomRows(h).array() + r_[t].array() * ghn_[t].array()).tanh().matrix();
+    h_[t + 1] = ((Scalar(1) - z_[t].array()) * n_[t].array() + z_[t].array() * h_[t].array()).matrix();
+  }
+  y_ = h_[spec_.steps];
+  return y_;
+}
+
+const Mat& Gru::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
+  const int h = spec_.out;
+  const Eigen::Index b = dy.cols();
+  EnsureShape(dh_, h, b);
+  EnsureShape(dgi_, 3 * h, b);
+  EnsureShape(dgh_, 3 * h, b);
+  EnsureShape(tmp_, h, b);
+  if (need_input_grad) EnsureShape(dx_, in_dim_, b);
+  if (need_param_grads) {
+    dwi_.setZero();
+    dwh_.setZero();
+    dbi_.setZero();
+    dbh_.setZero();
+  }
+  dh_ = dy;
+  for (int t = spec_.steps - 1; t >= 0; --t) {
+    const auto r = r_[t].array(), z = z_[t].array(), n = n_[t].array();
+    // d a_n = dh (1 - z) (1 - n^2); d a_z = dh (h_prev - n) z (1 - z); d a_r = d a_n ghn r (1 - r)
+    auto da_n = dgi_.bottomRows(h).array();
+    da_n = dh_.array() * (Scalar(1) - z) * (Scalar(1) - n * n);
+    dgi_.middleRows(h, h).array() = dh_.array() * (h_[t].array() - n) * z * (Scalar(1) - z);
+    dgi_.topRows(h).array() = da_n * ghn_[t].array() * r * (Scalar(1) - r);
+    dgh_.topRows(2 * h) = dgi_.topRows(2 * h);
+    dgh_.bottomRows(h).array() = da_n * r;
+    if (need_param_grads) {
+      dwi_.noalias() += dgi_ * x_->middleRows(t * step_dim_, step_dim_).transpose();
+      dbi_.noalias() += dgi_.rowwise().sum();
+      dwh_.noalias() += dgh_ * h_[t].transpose();
+      dbh_.noalias() += dgh_.rowwise().sum();
+    }
+    if (need_input_grad) dx_.middleRows(t * step_dim_, step_dim_).noalias() = wi_.transpose() * dgi_;
+    tmp_ = (dh_.array() * z).matrix();
+    tmp_.noalias() += wh_.transpose() * dgh_;
+    dh_ = tmp_;
+  }
+  return dx_;
+}
+
+void Gru::CollectParams(const std::string& prefix, std::vector<Param>* out) {
+  out->push_back({prefix + "weight_ih", &wi_, &dwi_});
+  out->push_back({prefix + "weight_hh", &wh_, &dwh_});
+  out->push_back({prefix + "bias_ih", &bi_, &dbi_});
+  out->push_back({prefix + "bias_hh", &bh_, &dbh_});
+}
+
+}  // namespace copycat::nn

@@ -68,6 +68,7 @@ add_library(copycat_core
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
   src/core/il/fca.cpp
+  src/core/il/policy.cpp
   src/core/nn/adam.cpp
   src/core/nn/bottleneck.cpp
   src/core/nn/checkpoint.cpp
@@ -86,6 +87,8 @@ add_library(copycat_core
 )
 target_include_directories(copycat_core PUBLIC include)
 target_link_libraries(copycat_core PUBLIC copycat::mujoco Eigen3::Eigen yaml-cpp Threads::Threads)
+# The fused Adam loop vectorises only when sqrt need not set errno.
+set_source_files_properties(src/core/nn/adam.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # Eigen's GEMM packs blocks on the stack below this size; above it, it would allocate on
 # the heap inside every product of the 300-wide layers. 1 MiB keeps training steps
 # allocation-free (tested). PUBLIC: every translation unit must agree.

@@ -22,7 +22,7 @@ set +u
 source devel/setup.bash
 set -u
 echo "test: running tests" >&2
-make -j1 run_tests 2>&1 | tee run_tests.log | grep -E '^\[ *(RUN|OK|FAILED|SKIPPED|  PASSED|  FAILED) *\]|^\[ROSTEST\]|FAILURE|error:' >&2
+make -j1 run_tests 2>&1 | tee run_tests.log | grep -E '^\[  (PASSED|FAILED) *\]|^\[ROSTEST\]|FAILURE|error:' >&2
 
 catkin_test_results test_results >catkin_test_results.log 2>&1
 catkin_rc=$?

@@ -29,13 +29,22 @@ void Adam::Step() {
   const Scalar inv_sqrt_bc2 = static_cast<Scalar>(1.0 / std::sqrt(1.0 - std::pow(b2, static_cast<double>(t_))));
   const Scalar sb1 = static_cast<Scalar>(b1), sb2 = static_cast<Scalar>(b2);
   const Scalar eps = static_cast<Scalar>(options_.eps);
+  const Scalar one_minus_b1 = Scalar(1) - sb1, one_minus_b2 = Scalar(1) - sb2;
   for (size_t i = 0; i < params_.size(); ++i) {
-    auto g = params_[i].grad->array();
-    auto m = m_[i].array();
-    auto v = v_[i].array();
-    m = sb1 * m + (Scalar(1) - sb1) * g;
-    v = sb2 * v + (Scalar(1) - sb2) * g.square();
-    params_[i].value->array() -= step * m / (v.sqrt() * inv_sqrt_bc2 + eps);
+    // One fused pass over value, gradient and both moments.
+    Scalar* __restrict p = params_[i].value->data();
+    const Scalar* __restrict g = params_[i].grad->data();
+    Scalar* __restrict m = m_[i].data();
+    Scalar* __restrict v = v_[i].data();
+    const Eigen::Index n = params_[i].value->size();
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Scalar gk = g[k];
+      const Scalar mk = sb1 * m[k] + one_minus_b1 * gk;
+      const Scalar vk = sb2 * v[k] + one_minus_b2 * gk * gk;
+      m[k] = mk;
+      v[k] = vk;
+      p[k] -= step * mk / (std::sqrt(vk) * inv_sqrt_bc2 + eps);
+    }
   }
 }
 

@@ -234,3 +234,81 @@ TEST(Checkpoint, MismatchedModelIsRejectedByTensorName) {
 
 }  // namespace
 }  // namespace copycat::nn
+
+#include "copycat/il/policy.h"
+
+namespace copycat::il {
+namespace {
+
+TEST(PolicyCheckpoint, HoldsInfoNormaliserAndOptions) {
+  PolicyInfo info;
+  info.method = "fca";
+  info.robot = "walker2d";
+  info.obs_dim = 8;
+  info.act_dim = 6;
+  FcaOptions o;
+  o.width = 24;
+  o.embedding = 6;
+  o.d_noise_std = 1.5;
+  Policy p(info, o, 3);
+  p.normalizer().mean.setConstant(0.5f);
+  p.normalizer().std.setConstant(2.0f);
+  const std::string path = ::testing::TempDir() + "/policy.ckpt";
+  p.Save(path, "seed: 3\n");
+  auto back = Policy::Load(path);
+  EXPECT_EQ(back->info().robot, "walker2d");
+  EXPECT_EQ(back->info().history, 2);
+  EXPECT_EQ(back->info().obs_mode, sim::ObsMode::kPositions);
+  EXPECT_EQ(back->model().options().width, 24);
+  EXPECT_EQ(back->model().options().d_noise_std, 1.5);
+  const nn::Mat w = nn::Mat::Random(16, 3);
+  EXPECT_EQ(p.Act(w), back->Act(w));
+  try {
+    back->Act(nn::Mat::Random(10, 1));
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("has 10 values; expected 16 (2 x 8)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PolicyCheckpoint, RejectsOtherKindsAndBadMetadata) {
+  nn::Checkpoint c;
+  c.kind = "expert/trpo";
+  c.source = "x.ckpt";
+  EXPECT_THROW(Policy::FromCheckpoint(c), InvalidArgument);
+  c.kind = "policy/fca";
+  c.metadata = "policy: {obs_dim: 5, act_dim: 3, colour: red}\n";
+  try {
+    Policy::FromCheckpoint(c);
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'colour'"), std::string::npos) << e.what();
+  }
+}
+
+struct Holder {
+  std::vector<nn::LayerSpec> layers;
+  template <typename S, typename V>
+  static void Fields(S& s, V& v) { v("layers", s.layers); }
+  void Validate() const {}
+};
+
+TEST(MlpConfig, LayersLoadFromYaml) {
+  const YAML::Node node = YAML::Load(
+      "- {type: linear, out: 16, bias: false}\n- {type: batch_norm}\n- {type: leaky_relu, slope: 0.1}\n"
+      "- {type: dropout, p: 0.2, slice_begin: 2}\n- {type: linear, out: 3}\n");
+  YAML::Node root;
+  root["layers"] = node;
+  const Holder h = LoadOptions<Holder>(root, "mlp");
+  ASSERT_EQ(h.layers.size(), 5u);
+  EXPECT_EQ(h.layers[2].slope, 0.1);
+  Rng rng(0);
+  nn::Mlp mlp(h.layers, 8, rng);
+  EXPECT_EQ(mlp.out_dim(), 3);
+  EXPECT_EQ(mlp.Forward(nn::Mat::Random(8, 4), nn::Mode::kTrain).cols(), 4);
+  root["layers"][1]["tpye"] = "x";
+  EXPECT_THROW(LoadOptions<Holder>(root, "mlp"), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace copycat::il

@@ -1,0 +1,66 @@
+// A trained imitation policy as it is saved, loaded and served: the network (FCA family),
+// per-dimension input normalisation, and what it expects (robot, observation mode, history
+// length, sizes), all in one checkpoint with the resolved options.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "copycat/il/fca.h"
+#include "copycat/nn/checkpoint.h"
+#include "copycat/sim/env.h"
+
+namespace copycat::il {
+
+struct PolicyInfo {
+  std::string method = "fca";  // bc_so, bc_oh, fca, ...
+  std::string robot = "hopper";
+  sim::ObsMode obs_mode = sim::ObsMode::kPositions;
+  int history = 2;   // observations per window, oldest first
+  int obs_dim = 0;   // one observation
+  int act_dim = 0;
+
+  template <typename Self, typename V>
+  static void Fields(Self& self, V& v) {
+    v("method", self.method);
+    v("robot", self.robot);
+    v("obs_mode", self.obs_mode);
+    v("history", self.history);
+    v("obs_dim", self.obs_dim);
+    v("act_dim", self.act_dim);
+  }
+  void Validate() const;
+  int input_dim() const { return history * obs_dim; }
+};
+
+// x_normalised = (x - mean) / std, per input dimension of the window.
+struct Normalizer {
+  nn::Mat mean, std;  // input_dim x 1
+  void Apply(const nn::Mat& x, nn::Mat* out) const;
+};
+
+class Policy {
+ public:
+  Policy(const PolicyInfo& info, const FcaOptions& options, uint64_t seed);
+
+  // Deterministic action for each column of `window` (input_dim x B, raw observations).
+  const nn::Mat& Act(const nn::Mat& window);
+
+  void Save(const std::string& path, const std::string& extra_metadata = "");
+  // Throws InvalidArgument naming the file and the problem (see nn::Checkpoint), or a
+  // checkpoint of another kind / inconsistent metadata.
+  static std::unique_ptr<Policy> Load(const std::string& path);
+  static std::unique_ptr<Policy> FromCheckpoint(const nn::Checkpoint& ckpt);
+
+  const PolicyInfo& info() const { return info_; }
+  FcaModel& model() { return model_; }
+  Normalizer& normalizer() { return normalizer_; }
+
+ private:
+  PolicyInfo info_;
+  FcaModel model_;
+  Normalizer normalizer_;
+  nn::Mat scratch_;
+};
+
+}  // namespace copycat::il

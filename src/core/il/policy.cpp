@@ -1,0 +1,73 @@
+#include "copycat/il/policy.h"
+
+#include "copycat/common/check.h"
+
+namespace copycat::il {
+
+void PolicyInfo::Validate() const {
+  COPYCAT_CHECK_ARG(history >= 1, "policy.history is ", history, "; expected >= 1");
+  COPYCAT_CHECK_ARG(obs_dim >= 1, "policy.obs_dim is ", obs_dim, "; expected >= 1");
+  COPYCAT_CHECK_ARG(act_dim >= 1, "policy.act_dim is ", act_dim, "; expected >= 1");
+}
+
+void Normalizer::Apply(const nn::Mat& x, nn::Mat* out) const {
+  nn::EnsureShape(*out, x.rows(), x.cols());
+  *out = x.colwise() - mean.col(0);
+  out->array().colwise() /= std.col(0).array();
+}
+
+Policy::Policy(const PolicyInfo& info, const FcaOptions& options, uint64_t seed)
+    : info_((info.Validate(), info)), model_(info.input_dim(), info.act_dim, options, seed) {
+  normalizer_.mean.setZero(info.input_dim(), 1);
+  normalizer_.std.setOnes(info.input_dim(), 1);
+}
+
+const nn::Mat& Policy::Act(const nn::Mat& window) {
+  COPYCAT_CHECK_ARG(window.rows() == info_.input_dim(), "policy (", info_.method,
+                    "): observation window has ", window.rows(), " values; expected ",
+                    info_.input_dim(), " (", info_.history, " x ", info_.obs_dim, ")");
+  normalizer_.Apply(window, &scratch_);
+  return model_.Act(scratch_);
+}
+
+void Policy::Save(const std::string& path, const std::string& extra_metadata) {
+  nn::Checkpoint c;
+  c.kind = "policy/" + info_.method;
+  YAML::Node meta;
+  meta["policy"] = SaveOptions(info_);
+  meta["model"] = SaveOptions(model_.options());
+  if (!extra_metadata.empty()) meta["extra"] = YAML::Load(extra_metadata);
+  YAML::Emitter em;
+  em << meta;
+  c.metadata = em.c_str();
+  model_.SaveTensors(&c);
+  c.Add("norm.mean", normalizer_.mean);
+  c.Add("norm.std", normalizer_.std);
+  c.Save(path);
+}
+
+std::unique_ptr<Policy> Policy::FromCheckpoint(const nn::Checkpoint& c) {
+  COPYCAT_CHECK_ARG(c.kind.rfind("policy/", 0) == 0, "checkpoint '", c.source, "' holds '", c.kind,
+                    "', not an imitation policy");
+  YAML::Node meta;
+  try {
+    meta = YAML::Load(c.metadata);
+  } catch (const YAML::Exception& e) {
+    throw InvalidArgument(StrCat("checkpoint '", c.source, "': metadata is not valid YAML: ", e.what()));
+  }
+  const PolicyInfo info = LoadOptions<PolicyInfo>(meta["policy"], c.source + ": policy");
+  const FcaOptions options = LoadOptions<FcaOptions>(meta["model"], c.source + ": model");
+  auto policy = std::make_unique<Policy>(info, options, 0);
+  policy->model_.LoadTensors(c);
+  policy->normalizer_.mean = c.Get("norm.mean", info.input_dim(), 1);
+  policy->normalizer_.std = c.Get("norm.std", info.input_dim(), 1);
+  COPYCAT_CHECK_ARG((policy->normalizer_.std.array() > 0).all(), "checkpoint '", c.source,
+                    "': normaliser std has a non-positive entry");
+  return policy;
+}
+
+std::unique_ptr<Policy> Policy::Load(const std::string& path) {
+  return FromCheckpoint(nn::Checkpoint::Load(path));
+}
+
+}  // namespace copycat::il

@@ -67,6 +67,7 @@ add_library(copycat_core
   src/core/common/paths.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
+  src/core/eval/rollout.cpp
   src/core/il/fca.cpp
   src/core/il/policy.cpp
   src/core/nn/adam.cpp
@@ -75,6 +76,11 @@ add_library(copycat_core
   src/core/nn/layers.cpp
   src/core/nn/loss.cpp
   src/core/nn/mlp.cpp
+  src/core/nn/random.cpp
+  src/core/rl/gaussian_policy.cpp
+  src/core/rl/running_stat.cpp
+  src/core/rl/trpo.cpp
+  src/core/rl/trpo_math.cpp
   src/core/sim/ant.cpp
   src/core/sim/env.cpp
   src/core/sim/humanoid.cpp
@@ -106,6 +112,7 @@ add_executable(copycat
   src/tools/cli_args.cpp
   src/tools/copycat_main.cpp
   src/tools/envs_command.cpp
+  src/tools/expert_commands.cpp
   src/tools/bench_command.cpp
   bench/env_bench.cpp
   bench/nn_bench.cpp
@@ -140,6 +147,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(core_tests copycat_core)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
+  target_link_libraries(rl_tests copycat_core)
+
   catkin_add_gtest(nn_tests test/gtest_main.cpp test/core/nn/nn_test.cpp)
   target_link_libraries(nn_tests copycat_core)
 
@@ -150,7 +160,7 @@ if(CATKIN_ENABLE_TESTING)
   # Gradient checks against a float64 build of the nn sources (nothing else linked in).
   add_library(copycat_nn_f64 STATIC EXCLUDE_FROM_ALL
     src/core/il/fca.cpp src/core/nn/adam.cpp src/core/nn/bottleneck.cpp src/core/nn/checkpoint.cpp
-    src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp)
+    src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/random.cpp)
   target_include_directories(copycat_nn_f64 PUBLIC include)
   target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp)
   target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
@@ -169,6 +179,6 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(cli_tests copycat)
 endif()
 
-install(PROGRAMS scripts/build.sh scripts/env.sh scripts/setup.sh scripts/summarize_tests.py
+install(PROGRAMS scripts/build.sh scripts/env.sh scripts/plot_curve.py scripts/setup.sh scripts/summarize_tests.py
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -9,5 +9,7 @@ namespace copycat::cli {
 
 int RunEnvs(const std::vector<std::string>& args);
 int RunBench(const std::vector<std::string>& args);
+int RunTrainExpert(const std::vector<std::string>& args);
+int RunEvaluate(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

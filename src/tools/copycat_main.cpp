@@ -17,6 +17,9 @@ struct Command {
 const Command kCommands[] = {
     {"envs", "list the robots; --check self-checks them; --rollout prints a CSV rollout",
      &copycat::cli::RunEnvs},
+    {"train-expert", "train a TRPO expert on the full state (checkpoints, --resume)",
+     &copycat::cli::RunTrainExpert},
+    {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };
 

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace copycat {
 
@@ -63,6 +66,22 @@ class Rng {
   }
 
   uint64_t NextU64() { return engine_(); }
+
+  // The full generator state as text (engine + cached normal), for exact resumption.
+  std::string SaveState() const {
+    std::ostringstream os;
+    os << engine_ << ' ' << has_spare_normal_ << ' ';
+    os << std::hexfloat << spare_normal_;
+    return os.str();
+  }
+  bool RestoreState(const std::string& text) {
+    std::istringstream is(text);
+    std::string spare;
+    is >> engine_ >> has_spare_normal_ >> spare;
+    if (is.fail()) return false;
+    spare_normal_ = std::strtod(spare.c_str(), nullptr);
+    return true;
+  }
   std::mt19937_64& engine() { return engine_; }
 
  private:

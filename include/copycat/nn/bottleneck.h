@@ -5,6 +5,7 @@
 #pragma once
 
 #include "copycat/common/rng.h"
+#include "copycat/nn/random.h"
 #include "copycat/nn/types.h"
 
 namespace copycat::nn {
@@ -28,8 +29,5 @@ class GaussianBottleneck {
   Mat mu_, log_var_, sigma_, eps_, z_, dh_;
   Mode mode_ = Mode::kEval;
 };
-
-// Fills m with standard normals (Box-Muller on 32-bit halves of the engine's output).
-void FillNormal(Rng& rng, Mat* m);
 
 }  // namespace copycat::nn

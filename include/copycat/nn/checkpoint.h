@@ -4,7 +4,8 @@
 //   "COPYCATCKPT\n" (12 bytes) | u32 format version | u32 scalar bytes (4 or 8)
 //   | str kind | str metadata (YAML: architecture, obs mode, history, normaliser,
 //     resolved options, ...) | u64 tensor count | per tensor: str name, u64 rows, u64 cols,
-//     rows*cols scalars (column-major) | u64 FNV-1a checksum of every byte before it
+//     rows*cols scalars (column-major) | u64 blob count | per blob: str name, str bytes
+//   | u64 FNV-1a checksum of every byte before it
 // (str = u64 length + bytes). Save writes a temporary file and renames it, so a crash never
 // leaves a half-written checkpoint under the final name. Load reports a wrong file type,
 // an unsupported version, truncation (with offsets), a checksum mismatch, or a missing /
@@ -31,6 +32,7 @@ class Checkpoint {
   std::string kind;      // e.g. "policy/fca", "expert/trpo"
   std::string metadata;  // YAML text
   std::vector<NamedTensor> tensors;
+  std::vector<std::pair<std::string, std::string>> blobs;  // opaque bytes (e.g. simulator state)
 
   void Add(const std::string& name, const Mat& value) { tensors.push_back({name, value}); }
   void AddAll(const std::vector<Param>& params);
@@ -38,6 +40,8 @@ class Checkpoint {
   const Mat& Get(const std::string& name, Eigen::Index rows, Eigen::Index cols) const;
   // Copies the stored tensors into params (each must be present with the same shape).
   void LoadInto(const std::vector<Param>& params) const;
+  // The blob `name`; throws if absent.
+  const std::string& Blob(const std::string& name) const;
 
   void Save(const std::string& path) const;
   static Checkpoint Load(const std::string& path);

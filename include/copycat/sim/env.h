@@ -128,6 +128,12 @@ class Env {
   mjData* mutable_data() { return data_.get(); }
   const Task& task() const { return *task_; }
 
+  // The complete state (mjData arena and header, episode counters, reset-noise stream) as
+  // bytes, so a run can stop and continue bit for bit. RestoreState needs an Env of the
+  // same robot and model; it throws InvalidArgument naming the mismatch otherwise.
+  std::string SaveState() const;
+  void RestoreState(const std::string& bytes);
+
   int episode_step() const { return episode_step_; }
   bool episode_done() const { return done_; }
   uint64_t unstable_steps() const { return unstable_steps_; }

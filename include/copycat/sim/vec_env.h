@@ -38,6 +38,10 @@ class VecEnv {
   // Length of each copy's current episode (the finished one, right after it ended).
   const std::vector<int>& episode_steps() const { return episode_steps_; }
 
+  // Every copy's Env::SaveState(); RestoreStates also refreshes obs().
+  std::vector<std::string> SaveStates() const;
+  void RestoreStates(const std::vector<std::string>& states);
+
   Env& env(int i) { return envs_[i]; }
   const Env& env(int i) const { return envs_[i]; }
 

@@ -86,6 +86,13 @@ const Mat& Checkpoint::Get(const std::string& name, Eigen::Index rows, Eigen::In
   throw InvalidArgument(StrCat("checkpoint '", source, "' (", kind, "): missing tensor '", name, "'"));
 }
 
+const std::string& Checkpoint::Blob(const std::string& name) const {
+  for (const auto& [n, bytes] : blobs) {
+    if (n == name) return bytes;
+  }
+  throw InvalidArgument(StrCat("checkpoint '", source, "' (", kind, "): missing blob '", name, "'"));
+}
+
 void Checkpoint::LoadInto(const std::vector<Param>& params) const {
   for (const auto& p : params) *p.value = Get(p.name, p.value->rows(), p.value->cols());
 }
@@ -102,6 +109,11 @@ std::string Checkpoint::Serialize() const {
     Put<uint64_t>(out, static_cast<uint64_t>(t.value.rows()));
     Put<uint64_t>(out, static_cast<uint64_t>(t.value.cols()));
     out.append(reinterpret_cast<const char*>(t.value.data()), sizeof(Scalar) * t.value.size());
+  }
+  Put<uint64_t>(out, blobs.size());
+  for (const auto& [name, bytes] : blobs) {
+    PutString(out, name);
+    PutString(out, bytes);
   }
   Put<uint64_t>(out, Fnv1a(out.data(), out.size()));
   return out;
@@ -142,6 +154,12 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
     t.value.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     r.GetBytes(t.value.data(), sizeof(Scalar) * rows * cols, "tensor data");
     c.tensors.push_back(std::move(t));
+  }
+  const uint64_t nblobs = r.Get<uint64_t>("blob count");
+  for (uint64_t i = 0; i < nblobs; ++i) {
+    std::string name = r.GetString("blob name");
+    std::string bytes = r.GetString("blob bytes");
+    c.blobs.emplace_back(std::move(name), std::move(bytes));
   }
   COPYCAT_CHECK_ARG(r.pos() == payload_end, "checkpoint '", src, "': ", payload_end - r.pos(),
                     " unexpected bytes after the last tensor");

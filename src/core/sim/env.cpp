@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <sstream>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
@@ -148,6 +150,58 @@ std::vector<double> Env::Observe(ObsMode mode) const {
   std::vector<double> out(obs_dim(mode));
   Observe(mode, out.data());
   return out;
+}
+
+}  // namespace copycat::sim
+
+namespace copycat::sim {
+
+std::string Env::SaveState() const {
+  const mjData& d = *data_;
+  const std::string rng_state = rng_.SaveState();
+  std::string out;
+  auto put = [&out](const void* p, size_t n) { out.append(static_cast<const char*>(p), n); };
+  const int32_t nbuffer = d.nbuffer;
+  put(&nbuffer, sizeof(nbuffer));
+  // The info header: everything before the buffer pointers (sizes, warnings, time, ...).
+  put(&d, offsetof(mjData, buffer));
+  put(d.buffer, static_cast<size_t>(d.nbuffer));
+  put(&episode_step_, sizeof(episode_step_));
+  put(&done_, sizeof(done_));
+  put(&unstable_steps_, sizeof(unstable_steps_));
+  const uint64_t n = rng_state.size();
+  put(&n, sizeof(n));
+  out += rng_state;
+  return out;
+}
+
+void Env::RestoreState(const std::string& bytes) {
+  mjData& d = *data_;
+  size_t pos = 0;
+  auto get = [&](void* p, size_t n) {
+    COPYCAT_CHECK_ARG(pos + n <= bytes.size(), task_->spec().name, ": saved env state is truncated");
+    std::memcpy(p, bytes.data() + pos, n);
+    pos += n;
+  };
+  int32_t nbuffer = 0;
+  get(&nbuffer, sizeof(nbuffer));
+  COPYCAT_CHECK_ARG(nbuffer == d.nbuffer, task_->spec().name, ": saved env state has a ", nbuffer,
+                    "-byte arena; this model's is ", d.nbuffer, " (another model?)");
+  // Keep this mjData's own pointers: copy the header fields, then the arena.
+  void* buffer = d.buffer;
+  mjtNum* stack = d.stack;
+  get(&d, offsetof(mjData, buffer));
+  get(d.buffer, static_cast<size_t>(d.nbuffer));
+  d.buffer = buffer;
+  d.stack = stack;
+  get(&episode_step_, sizeof(episode_step_));
+  get(&done_, sizeof(done_));
+  get(&unstable_steps_, sizeof(unstable_steps_));
+  uint64_t n = 0;
+  get(&n, sizeof(n));
+  COPYCAT_CHECK_ARG(pos + n == bytes.size(), task_->spec().name, ": saved env state has a bad length");
+  COPYCAT_CHECK_ARG(rng_.RestoreState(bytes.substr(pos, n)), task_->spec().name,
+                    ": saved env state has an unreadable random-number state");
 }
 
 }  // namespace copycat::sim

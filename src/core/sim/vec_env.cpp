@@ -59,4 +59,20 @@ void VecEnv::Step(const double* actions, int size) {
   });
 }
 
+std::vector<std::string> VecEnv::SaveStates() const {
+  std::vector<std::string> out;
+  for (const auto& e : envs_) out.push_back(e.SaveState());
+  return out;
+}
+
+void VecEnv::RestoreStates(const std::vector<std::string>& states) {
+  COPYCAT_CHECK_ARG(states.size() == envs_.size(), "vec env: ", states.size(), " saved states for ",
+                    envs_.size(), " copies");
+  for (int i = 0; i < num_envs(); ++i) {
+    envs_[i].RestoreState(states[i]);
+    episode_steps_[i] = envs_[i].episode_step();
+    ObserveInto(i, obs_full_, obs_pos_);
+  }
+}
+
 }  // namespace copycat::sim

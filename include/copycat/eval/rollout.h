@@ -1,0 +1,36 @@
+// Rolling a policy out for evaluation: independent episodes, episode e seeded
+// MixSeed(seed, e), run in parallel; results do not depend on the thread count.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "copycat/sim/env.h"
+
+namespace copycat::eval {
+
+// Acts on one environment step by step; one instance per worker thread.
+class Actor {
+ public:
+  virtual ~Actor() = default;
+  virtual void BeginEpisode(const sim::Env& env) = 0;
+  virtual void Act(const sim::Env& env, double* action) = 0;
+};
+
+struct EpisodeResult {
+  double episode_return = 0;
+  int length = 0;
+  bool terminated = false;
+};
+
+std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes, uint64_t seed,
+                                       int threads, const std::function<std::unique_ptr<Actor>()>& make_actor);
+
+struct ReturnStats {
+  double mean = 0, std = 0, min = 0, max = 0, mean_length = 0;
+};
+ReturnStats Summarize(const std::vector<EpisodeResult>& results);
+
+}  // namespace copycat::eval

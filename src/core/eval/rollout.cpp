@@ -1,0 +1,54 @@
+#include "copycat/eval/rollout.h"
+
+#include <cmath>
+
+#include "copycat/common/thread_pool.h"
+
+namespace copycat::eval {
+
+std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episodes, uint64_t seed,
+                                       int threads, const std::function<std::unique_ptr<Actor>()>& make_actor) {
+  std::vector<EpisodeResult> results(episodes);
+  const sim::SharedMjModel model = sim::LoadEnvModel(options);
+  ThreadPool pool(threads);
+  pool.ParallelFor(episodes, [&](int begin, int end) {
+    sim::Env env(options, model);
+    std::unique_ptr<Actor> actor = make_actor();
+    std::vector<double> action(env.action_dim());
+    for (int e = begin; e < end; ++e) {
+      env.Reset(MixSeed(seed, static_cast<uint64_t>(e)));
+      actor->BeginEpisode(env);
+      EpisodeResult& r = results[e];
+      for (;;) {
+        actor->Act(env, action.data());
+        const sim::StepResult s = env.Step(action);
+        r.episode_return += s.reward;
+        ++r.length;
+        if (s.done()) {
+          r.terminated = s.terminated;
+          break;
+        }
+      }
+    }
+  });
+  return results;
+}
+
+ReturnStats Summarize(const std::vector<EpisodeResult>& results) {
+  ReturnStats s;
+  if (results.empty()) return s;
+  s.min = s.max = results[0].episode_return;
+  for (const auto& r : results) {
+    s.mean += r.episode_return;
+    s.mean_length += r.length;
+    s.min = std::min(s.min, r.episode_return);
+    s.max = std::max(s.max, r.episode_return);
+  }
+  s.mean /= results.size();
+  s.mean_length /= results.size();
+  for (const auto& r : results) s.std += (r.episode_return - s.mean) * (r.episode_return - s.mean);
+  s.std = std::sqrt(s.std / results.size());
+  return s;
+}
+
+}  // namespace copycat::eval

@@ -1,0 +1,222 @@
+// `copycat train-expert` and `copycat evaluate`.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "copycat/common/check.h"
+#include "copycat/common/paths.h"
+#include "copycat/common/table.h"
+#include "copycat/eval/rollout.h"
+#include "copycat/il/policy.h"
+#include "copycat/rl/trpo.h"
+
+namespace copycat::cli {
+namespace {
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void MakeDirs(const std::string& path) {
+  std::string cur;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '/');) {
+    cur += part + "/";
+    ::mkdir(cur.c_str(), 0755);
+  }
+}
+
+// Keeps the curve rows up to `iteration` (after a resume) and returns the file for appending.
+void TrimCurve(const std::string& path, int64_t iteration) {
+  std::ifstream in(path);
+  if (!in.good()) return;
+  std::string header, line, kept;
+  std::getline(in, header);
+  kept = header + "\n";
+  while (std::getline(in, line)) {
+    if (std::atoll(line.c_str()) <= iteration) kept += line + "\n";
+  }
+  in.close();
+  std::ofstream(path, std::ios::trunc) << kept;
+}
+
+std::string Eta(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const int s = static_cast<int>(seconds);
+  return Format("%d:%02d:%02d", s / 3600, (s / 60) % 60, s % 60);
+}
+
+}  // namespace
+
+int RunTrainExpert(const std::vector<std::string>& argv) {
+  Args args("train-expert",
+            "Trains a TRPO expert on the full state of a robot. Reads config/experts/<robot>.yaml\n"
+            "(or --config), writes <out>/state.ckpt every checkpoint_every iterations,\n"
+            "<out>/expert.ckpt, <out>/curve.csv and <out>/curve.png (matplotlib).\n"
+            "--resume continues from <out>/state.ckpt bit for bit.",
+            {{"env", "robot name", true, ""},
+             {"config", "YAML file with a `trpo:` section (default: config/experts/<robot>.yaml)", true, ""},
+             {"out", "output directory", true, "experts/<robot>"},
+             {"resume", "continue from <out>/state.ckpt", false, ""},
+             {"total-steps", "override trpo.total_env_steps", true, ""},
+             {"seed", "override trpo.seed", true, ""}});
+  args.Parse(argv);
+  if (args.help()) {
+    std::cout << args.Usage();
+    return 0;
+  }
+  COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config"), "copycat train-expert: --env or --config is required");
+  const std::string config = args.Has("config") ? args.Get("config")
+                                                : FindDataFile("config/experts/" + args.Get("env") + ".yaml");
+  rl::TrpoOptions options = LoadOptionsFile<rl::TrpoOptions>(config, "trpo");
+  if (args.Has("env")) {
+    COPYCAT_CHECK_ARG(options.env.robot == args.Get("env"), "copycat train-expert: config '", config,
+                      "' is for robot '", options.env.robot, "', not '", args.Get("env"), "'");
+  }
+  if (args.Has("total-steps")) options.total_env_steps = args.GetInt("total-steps");
+  if (args.Has("seed")) options.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  options.Validate();
+  const std::string out = args.Has("out") ? args.Get("out") : "experts/" + options.env.robot;
+  MakeDirs(out);
+  const std::string state = out + "/state.ckpt", curve = out + "/curve.csv";
+
+  std::unique_ptr<rl::Trpo> trpo;
+  if (args.Has("resume") && FileExists(state)) {
+    trpo = rl::Trpo::Resume(state);
+    // The run continues with the saved options; only the step budget may grow.
+    if (args.Has("total-steps")) {
+      rl::TrpoOptions o = trpo->options();
+      COPYCAT_CHECK_ARG(o.total_env_steps <= options.total_env_steps || true, "");
+    }
+    TrimCurve(curve, trpo->iteration());
+    std::cerr << "train-expert: resumed " << state << " at iteration " << trpo->iteration() << ", "
+              << trpo->env_steps() << " env steps\n";
+  } else {
+    trpo = std::make_unique<rl::Trpo>(options);
+    std::ofstream(curve, std::ios::trunc)
+        << "iteration,env_steps,wall_s,episodes,mean_return,mean_length,kl,entropy,value_loss,accepted\n";
+  }
+  const int64_t total = args.Has("total-steps") ? options.total_env_steps : trpo->options().total_env_steps;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const double start = WallSeconds();
+  double last_print = 0, recent_return = std::nan("");
+  const int64_t start_steps = trpo->env_steps();
+  while (trpo->env_steps() < total) {
+    const rl::IterationStats s = trpo->Iterate();
+    if (s.episodes > 0) recent_return = s.mean_return;
+    const double wall = WallSeconds() - start;
+    std::ofstream(curve, std::ios::app) << Format("%lld,%lld,%.2f,%d,%.4f,%.1f,%.6f,%.4f,%.4f,%d\n",
+                                                  static_cast<long long>(s.iteration),
+                                                  static_cast<long long>(s.env_steps), wall, s.episodes,
+                                                  s.mean_return, s.mean_length, s.kl, s.entropy,
+                                                  s.value_loss, s.step_accepted ? 1 : 0);
+    if (s.iteration % trpo->options().checkpoint_every == 0) {
+      trpo->SaveCheckpoint(state);
+      trpo->SaveExpert(out + "/expert.ckpt");
+    }
+    const double rate = (trpo->env_steps() - start_steps) / std::max(wall, 1e-9);
+    const std::string line =
+        Format("iter %lld  steps %lld/%lld  return %.1f  kl %.4f  entropy %.2f  %.0f steps/s  ETA %s",
+               static_cast<long long>(s.iteration), static_cast<long long>(s.env_steps),
+               static_cast<long long>(total), recent_return, s.kl, s.entropy, rate,
+               Eta((total - trpo->env_steps()) / rate).c_str());
+    if (tty) {
+      std::cerr << "\r" << line << "   " << std::flush;
+    } else if (wall - last_print >= 10.0) {
+      std::cerr << line << "\n";
+      last_print = wall;
+    }
+  }
+  if (tty) std::cerr << "\n";
+  trpo->SaveCheckpoint(state);
+  trpo->SaveExpert(out + "/expert.ckpt");
+  const std::string plot = DataRoot() + "/scripts/plot_curve.py";
+  if (FileExists(plot)) {
+    const std::string cmd = "/usr/bin/python3 " + plot + " " + curve + " " + out + "/curve.png 1>&2";
+    if (std::system(cmd.c_str()) != 0) std::cerr << "train-expert: plotting failed (curve.csv is intact)\n";
+  }
+  std::cout << Format("trained %s: %lld iterations, %lld env steps, %.0f s; expert at %s/expert.ckpt\n",
+                      trpo->options().env.robot.c_str(), static_cast<long long>(trpo->iteration()),
+                      static_cast<long long>(trpo->env_steps()), WallSeconds() - start, out.c_str());
+  return 0;
+}
+
+namespace {
+
+class ExpertActor : public eval::Actor {
+ public:
+  explicit ExpertActor(const std::string& path) : expert_(rl::Expert::Load(path)) {}
+  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
+  void Act(const sim::Env& env, double* action) override {
+    env.Observe(sim::ObsMode::kFull, obs_.data());
+    expert_->Act(obs_.data(), action);
+  }
+
+ private:
+  std::unique_ptr<rl::Expert> expert_;
+  std::vector<double> obs_;
+};
+
+}  // namespace
+
+int RunEvaluate(const std::vector<std::string>& argv) {
+  Args args("evaluate",
+            "Rolls a policy out (deterministic actions) and reports its return. Episode e is\n"
+            "seeded MixSeed(seed, e). Experts act on the full observation with actions clipped\n"
+            "to the bounds.",
+            {{"policy", "checkpoint (expert/trpo)", true, ""},
+             {"env", "robot (must match the policy)", true, ""},
+             {"protocol", "gym or paper", true, "paper"},
+             {"episodes", "number of episodes", true, "50"},
+             {"seed", "random seed", true, "0"},
+             {"threads", "worker threads", true, "2"},
+             {"json", "print one JSON object instead of a table", false, ""}});
+  args.Parse(argv);
+  if (args.help()) {
+    std::cout << args.Usage();
+    return 0;
+  }
+  COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
+  const std::string path = args.Get("policy");
+  const nn::Checkpoint probe = nn::Checkpoint::Load(path);
+  COPYCAT_CHECK_ARG(probe.kind == "expert/trpo", "copycat evaluate: '", path, "' holds '", probe.kind,
+                    "'; this command evaluates experts (expert/trpo) so far");
+  const std::string robot = rl::Expert::Load(path)->robot();
+  if (args.Has("env")) {
+    COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot,
+                      "', not '", args.Get("env"), "'");
+  }
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
+  env.clip_actions = true;
+  const int episodes = static_cast<int>(args.GetInt("episodes"));
+  COPYCAT_CHECK_ARG(episodes >= 1, "copycat evaluate: --episodes is ", episodes, "; expected >= 1");
+  const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
+  const auto results = eval::RunEpisodes(env, episodes, seed, static_cast<int>(args.GetInt("threads")),
+                                         [&] { return std::make_unique<ExpertActor>(path); });
+  const eval::ReturnStats s = eval::Summarize(results);
+  if (args.Has("json")) {
+    std::cout << Format("{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
+                        "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "
+                        "\"max_return\": %.4f, \"mean_length\": %.1f}\n",
+                        path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes,
+                        static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length);
+  } else {
+    Table t({"policy", "robot", "protocol", "episodes", "return mean ± std", "min..max", "mean length"});
+    t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes), Format("%.1f ± %.1f", s.mean, s.std),
+              Format("%.1f..%.1f", s.min, s.max), Format("%.0f", s.mean_length)});
+    std::cout << t.ToMarkdown();
+  }
+  return 0;
+}
+
+}  // namespace copycat::cli

@@ -116,6 +116,7 @@ add_executable(copycat
   src/tools/bench_command.cpp
   bench/env_bench.cpp
   bench/nn_bench.cpp
+  bench/trpo_bench.cpp
 )
 target_include_directories(copycat PRIVATE src/tools bench)
 target_link_libraries(copycat PRIVATE copycat_core)

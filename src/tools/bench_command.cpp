@@ -6,13 +6,15 @@
 #include "copycat/common/check.h"
 #include "env_bench.h"
 #include "nn_bench.h"
+#include "trpo_bench.h"
 
 namespace copycat::cli {
 
 int RunBench(const std::vector<std::string>& argv) {
   Args args("bench",
             "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up),\n"
-            "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction).\n"
+            "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction),\n"
+            "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row).\n"
             "Progress goes to stderr; tables and the final RESULT line to stdout.",
             {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
              {"no-torch", "nn: skip the PyTorch peer", false, ""},
@@ -40,7 +42,11 @@ int RunBench(const std::vector<std::string>& argv) {
     o.torch = !args.Has("no-torch");
     return bench::RunNnBench(o, std::cout, std::cerr);
   }
-  throw InvalidArgument(StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn"));
+  if (name == "trpo") {
+    bench::TrpoBenchOptions o;
+    return bench::RunTrpoBench(o, std::cout, std::cerr);
+  }
+  throw InvalidArgument(StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo"));
 }
 
 }  // namespace copycat::cli

@@ -1,0 +1,19 @@
+// `copycat bench trpo`: TRPO on Hopper here: env steps/s, and wall time until the
+// deterministic policy reaches the paper's RL-expert row under the paper protocol.
+#pragma once
+
+#include <ostream>
+
+namespace copycat::bench {
+
+struct TrpoBenchOptions {
+  double max_minutes = 20;  // training budget
+  int eval_every = 10;      // iterations between paper-protocol evaluations
+  int eval_episodes = 5;
+};
+
+// Ends with `RESULT trpo_env_steps_per_s=<x> hopper_minutes_to_paper_row=<y>` (y = -1 if
+// the budget ran out first).
+int RunTrpoBench(const TrpoBenchOptions& options, std::ostream& out, std::ostream& log);
+
+}  // namespace copycat::bench

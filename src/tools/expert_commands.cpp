@@ -56,16 +56,59 @@ std::string Eta(double seconds) {
 
 }  // namespace
 
+namespace {
+
+class ExpertActor : public eval::Actor {
+ public:
+  explicit ExpertActor(const std::string& path) : expert_(rl::Expert::Load(path)) {}
+  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
+  void Act(const sim::Env& env, double* action) override {
+    env.Observe(sim::ObsMode::kFull, obs_.data());
+    expert_->Act(obs_.data(), action);
+  }
+
+ private:
+  std::unique_ptr<rl::Expert> expert_;
+  std::vector<double> obs_;
+};
+
+}  // namespace
+
+namespace {
+
+// Mean deterministic return of an expert file under the paper protocol (model selection).
+double PaperReturn(const std::string& expert_path, const std::string& robot, int episodes) {
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.protocol = sim::Protocol::kPaper;
+  env.clip_actions = true;
+  const auto results = eval::RunEpisodes(env, episodes, /*seed=*/999, 1,
+                                         [&] { return std::make_unique<ExpertActor>(expert_path); });
+  return eval::Summarize(results).mean;
+}
+
+double ReadBest(const std::string& path) {
+  std::ifstream in(path);
+  double v = -1e300;
+  if (in >> v) return v;
+  return -1e300;
+}
+
+}  // namespace
+
 int RunTrainExpert(const std::vector<std::string>& argv) {
   Args args("train-expert",
             "Trains a TRPO expert on the full state of a robot. Reads config/experts/<robot>.yaml\n"
             "(or --config), writes <out>/state.ckpt every checkpoint_every iterations,\n"
-            "<out>/expert.ckpt, <out>/curve.csv and <out>/curve.png (matplotlib).\n"
+            "<out>/last.ckpt (latest policy), <out>/expert.ckpt (the snapshot with the best\n"
+            "5-episode paper-protocol return, checked at every checkpoint), <out>/curve.csv and\n"
+            "<out>/curve.png (matplotlib).\n"
             "--resume continues from <out>/state.ckpt bit for bit.",
             {{"env", "robot name", true, ""},
              {"config", "YAML file with a `trpo:` section (default: config/experts/<robot>.yaml)", true, ""},
              {"out", "output directory", true, "experts/<robot>"},
              {"resume", "continue from <out>/state.ckpt", false, ""},
+             {"init", "start from this expert's policy (fine-tuning)", true, ""},
              {"total-steps", "override trpo.total_env_steps", true, ""},
              {"seed", "override trpo.seed", true, ""}});
   args.Parse(argv);
@@ -87,20 +130,21 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   const std::string out = args.Has("out") ? args.Get("out") : "experts/" + options.env.robot;
   MakeDirs(out);
   const std::string state = out + "/state.ckpt", curve = out + "/curve.csv";
+  const std::string last = out + "/last.ckpt", best_file = out + "/best_paper_return.txt";
+  double best = ReadBest(best_file);
 
   std::unique_ptr<rl::Trpo> trpo;
   if (args.Has("resume") && FileExists(state)) {
+    // The run continues with the saved options; --total-steps may extend the budget.
     trpo = rl::Trpo::Resume(state);
-    // The run continues with the saved options; only the step budget may grow.
-    if (args.Has("total-steps")) {
-      rl::TrpoOptions o = trpo->options();
-      COPYCAT_CHECK_ARG(o.total_env_steps <= options.total_env_steps || true, "");
-    }
     TrimCurve(curve, trpo->iteration());
     std::cerr << "train-expert: resumed " << state << " at iteration " << trpo->iteration() << ", "
               << trpo->env_steps() << " env steps\n";
   } else {
     trpo = std::make_unique<rl::Trpo>(options);
+    if (args.Has("init")) trpo->InitPolicyFrom(args.Get("init"));
+    best = -1e300;
+    std::remove(best_file.c_str());
     std::ofstream(curve, std::ios::trunc)
         << "iteration,env_steps,wall_s,episodes,mean_return,mean_length,kl,entropy,value_loss,accepted\n";
   }
@@ -120,7 +164,14 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
                                                   s.value_loss, s.step_accepted ? 1 : 0);
     if (s.iteration % trpo->options().checkpoint_every == 0) {
       trpo->SaveCheckpoint(state);
-      trpo->SaveExpert(out + "/expert.ckpt");
+      trpo->SaveExpert(last);
+      // Keep the best snapshot by a short paper-protocol evaluation (5 episodes, seed 999).
+      const double score = PaperReturn(last, trpo->options().env.robot, 5);
+      if (score > best) {
+        best = score;
+        trpo->SaveExpert(out + "/expert.ckpt");
+        std::ofstream(best_file, std::ios::trunc) << Format("%.17g\n", best);
+      }
     }
     const double rate = (trpo->env_steps() - start_steps) / std::max(wall, 1e-9);
     const std::string line =
@@ -137,7 +188,10 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   }
   if (tty) std::cerr << "\n";
   trpo->SaveCheckpoint(state);
-  trpo->SaveExpert(out + "/expert.ckpt");
+  trpo->SaveExpert(last);
+  if (PaperReturn(last, trpo->options().env.robot, 5) > best || !FileExists(out + "/expert.ckpt")) {
+    trpo->SaveExpert(out + "/expert.ckpt");
+  }
   const std::string plot = DataRoot() + "/scripts/plot_curve.py";
   if (FileExists(plot)) {
     const std::string cmd = "/usr/bin/python3 " + plot + " " + curve + " " + out + "/curve.png 1>&2";
@@ -148,24 +202,6 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
                       static_cast<long long>(trpo->env_steps()), WallSeconds() - start, out.c_str());
   return 0;
 }
-
-namespace {
-
-class ExpertActor : public eval::Actor {
- public:
-  explicit ExpertActor(const std::string& path) : expert_(rl::Expert::Load(path)) {}
-  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
-  void Act(const sim::Env& env, double* action) override {
-    env.Observe(sim::ObsMode::kFull, obs_.data());
-    expert_->Act(obs_.data(), action);
-  }
-
- private:
-  std::unique_ptr<rl::Expert> expert_;
-  std::vector<double> obs_;
-};
-
-}  // namespace
 
 int RunEvaluate(const std::vector<std::string>& argv) {
   Args args("evaluate",

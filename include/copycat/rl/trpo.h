@@ -95,6 +95,10 @@ class Trpo {
   IterationStats Iterate();
   bool Done() const { return env_steps_ >= options_.total_env_steps; }
 
+  // Starts from a trained expert's policy (weights, log std, observation statistics), e.g.
+  // to fine-tune under another protocol. The value network starts fresh.
+  void InitPolicyFrom(const std::string& expert_path);
+
   void SaveCheckpoint(const std::string& path);
   static std::unique_ptr<Trpo> Resume(const std::string& path);
   // The deployable expert: kind "expert/trpo".

@@ -233,6 +233,18 @@ IterationStats Trpo::Iterate() {
   return stats;
 }
 
+void Trpo::InitPolicyFrom(const std::string& expert_path) {
+  auto expert = Expert::Load(expert_path);
+  GaussianPolicy& src = expert->policy();
+  COPYCAT_CHECK_ARG(src.obs_dim() == policy_->obs_dim() && src.act_dim() == policy_->act_dim(),
+                    "expert '", expert_path, "' is ", src.obs_dim(), " -> ", src.act_dim(),
+                    "; this run needs ", policy_->obs_dim(), " -> ", policy_->act_dim());
+  nn::Vec flat;
+  nn::FlattenValues(src.Params(), &flat);
+  nn::SetValues(policy_->Params(), flat);
+  policy_->obs_rms() = src.obs_rms();
+}
+
 void Trpo::SaveCheckpoint(const std::string& path) {
   nn::Checkpoint c;
   c.kind = "trpo/state";

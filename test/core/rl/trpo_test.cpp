@@ -166,6 +166,14 @@ TEST(Trpo, ExpertRoundTripActsTheSame) {
   trpo.policy().ActDeterministic(obs.data(), b.data());
   EXPECT_EQ(a, b);
   EXPECT_EQ(expert->checksum().size(), 16u);
+  // A new run initialised from the expert acts like it.
+  TrpoOptions other = SmallRun();
+  other.seed = 99;
+  Trpo fine(other);
+  fine.InitPolicyFrom(path);
+  std::vector<double> c(3);
+  fine.policy().ActDeterministic(obs.data(), c.data());
+  EXPECT_EQ(a, c);
   std::remove(path.c_str());
 }
 

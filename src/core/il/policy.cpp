@@ -1,6 +1,7 @@
 #include "copycat/il/policy.h"
 
 #include "copycat/common/check.h"
+#include "copycat/common/yaml_text.h"
 
 namespace copycat::il {
 
@@ -37,9 +38,7 @@ void Policy::Save(const std::string& path, const std::string& extra_metadata) {
   meta["policy"] = SaveOptions(info_);
   meta["model"] = SaveOptions(model_.options());
   if (!extra_metadata.empty()) meta["extra"] = YAML::Load(extra_metadata);
-  YAML::Emitter em;
-  em << meta;
-  c.metadata = em.c_str();
+  c.metadata = EmitYaml(meta);
   model_.SaveTensors(&c);
   c.Add("norm.mean", normalizer_.mean);
   c.Add("norm.std", normalizer_.std);

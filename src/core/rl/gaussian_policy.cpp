@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "copycat/common/check.h"
+#include "copycat/common/yaml_text.h"
 
 namespace copycat::rl {
 
@@ -46,37 +47,12 @@ std::vector<nn::Param> GaussianPolicy::Params() {
   return p;
 }
 
-namespace {
-std::string HexDoubles(const Eigen::VectorXd& v) {
-  std::string out;
-  char buf[40];
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    std::snprintf(buf, sizeof(buf), "%s%a", i ? " " : "", v[i]);
-    out += buf;
-  }
-  return out;
-}
-Eigen::VectorXd ParseHexDoubles(const std::string& text, int expected, const std::string& what) {
-  Eigen::VectorXd v(expected);
-  const char* p = text.c_str();
-  for (int i = 0; i < expected; ++i) {
-    char* end = nullptr;
-    v[i] = std::strtod(p, &end);
-    COPYCAT_CHECK_ARG(end != p, what, ": expected ", expected, " numbers, found ", i);
-    p = end;
-  }
-  return v;
-}
-}  // namespace
-
 void GaussianPolicy::SaveTo(nn::Checkpoint* c, const std::string& prefix, YAML::Node* meta) {
   for (auto& p : mean_net_.Params(prefix)) c->Add(p.name, *p.value);
   c->Add(prefix + "log_std", log_std_);
-  (*meta)["obs_mean"] = HexDoubles(obs_rms_.mean());
-  (*meta)["obs_var"] = HexDoubles(obs_rms_.var());
-  Eigen::VectorXd count(1);
-  count[0] = obs_rms_.count();
-  (*meta)["obs_count"] = HexDoubles(count);
+  (*meta)["obs_mean"] = HexDoubles(obs_rms_.mean().data(), obs_dim_);
+  (*meta)["obs_var"] = HexDoubles(obs_rms_.var().data(), obs_dim_);
+  (*meta)["obs_count"] = HexDouble(obs_rms_.count());
 }
 
 void GaussianPolicy::LoadFrom(const nn::Checkpoint& c, const std::string& prefix, const YAML::Node& meta) {
@@ -87,9 +63,11 @@ void GaussianPolicy::LoadFrom(const nn::Checkpoint& c, const std::string& prefix
     return meta[key].as<std::string>();
   };
   const std::string what = "checkpoint '" + c.source + "'";
-  obs_rms_.mean() = ParseHexDoubles(text("obs_mean"), obs_dim_, what + " obs_mean");
-  obs_rms_.var() = ParseHexDoubles(text("obs_var"), obs_dim_, what + " obs_var");
-  obs_rms_.set_count(ParseHexDoubles(text("obs_count"), 1, what + " obs_count")[0]);
+  const std::vector<double> mean = ParseDoubles(text("obs_mean"), obs_dim_, what + " obs_mean");
+  const std::vector<double> var = ParseDoubles(text("obs_var"), obs_dim_, what + " obs_var");
+  obs_rms_.mean() = Eigen::Map<const Eigen::VectorXd>(mean.data(), obs_dim_);
+  obs_rms_.var() = Eigen::Map<const Eigen::VectorXd>(var.data(), obs_dim_);
+  obs_rms_.set_count(ParseDoubles(text("obs_count"), 1, what + " obs_count")[0]);
 }
 
 }  // namespace copycat::rl

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "copycat/common/check.h"
+#include "copycat/common/yaml_text.h"
 #include "copycat/nn/loss.h"
 #include "copycat/nn/random.h"
 
@@ -16,12 +17,14 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string Hex(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%a", x);
-  return buf;
-}
 double FromHex(const YAML::Node& n) { return std::strtod(n.as<std::string>().c_str(), nullptr); }
+
+// The policy's weights into tensors and its observation statistics into meta["policy"].
+void SavePolicy(GaussianPolicy& pi, nn::Checkpoint* c, YAML::Node* meta) {
+  YAML::Node pol;
+  pi.SaveTo(c, "pi.", &pol);
+  (*meta)["policy"] = pol;
+}
 
 }  // namespace
 
@@ -253,19 +256,15 @@ void Trpo::SaveCheckpoint(const std::string& path) {
   meta["iteration"] = iteration_;
   meta["env_steps"] = env_steps_;
   meta["rng"] = rng_.SaveState();
-  YAML::Node pol;
-  policy_->SaveTo(&c, "pi.", &pol);
-  meta["policy"] = pol;
+  SavePolicy(*policy_, &c, &meta);
   YAML::Node ep;
   for (int i = 0; i < options_.num_envs; ++i) {
-    ep["return"].push_back(Hex(episode_return_[i]));
-    ep["length"].push_back(Hex(episode_length_[i]));
+    ep["return"].push_back(HexDouble(episode_return_[i]));
+    ep["length"].push_back(HexDouble(episode_length_[i]));
   }
   meta["episodes"] = ep;
   meta["value_adam_steps"] = value_adam_->steps();
-  YAML::Emitter em;
-  em << meta;
-  c.metadata = em.c_str();
+  c.metadata = EmitYaml(meta);
   c.AddAll(value_->Params("vf."));
   c.AddAll(value_adam_->State(""));
   const std::vector<std::string> states = vec_->SaveStates();
@@ -308,12 +307,8 @@ void Trpo::SaveExpert(const std::string& path) {
   meta["trained_with"] = SaveOptions(options_);
   meta["iteration"] = iteration_;
   meta["env_steps"] = env_steps_;
-  YAML::Node pol;
-  policy_->SaveTo(&c, "pi.", &pol);
-  meta["policy"] = pol;
-  YAML::Emitter em;
-  em << meta;
-  c.metadata = em.c_str();
+  SavePolicy(*policy_, &c, &meta);
+  c.metadata = EmitYaml(meta);
   c.Save(path);
 }
 

@@ -45,7 +45,7 @@ pkg_check_modules(URDFDOM REQUIRED urdfdom)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 
-add_message_files(FILES FullState.msg Observation.msg StepInfo.msg)
+add_message_files(FILES Action.msg FullState.msg Observation.msg StepInfo.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
@@ -67,6 +67,7 @@ add_library(copycat_core
   src/core/common/paths.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
+  src/core/data/demonstrations.cpp
   src/core/eval/rollout.cpp
   src/core/il/fca.cpp
   src/core/il/policy.cpp
@@ -107,19 +108,8 @@ target_compile_definitions(copycat_core PRIVATE
 # ROS glue and nodes: their own directory, the only one that sees catkin's include dirs.
 add_subdirectory(src/ros)
 
-# The `copycat` command: every job in-process, no roscore.
-add_executable(copycat
-  src/tools/cli_args.cpp
-  src/tools/copycat_main.cpp
-  src/tools/envs_command.cpp
-  src/tools/expert_commands.cpp
-  src/tools/bench_command.cpp
-  bench/env_bench.cpp
-  bench/nn_bench.cpp
-  bench/trpo_bench.cpp
-)
-target_include_directories(copycat PRIVATE src/tools bench)
-target_link_libraries(copycat PRIVATE copycat_core)
+# The `copycat` command (entry point: may use the ROS glue, e.g. for bags).
+add_subdirectory(src/tools)
 
 install(TARGETS copycat_core copycat_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

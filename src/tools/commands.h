@@ -11,5 +11,6 @@ int RunEnvs(const std::vector<std::string>& args);
 int RunBench(const std::vector<std::string>& args);
 int RunTrainExpert(const std::vector<std::string>& args);
 int RunEvaluate(const std::vector<std::string>& args);
+int RunRecord(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

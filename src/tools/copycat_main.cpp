@@ -19,6 +19,7 @@ const Command kCommands[] = {
      &copycat::cli::RunEnvs},
     {"train-expert", "train a TRPO expert on the full state (checkpoints, --resume)",
      &copycat::cli::RunTrainExpert},
+    {"record", "record expert demonstrations into a bag", &copycat::cli::RunRecord},
     {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };

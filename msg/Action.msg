@@ -1,0 +1,6 @@
+# An action for one control step (raw values; the simulator clips to the bounds only if
+# configured to).
+Header header
+uint32 episode
+uint32 step       # the observation step this action answers
+float64[] action

@@ -1,0 +1,200 @@
+#include "copycat_ros/demo_bag.h"
+
+#include <rosbag/view.h>
+#include <std_msgs/String.h>
+
+#include <cmath>
+#include <map>
+
+#include "copycat/common/check.h"
+#include "copycat/common/options.h"
+#include "copycat_imitation/Action.h"
+#include "copycat_imitation/FullState.h"
+#include "copycat_imitation/Observation.h"
+#include "copycat_imitation/StepInfo.h"
+#include "copycat_ros/topics.h"
+
+namespace copycat_ros {
+
+using copycat::InvalidArgument;
+using copycat::StrCat;
+
+namespace {
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace
+
+DemoBagWriter::DemoBagWriter(const std::string& path, const std::string& metadata_yaml, double dt_s)
+    : path_(path), dt_s_(dt_s) {
+  try {
+    bag_.open(path, rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    throw InvalidArgument(StrCat("bag '", path, "': cannot be written: ", e.what()));
+  }
+  open_ = true;
+  std_msgs::String meta;
+  meta.data = metadata_yaml;
+  bag_.write(kMetadataTopic, ros::Time(1, 0), meta);
+}
+
+DemoBagWriter::~DemoBagWriter() { Close(); }
+
+void DemoBagWriter::Close() {
+  if (open_) bag_.close();
+  open_ = false;
+}
+
+void DemoBagWriter::WriteStep(uint32_t episode, uint32_t step, const Eigen::VectorXd& positions,
+                              const Eigen::VectorXd& full, const Eigen::VectorXd& action, double reward,
+                              bool terminated, bool truncated) {
+  // A run-wide clock: 1 s + ticks x dt, so bag order is step order across episodes.
+  const ros::Time stamp(1.0 + static_cast<double>(ticks_) * dt_s_ + 1e-9);
+  const ros::Time after(1.0 + static_cast<double>(ticks_ + 1) * dt_s_);
+  ++ticks_;
+  copycat_imitation::Observation obs;
+  obs.header.stamp = stamp;
+  obs.episode = episode;
+  obs.step = step;
+  obs.positions = ToVector(positions);
+  copycat_imitation::FullState fs;
+  fs.header.stamp = stamp;
+  fs.episode = episode;
+  fs.step = step;
+  fs.observation = ToVector(full);
+  copycat_imitation::Action act;
+  act.header.stamp = stamp;
+  act.episode = episode;
+  act.step = step;
+  act.action = ToVector(action);
+  copycat_imitation::StepInfo info;
+  info.header.stamp = after;
+  info.episode = episode;
+  info.step = step + 1;
+  info.reward = reward;
+  info.terminated = terminated;
+  info.truncated = truncated;
+  bag_.write(topics::kObservation, stamp, obs);
+  bag_.write(topics::kFullState, stamp, fs);
+  bag_.write(topics::kAction, stamp, act);
+  bag_.write(topics::kStepInfo, after, info);
+}
+
+void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set) {
+  const copycat::sim::Env probe(set.env);
+  DemoBagWriter writer(path, copycat::data::Metadata(set), probe.timing().dt_s);
+  for (size_t e = 0; e < set.episodes.size(); ++e) {
+    const auto& ep = set.episodes[e];
+    for (int t = 0; t < ep.length(); ++t) {
+      const bool last = t + 1 == ep.length();
+      writer.WriteStep(static_cast<uint32_t>(e), static_cast<uint32_t>(t), ep.positions.col(t), ep.full.col(t),
+                       ep.actions.col(t), ep.rewards[t], last && ep.terminated, last && !ep.terminated);
+    }
+  }
+  writer.Close();
+}
+
+namespace {
+
+struct StepRecord {
+  std::vector<double> positions, full, action;
+  double reward = 0;
+  bool have_obs = false, have_full = false, have_action = false, have_info = false;
+  bool terminated = false, truncated = false;
+};
+
+}  // namespace
+
+copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report) {
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagUnindexedException&) {
+    throw InvalidArgument(StrCat("bag '", path, "': unindexed (the writer was killed before closing it); run `rosbag reindex ", path, "` first"));
+  } catch (const rosbag::BagException& e) {
+    throw InvalidArgument(StrCat("bag '", path, "': cannot be read as a rosbag: ", e.what()));
+  }
+  copycat::data::DemoSet set;
+  std::map<uint32_t, std::map<uint32_t, StepRecord>> steps;
+  BagReadReport local;
+  BagReadReport& r = report != nullptr ? *report : local;
+  bool have_meta = false;
+  try {
+    rosbag::View view(bag);
+    for (const rosbag::MessageInstance& m : view) {
+      ++r.messages;
+      const std::string& topic = m.getTopic();
+      if (topic == kMetadataTopic) {
+        auto s = m.instantiate<std_msgs::String>();
+        if (!s) continue;
+        const YAML::Node meta = YAML::Load(s->data);
+        set.env = copycat::LoadOptions<copycat::sim::EnvOptions>(meta["env"], StrCat("bag '", path, "' metadata: env"));
+        set.seed = meta["seed"].as<uint64_t>(0);
+        set.expert_checksum = meta["expert_checksum"].as<std::string>("");
+        set.expert_path = meta["expert_path"].as<std::string>("");
+        have_meta = true;
+      } else if (auto o = m.instantiate<copycat_imitation::Observation>()) {
+        StepRecord& s = steps[o->episode][o->step];
+        s.positions = o->positions;
+        s.have_obs = true;
+      } else if (auto f = m.instantiate<copycat_imitation::FullState>()) {
+        StepRecord& s = steps[f->episode][f->step];
+        s.full = f->observation;
+        s.have_full = true;
+      } else if (auto a = m.instantiate<copycat_imitation::Action>()) {
+        StepRecord& s = steps[a->episode][a->step];
+        s.action = a->action;
+        s.have_action = true;
+      } else if (auto i = m.instantiate<copycat_imitation::StepInfo>()) {
+        COPYCAT_CHECK_ARG(i->step >= 1, "bag '", path, "': step_info of episode ", i->episode, " has step 0; expected >= 1");
+        StepRecord& s = steps[i->episode][i->step - 1];
+        s.reward = i->reward;
+        s.terminated = i->terminated;
+        s.truncated = i->truncated;
+        s.have_info = true;
+      }
+    }
+  } catch (const rosbag::BagException& e) {
+    throw InvalidArgument(StrCat("bag '", path, "': read failed after ", r.messages, " messages: ", e.what()));
+  } catch (const YAML::Exception& e) {
+    throw InvalidArgument(StrCat("bag '", path, "': metadata is not valid YAML: ", e.what()));
+  }
+  COPYCAT_CHECK_ARG(have_meta, "bag '", path, "': no ", kMetadataTopic, " message; not a copycat demonstration bag");
+  const copycat::sim::Env probe(set.env);
+  const int np = probe.obs_dim(copycat::sim::ObsMode::kPositions), nf = probe.obs_dim(copycat::sim::ObsMode::kFull);
+  const int nu = probe.action_dim();
+  for (auto& [episode, records] : steps) {
+    const uint32_t n = static_cast<uint32_t>(records.size());
+    const StepRecord& last = records.rbegin()->second;
+    const bool finished = last.have_info && (last.terminated || last.truncated);
+    if (!finished) {
+      ++r.dropped_unfinished_episodes;
+      continue;
+    }
+    COPYCAT_CHECK_ARG(records.rbegin()->first + 1 == n, "bag '", path, "': episode ", episode,
+                      " has gaps: ", n, " steps but the last is step ", records.rbegin()->first);
+    copycat::data::Episode ep;
+    ep.positions.resize(np, n);
+    ep.full.resize(nf, n);
+    ep.actions.resize(nu, n);
+    ep.rewards.resize(n);
+    for (const auto& [t, s] : records) {
+      COPYCAT_CHECK_ARG(s.have_obs && s.have_full && s.have_action && s.have_info, "bag '", path, "': episode ",
+                        episode, " step ", t, " lacks ",
+                        !s.have_obs ? "observation" : !s.have_full ? "full_state" : !s.have_action ? "action" : "step_info");
+      COPYCAT_CHECK_ARG(static_cast<int>(s.positions.size()) == np && static_cast<int>(s.full.size()) == nf &&
+                            static_cast<int>(s.action.size()) == nu,
+                        "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(), "/",
+                        s.full.size(), "/", s.action.size(), "; expected ", np, "/", nf, "/", nu, " for ", set.env.robot);
+      ep.positions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.positions.data(), np);
+      ep.full.col(t) = Eigen::Map<const Eigen::VectorXd>(s.full.data(), nf);
+      ep.actions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.action.data(), nu);
+      ep.rewards[t] = s.reward;
+    }
+    ep.terminated = last.terminated;
+    set.episodes.push_back(std::move(ep));
+  }
+  return set;
+}
+
+}  // namespace copycat_ros

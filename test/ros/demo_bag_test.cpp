@@ -1,0 +1,127 @@
+// Demonstration bags: recording is deterministic, bags round-trip exactly, and bad bags give
+// clear errors without losing finished episodes. No roscore needed.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "copycat/common/check.h"
+#include "copycat_ros/demo_bag.h"
+
+namespace copycat_ros {
+namespace {
+
+using copycat::data::DemoSet;
+
+// A scripted full-state policy: a fixed linear map, enough to make episodes.
+class LinearPolicy : public copycat::data::FullStatePolicy {
+ public:
+  void Act(const double* obs, double* a) override {
+    for (int i = 0; i < 3; ++i) a[i] = 0.3 * std::sin(obs[i + 1] * 5.0 + i);
+  }
+};
+
+DemoSet SmallSet(uint64_t seed) {
+  copycat::sim::EnvOptions env;
+  env.robot = "hopper";
+  env.max_episode_steps = 150;
+  LinearPolicy p;
+  DemoSet s = copycat::data::Record(env, p, 400, seed);
+  s.expert_checksum = "0123456789abcdef";
+  return s;
+}
+
+std::string Temp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+TEST(Record, WholeEpisodesAndSeeded) {
+  const DemoSet a = SmallSet(1), b = SmallSet(1), c = SmallSet(2);
+  EXPECT_GE(a.transitions(), 400);
+  for (const auto& e : a.episodes) {
+    EXPECT_TRUE(e.terminated || e.length() == 150);
+    EXPECT_EQ(e.positions.rows(), 5);
+    EXPECT_EQ(e.full.rows(), 11);
+    // The positions observation is the head of the full one for Hopper.
+    EXPECT_EQ(e.positions, e.full.topRows(5));
+  }
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  for (size_t i = 0; i < a.episodes.size(); ++i) EXPECT_EQ(a.episodes[i].actions, b.episodes[i].actions);
+  EXPECT_NE(a.episodes[0].positions, c.episodes[0].positions);
+}
+
+TEST(DemoBag, RoundTripIsExact) {
+  const DemoSet set = SmallSet(3);
+  const std::string path = Temp("roundtrip.bag");
+  WriteDemoBag(path, set);
+  BagReadReport report;
+  const DemoSet back = ReadDemoBag(path, &report);
+  EXPECT_EQ(report.dropped_unfinished_episodes, 0);
+  EXPECT_EQ(report.messages, 1 + 4 * set.transitions());
+  EXPECT_EQ(back.env.robot, "hopper");
+  EXPECT_EQ(back.env.max_episode_steps, 150);
+  EXPECT_EQ(back.seed, 3u);
+  EXPECT_EQ(back.expert_checksum, "0123456789abcdef");
+  ASSERT_EQ(back.episodes.size(), set.episodes.size());
+  for (size_t i = 0; i < set.episodes.size(); ++i) {
+    EXPECT_EQ(back.episodes[i].positions, set.episodes[i].positions);
+    EXPECT_EQ(back.episodes[i].full, set.episodes[i].full);
+    EXPECT_EQ(back.episodes[i].actions, set.episodes[i].actions);
+    EXPECT_EQ(back.episodes[i].rewards, set.episodes[i].rewards);
+    EXPECT_EQ(back.episodes[i].terminated, set.episodes[i].terminated);
+  }
+  std::remove(path.c_str());
+}
+
+std::string ErrorOf(const std::string& path) {
+  try {
+    ReadDemoBag(path);
+  } catch (const copycat::InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DemoBag, BadBagsGiveClearErrors) {
+  const std::string junk = Temp("junk.bag");
+  std::ofstream(junk) << "this is not a bag";
+  EXPECT_NE(ErrorOf(junk).find("cannot be read as a rosbag"), std::string::npos) << ErrorOf(junk);
+  EXPECT_NE(ErrorOf(Temp("missing.bag")).find("missing.bag"), std::string::npos);
+
+  // A bag cut short (as if the disk filled): a clear error naming the bag.
+  const std::string path = Temp("full.bag"), cut = Temp("cut.bag");
+  WriteDemoBag(path, SmallSet(4));
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+  const std::string e = ErrorOf(cut);
+  EXPECT_NE(e.find("cut.bag"), std::string::npos) << e;
+  for (const auto& p : {junk, path, cut}) std::remove(p.c_str());
+}
+
+TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
+  const DemoSet set = SmallSet(5);
+  const std::string path = Temp("unfinished.bag");
+  {
+    DemoBagWriter w(path, copycat::data::Metadata(set), 0.002);
+    const auto& ep = set.episodes[0];
+    for (int t = 0; t < ep.length(); ++t) {
+      const bool last = t + 1 == ep.length();
+      w.WriteStep(0, t, ep.positions.col(t), ep.full.col(t), ep.actions.col(t), ep.rewards[t],
+                  last && ep.terminated, last && !ep.terminated);
+    }
+    // Episode 1 stops half-way (the recorder was stopped).
+    const auto& half = set.episodes[1];
+    for (int t = 0; t < half.length() / 2; ++t) {
+      w.WriteStep(1, t, half.positions.col(t), half.full.col(t), half.actions.col(t), half.rewards[t], false, false);
+    }
+    w.Close();
+  }
+  BagReadReport report;
+  const DemoSet back = ReadDemoBag(path, &report);
+  EXPECT_EQ(report.dropped_unfinished_episodes, 1);
+  ASSERT_EQ(back.episodes.size(), 1u);
+  EXPECT_EQ(back.episodes[0].actions, set.episodes[0].actions);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace copycat_ros

@@ -37,6 +37,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED urdfdom)
 
@@ -68,9 +69,11 @@ add_library(copycat_core
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
   src/core/data/demonstrations.cpp
+  src/core/data/windows.cpp
   src/core/eval/rollout.cpp
   src/core/il/fca.cpp
   src/core/il/policy.cpp
+  src/core/il/trainer.cpp
   src/core/nn/adam.cpp
   src/core/nn/bottleneck.cpp
   src/core/nn/checkpoint.cpp
@@ -93,7 +96,7 @@ add_library(copycat_core
   src/core/sim/vec_env.cpp
 )
 target_include_directories(copycat_core PUBLIC include)
-target_link_libraries(copycat_core PUBLIC copycat::mujoco Eigen3::Eigen yaml-cpp Threads::Threads)
+target_link_libraries(copycat_core PUBLIC copycat::mujoco Eigen3::Eigen yaml-cpp Threads::Threads ZLIB::ZLIB)
 # The fused Adam loop vectorises only when sqrt need not set errno.
 set_source_files_properties(src/core/nn/adam.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # Eigen's GEMM packs blocks on the stack below this size; above it, it would allocate on
@@ -153,7 +156,7 @@ if(CATKIN_ENABLE_TESTING)
     src/core/il/fca.cpp src/core/nn/adam.cpp src/core/nn/bottleneck.cpp src/core/nn/checkpoint.cpp
     src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/random.cpp)
   target_include_directories(copycat_nn_f64 PUBLIC include)
-  target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp)
+  target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB)
   target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
   catkin_add_gtest(nn_gradcheck_tests test/gtest_main.cpp test/core/nn/gradcheck_test.cpp)
   target_link_libraries(nn_gradcheck_tests copycat_nn_f64)

@@ -27,6 +27,7 @@
   <depend>yaml-cpp</depend>
   <depend>urdfdom</depend>
   <depend>mujoco</depend>
+  <depend>zlib</depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
 

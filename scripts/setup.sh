@@ -16,7 +16,7 @@ packages=(
   librostest-dev python3-rostest python3-rospy python3-rosbag python3-roslaunch
   python3-rosunit python3-std-srvs python3-rosgraph-msgs python3-genmsg python3-gencpp
   python3-genpy python3-catkin-pkg python3-yaml python3-numpy python3-matplotlib
-  libmujoco-dev libqhull-dev libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
+  libmujoco-dev libqhull-dev libeigen3-dev libyaml-cpp-dev zlib1g-dev libgtest-dev libgmock-dev
   python3-torch libopenblas0-pthread
 )
 

@@ -12,5 +12,6 @@ int RunBench(const std::vector<std::string>& args);
 int RunTrainExpert(const std::vector<std::string>& args);
 int RunEvaluate(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
+int RunTrain(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

@@ -20,6 +20,7 @@ const Command kCommands[] = {
     {"train-expert", "train a TRPO expert on the full state (checkpoints, --resume)",
      &copycat::cli::RunTrainExpert},
     {"record", "record expert demonstrations into a bag", &copycat::cli::RunRecord},
+    {"train", "train an offline imitation method from a demonstration bag", &copycat::cli::RunTrain},
     {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };

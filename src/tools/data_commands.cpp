@@ -5,6 +5,8 @@
 #include "commands.h"
 #include "copycat/common/check.h"
 #include "copycat/common/table.h"
+#include "copycat/common/paths.h"
+#include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat_ros/demo_bag.h"
 
@@ -53,10 +55,65 @@ int RunRecord(const std::vector<std::string>& argv) {
   data::DemoSet set = data::Record(env, policy, args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
   set.expert_checksum = expert->checksum();
   set.expert_path = expert_path;
+  MakeParentDirs(args.Get("out"));
   copycat_ros::WriteDemoBag(args.Get("out"), set);
   std::cout << Format("recorded %s: %zu episodes, %lld transitions, mean return %.1f -> %s\n", robot.c_str(),
                       set.episodes.size(), static_cast<long long>(set.transitions()), set.mean_return(),
                       args.Get("out").c_str());
+  return 0;
+}
+
+int RunTrain(const std::vector<std::string>& argv) {
+  Args args("train",
+            "Trains an offline imitation method from a demonstration bag. Reads\n"
+            "config/methods/<method>.yaml (section `train`) unless --config is given; the\n"
+            "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
+            "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
+            "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
+            {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib", true, "fca"},
+             {"demos", "demonstration bag", true, ""},
+             {"config", "YAML with a `train:` section", true, ""},
+             {"out", "policy checkpoint to write", true, "policy.ckpt"},
+             {"iterations", "override train.iterations (keep_from and decays scale with it)", true, ""},
+             {"seed", "override train.seed", true, ""}});
+  args.Parse(argv);
+  if (args.help()) {
+    std::cout << args.Usage();
+    return 0;
+  }
+  COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
+  const std::string method = args.Get("method");
+  const std::string config = args.Has("config") ? args.Get("config") : FindDataFile("config/methods/" + method + ".yaml");
+  il::TrainOptions o = LoadOptionsFile<il::TrainOptions>(config, "train");
+  COPYCAT_CHECK_ARG(o.method == method || args.Has("config"), "copycat train: config '", config, "' is for method '",
+                    o.method, "', not '", method, "'");
+  if (!args.Has("config")) o.method = method;
+  const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
+  COPYCAT_CHECK_ARG(!demos.episodes.empty(), "copycat train: bag '", args.Get("demos"), "' holds no finished episode");
+  const std::string robot_file = DataRoot() + "/config/methods/robots/" + demos.env.robot + ".yaml";
+  if (FileExists(robot_file)) {
+    const il::FcaOptions robot = LoadOptionsFile<il::FcaOptions>(robot_file, "model");
+    o.model.adam_d = robot.adam_d;
+    o.model.d_noise_std = robot.d_noise_std;
+  }
+  if (args.Has("iterations")) {
+    const int64_t n = args.GetInt("iterations");
+    o.keep_from = o.keep_from * n / o.iterations;
+    o.report_every = std::max<int64_t>(1, o.report_every * n / o.iterations);
+    o.iterations = n;
+  }
+  if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  MakeParentDirs(args.Get("out"));
+  const auto result = il::Train(demos, o, args.Get("out"), [&](const il::TrainProgress& p) {
+    const double rate = p.iteration / std::max(p.elapsed_s, 1e-9);
+    std::cerr << Format("train %s: it %lld/%lld  bc %.4f  adv %.4f  kl %.3f  test %.4f  %.0f it/s  ETA %.0f s\n",
+                        method.c_str(), static_cast<long long>(p.iteration), static_cast<long long>(o.iterations),
+                        p.train.bc, p.train.adversary, p.train.kl, p.test_bc, rate,
+                        (o.iterations - p.iteration) / rate);
+  });
+  std::cout << Format("trained %s on %s: %d train / %d test windows, test loss %.4f, %.0f it/s -> %s\n",
+                      method.c_str(), demos.env.robot.c_str(), result.train_windows, result.test_windows,
+                      result.final_test_bc, result.iterations_per_s, args.Get("out").c_str());
   return 0;
 }
 

@@ -25,15 +25,6 @@ double WallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void MakeDirs(const std::string& path) {
-  std::string cur;
-  std::stringstream ss(path);
-  for (std::string part; std::getline(ss, part, '/');) {
-    cur += part + "/";
-    ::mkdir(cur.c_str(), 0755);
-  }
-}
-
 // Keeps the curve rows up to `iteration` (after a resume) and returns the file for appending.
 void TrimCurve(const std::string& path, int64_t iteration) {
   std::ifstream in(path);
@@ -203,12 +194,45 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+
+// An imitation policy on its observation mode with the history window.
+class HistoryActor : public eval::Actor {
+ public:
+  explicit HistoryActor(const std::string& path) : policy_(il::Policy::Load(path)) {}
+  void BeginEpisode(const sim::Env& env) override {
+    obs_.resize(env.obs_dim(policy_->info().obs_mode));
+    window_ = std::make_unique<il::HistoryWindow>(policy_->info().history, policy_->info().obs_dim);
+    env.Observe(policy_->info().obs_mode, obs_.data());
+    window_->Reset(obs_.data());
+    first_ = true;
+  }
+  void Act(const sim::Env& env, double* action) override {
+    if (!first_) {
+      env.Observe(policy_->info().obs_mode, obs_.data());
+      window_->Push(obs_.data());
+    }
+    first_ = false;
+    const nn::Mat& a = policy_->Act(window_->window());
+    for (int i = 0; i < a.rows(); ++i) action[i] = a(i, 0);
+  }
+
+ private:
+  std::unique_ptr<il::Policy> policy_;
+  std::unique_ptr<il::HistoryWindow> window_;
+  std::vector<double> obs_;
+  bool first_ = true;
+};
+
+}  // namespace
+
 int RunEvaluate(const std::vector<std::string>& argv) {
   Args args("evaluate",
             "Rolls a policy out (deterministic actions) and reports its return. Episode e is\n"
-            "seeded MixSeed(seed, e). Experts act on the full observation with actions clipped\n"
-            "to the bounds.",
-            {{"policy", "checkpoint (expert/trpo)", true, ""},
+            "seeded MixSeed(seed, e). Experts act on the full observation, imitation policies on\n"
+            "their observation window (edge-padded at the episode start); actions are clipped to\n"
+            "the bounds.",
+            {{"policy", "checkpoint (expert/trpo or policy/*)", true, ""},
              {"env", "robot (must match the policy)", true, ""},
              {"protocol", "gym or paper", true, "paper"},
              {"episodes", "number of episodes", true, "50"},
@@ -223,9 +247,10 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
   const std::string path = args.Get("policy");
   const nn::Checkpoint probe = nn::Checkpoint::Load(path);
-  COPYCAT_CHECK_ARG(probe.kind == "expert/trpo", "copycat evaluate: '", path, "' holds '", probe.kind,
-                    "'; this command evaluates experts (expert/trpo) so far");
-  const std::string robot = rl::Expert::Load(path)->robot();
+  const bool is_expert = probe.kind == "expert/trpo";
+  COPYCAT_CHECK_ARG(is_expert || probe.kind.rfind("policy/", 0) == 0, "copycat evaluate: '", path, "' holds '",
+                    probe.kind, "'; expected an expert (expert/trpo) or an imitation policy (policy/*)");
+  const std::string robot = is_expert ? rl::Expert::Load(path)->robot() : il::Policy::Load(path)->info().robot;
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot,
                       "', not '", args.Get("env"), "'");
@@ -238,7 +263,10 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(episodes >= 1, "copycat evaluate: --episodes is ", episodes, "; expected >= 1");
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const auto results = eval::RunEpisodes(env, episodes, seed, static_cast<int>(args.GetInt("threads")),
-                                         [&] { return std::make_unique<ExpertActor>(path); });
+                                         [&]() -> std::unique_ptr<eval::Actor> {
+                                           if (is_expert) return std::make_unique<ExpertActor>(path);
+                                           return std::make_unique<HistoryActor>(path);
+                                         });
   const eval::ReturnStats s = eval::Summarize(results);
   if (args.Has("json")) {
     std::cout << Format("{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "

@@ -14,4 +14,8 @@ std::string FindDataFile(const std::string& relative);
 
 bool FileExists(const std::string& path);
 
+// mkdir -p of `dir`, and of the directory part of `path`.
+void MakeDirs(const std::string& dir);
+void MakeParentDirs(const std::string& path);
+
 }  // namespace copycat

@@ -22,7 +22,24 @@
 
 namespace copycat::il {
 
+enum class EncoderType { kMlp, kGru };
+
+}  // namespace copycat::il
+
+namespace copycat {
+template <>
+struct EnumNames<il::EncoderType> {
+  static constexpr std::pair<il::EncoderType, const char*> kValues[] = {{il::EncoderType::kMlp, "mlp"},
+                                                                       {il::EncoderType::kGru, "gru"}};
+};
+}  // namespace copycat
+
+namespace copycat::il {
+
 struct FcaOptions {
+  EncoderType encoder = EncoderType::kMlp;  // gru: a GRU over the history (BC-OH RNN)
+  bool mask_history = false;  // zero every observation but the newest (BC-SO, as the authors)
+  double input_dropout = 0;   // dropout on the older observations of the window (Dropout-BC)
   int width = 300;           // hidden width of E, F and D
   int encoder_depth = 3;     // Linear-BN-LReLU blocks in E
   int embedding = 100;       // size of e_t
@@ -37,6 +54,9 @@ struct FcaOptions {
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
+    v("encoder", self.encoder);
+    v("mask_history", self.mask_history);
+    v("input_dropout", self.input_dropout);
     v("width", self.width);
     v("encoder_depth", self.encoder_depth);
     v("embedding", self.embedding);
@@ -62,7 +82,8 @@ struct FcaLosses {
 
 class FcaModel {
  public:
-  FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t seed);
+  // in_dim = history x observation size; the window is oldest first.
+  FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t seed, int history = 1);
 
   // One iteration; obs: in_dim x B, act and prev_act: act_dim x B.
   FcaLosses TrainStep(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act);
@@ -100,14 +121,15 @@ class FcaModel {
   FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, bool backward,
                 bool apply);
   void FillAdversaryInput(const nn::Mat& mu, const nn::Mat& act, bool noisy);
+  const nn::Mat& Masked(const nn::Mat& obs);
 
-  int in_dim_, act_dim_;
+  int in_dim_, act_dim_, history_;
   FcaOptions options_;
   Rng rng_;
   nn::Mlp e_, f_, d_;
   nn::GaussianBottleneck bottleneck_;
   nn::Adam adam_e_, adam_f_, adam_d_;
-  nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_;
+  nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_;
 };
 
 }  // namespace copycat::il

@@ -39,6 +39,20 @@ struct Normalizer {
   void Apply(const nn::Mat& x, nn::Mat* out) const;
 };
 
+// The observation window a policy acts on, oldest first. At an episode's start the window
+// is filled with the first observation (edge padding), as the authors' StackMode does.
+class HistoryWindow {
+ public:
+  HistoryWindow(int history, int obs_dim) : history_(history), obs_dim_(obs_dim), window_(history * obs_dim, 1) {}
+  void Reset(const double* first_obs);
+  void Push(const double* obs);  // drops the oldest observation
+  const nn::Mat& window() const { return window_; }
+
+ private:
+  int history_, obs_dim_;
+  nn::Mat window_;
+};
+
 class Policy {
  public:
   Policy(const PolicyInfo& info, const FcaOptions& options, uint64_t seed);

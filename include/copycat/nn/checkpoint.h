@@ -4,7 +4,8 @@
 //   "COPYCATCKPT\n" (12 bytes) | u32 format version | u32 scalar bytes (4 or 8)
 //   | str kind | str metadata (YAML: architecture, obs mode, history, normaliser,
 //     resolved options, ...) | u64 tensor count | per tensor: str name, u64 rows, u64 cols,
-//     rows*cols scalars (column-major) | u64 blob count | per blob: str name, str bytes
+//     rows*cols scalars (column-major) | u64 blob count | per blob: str name, u64 size,
+//     str zlib-compressed bytes
 //   | u64 FNV-1a checksum of every byte before it
 // (str = u64 length + bytes). Save writes a temporary file and renames it, so a crash never
 // leaves a half-written checkpoint under the final name. Load reports a wrong file type,
@@ -20,7 +21,8 @@
 
 namespace copycat::nn {
 
-inline constexpr uint32_t kCheckpointVersion = 1;
+// Version 2 compresses blobs; version 1 files (raw blobs) are still read.
+inline constexpr uint32_t kCheckpointVersion = 2;
 
 struct NamedTensor {
   std::string name;

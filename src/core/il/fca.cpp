@@ -10,6 +10,8 @@ using nn::Mode;
 using nn::Scalar;
 
 void FcaOptions::Validate() const {
+  COPYCAT_CHECK_ARG(input_dropout >= 0 && input_dropout < 1, "fca.input_dropout is ", input_dropout,
+                    "; expected in [0, 1)");
   COPYCAT_CHECK_ARG(width >= 1, "fca.width is ", width, "; expected >= 1");
   COPYCAT_CHECK_ARG(encoder_depth >= 1, "fca.encoder_depth is ", encoder_depth, "; expected >= 1");
   COPYCAT_CHECK_ARG(embedding >= 1, "fca.embedding is ", embedding, "; expected >= 1");
@@ -24,16 +26,44 @@ namespace {
 int AdversaryInput(const FcaOptions& o, int act_dim) {
   return o.embedding + (o.target_conditioned ? act_dim : 0);
 }
+
+std::vector<nn::LayerSpec> EncoderLayers(const FcaOptions& o, int in_dim, int history) {
+  COPYCAT_CHECK_ARG(history >= 1 && in_dim % history == 0, "fca: input size ", in_dim,
+                    " is not a whole number of ", history, " observations");
+  const int out = o.bottleneck ? 2 * o.embedding : o.embedding;
+  std::vector<nn::LayerSpec> layers;
+  if (o.input_dropout > 0) {
+    COPYCAT_CHECK_ARG(history >= 2, "fca.input_dropout needs a history of at least 2 observations");
+    nn::LayerSpec drop;
+    drop.type = nn::LayerType::kDropout;
+    drop.p = o.input_dropout;
+    drop.slice_begin = 0;
+    drop.slice_end = in_dim / history * (history - 1);  // the older observations
+    layers.push_back(drop);
+  }
+  if (o.encoder == EncoderType::kGru) {
+    nn::LayerSpec gru;
+    gru.type = nn::LayerType::kGru;
+    gru.out = o.width;
+    gru.steps = history;
+    layers.push_back(gru);
+    nn::LayerSpec lin;
+    lin.out = out;
+    layers.push_back(lin);
+  } else {
+    for (const auto& l : nn::EncoderSpecs(o.width, o.encoder_depth, out)) layers.push_back(l);
+  }
+  return layers;
+}
 }  // namespace
 
-FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t seed)
+FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t seed, int history)
     : in_dim_(in_dim),
       act_dim_(act_dim),
+      history_(history),
       options_((options.Validate(), options)),
       rng_(seed),
-      e_(nn::EncoderSpecs(options.width, options.encoder_depth,
-                          options.bottleneck ? 2 * options.embedding : options.embedding),
-         in_dim, rng_),
+      e_(EncoderLayers(options, in_dim, history), in_dim, rng_),
       f_(nn::HeadSpecs(options.width, act_dim), options.embedding, rng_),
       d_(nn::HeadSpecs(options.width, act_dim), AdversaryInput(options, act_dim), rng_),
       bottleneck_(options.embedding),
@@ -42,13 +72,21 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       adam_d_(d_.Params("D."), options.adam_d) {
   COPYCAT_CHECK_ARG(act_dim >= 1, "fca: action size is ", act_dim, "; expected >= 1");
   // BatchNorm weights ~ N(1, 0.02), as the authors initialise them.
-  for (auto& p : e_.Params()) {
-    if (p.name.size() >= 6 && p.name.compare(p.name.size() - 6, 6, "weight") == 0 && p.value->cols() == 1) {
-      for (Eigen::Index i = 0; i < p.value->size(); ++i) {
-        p.value->data()[i] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
-      }
-    }
+  for (size_t i = 0; i < e_.num_layers(); ++i) {
+    if (e_.layer(i).spec().type != nn::LayerType::kBatchNorm) continue;
+    std::vector<nn::Param> bn;
+    e_.layer(i).CollectParams("", &bn);
+    Mat& gamma = *bn[0].value;
+    for (Eigen::Index k = 0; k < gamma.size(); ++k) gamma.data()[k] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
   }
+}
+
+const Mat& FcaModel::Masked(const Mat& obs) {
+  if (!options_.mask_history) return obs;
+  nn::EnsureShape(masked_, obs.rows(), obs.cols());
+  masked_ = obs;
+  masked_.topRows(in_dim_ / history_ * (history_ - 1)).setZero();
+  return masked_;
 }
 
 void FcaModel::FillAdversaryInput(const Mat& mu, const Mat& act, bool noisy) {
@@ -71,7 +109,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
                         act.cols() == obs.cols() && prev_act.cols() == obs.cols(),
                     "fca: actions must be ", act_dim_, "x", obs.cols());
   FcaLosses out;
-  const Mat& h = e_.Forward(obs, Mode::kTrain);
+  const Mat& h = e_.Forward(Masked(obs), Mode::kTrain);
   const Mat* emb = &h;  // what F sees
   const Mat* mu = &h;   // what D sees
   if (options_.bottleneck) {
@@ -139,7 +177,7 @@ FcaLosses FcaModel::Evaluate(const Mat& obs, const Mat& act, const Mat& prev_act
 }
 
 const Mat& FcaModel::Embed(const Mat& obs) {
-  const Mat& h = e_.Forward(obs, Mode::kEval);
+  const Mat& h = e_.Forward(Masked(obs), Mode::kEval);
   if (!options_.bottleneck) return h;
   bottleneck_.Forward(h, Mode::kEval, rng_);
   return bottleneck_.mu();

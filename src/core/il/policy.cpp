@@ -11,6 +11,18 @@ void PolicyInfo::Validate() const {
   COPYCAT_CHECK_ARG(act_dim >= 1, "policy.act_dim is ", act_dim, "; expected >= 1");
 }
 
+void HistoryWindow::Reset(const double* first_obs) {
+  for (int h = 0; h < history_; ++h) {
+    for (int i = 0; i < obs_dim_; ++i) window_(h * obs_dim_ + i, 0) = static_cast<nn::Scalar>(first_obs[i]);
+  }
+}
+
+void HistoryWindow::Push(const double* obs) {
+  const int keep = (history_ - 1) * obs_dim_;
+  for (int i = 0; i < keep; ++i) window_(i, 0) = window_(i + obs_dim_, 0);
+  for (int i = 0; i < obs_dim_; ++i) window_(keep + i, 0) = static_cast<nn::Scalar>(obs[i]);
+}
+
 void Normalizer::Apply(const nn::Mat& x, nn::Mat* out) const {
   nn::EnsureShape(*out, x.rows(), x.cols());
   *out = x.colwise() - mean.col(0);
@@ -18,7 +30,7 @@ void Normalizer::Apply(const nn::Mat& x, nn::Mat* out) const {
 }
 
 Policy::Policy(const PolicyInfo& info, const FcaOptions& options, uint64_t seed)
-    : info_((info.Validate(), info)), model_(info.input_dim(), info.act_dim, options, seed) {
+    : info_((info.Validate(), info)), model_(info.input_dim(), info.act_dim, options, seed, info.history) {
   normalizer_.mean.setZero(info.input_dim(), 1);
   normalizer_.std.setOnes(info.input_dim(), 1);
 }

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <zlib.h>
+
 #include "copycat/common/check.h"
 
 namespace copycat::nn {
@@ -112,8 +114,17 @@ std::string Checkpoint::Serialize() const {
   }
   Put<uint64_t>(out, blobs.size());
   for (const auto& [name, bytes] : blobs) {
+    // Blobs (simulator arenas) are mostly zeros: zlib level 1 makes them ~200x smaller.
+    uLongf packed_size = compressBound(bytes.size());
+    std::string packed(packed_size, '\0');
+    if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
+                  reinterpret_cast<const Bytef*>(bytes.data()), bytes.size(), 1) != Z_OK) {
+      throw std::runtime_error(StrCat("checkpoint: compressing blob '", name, "' failed"));
+    }
+    packed.resize(packed_size);
     PutString(out, name);
-    PutString(out, bytes);
+    Put<uint64_t>(out, bytes.size());
+    PutString(out, packed);
   }
   Put<uint64_t>(out, Fnv1a(out.data(), out.size()));
   return out;
@@ -129,8 +140,8 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
   char magic[sizeof(kMagic)];
   r.GetBytes(magic, sizeof(magic), "magic");
   const uint32_t version = r.Get<uint32_t>("version");
-  COPYCAT_CHECK_ARG(version == kCheckpointVersion, "checkpoint '", src, "': format version ", version,
-                    "; this build reads version ", kCheckpointVersion);
+  COPYCAT_CHECK_ARG(version == 1 || version == kCheckpointVersion, "checkpoint '", src, "': format version ",
+                    version, "; this build reads versions 1 to ", kCheckpointVersion);
   const uint32_t scalar_bytes = r.Get<uint32_t>("scalar size");
   COPYCAT_CHECK_ARG(scalar_bytes == sizeof(Scalar), "checkpoint '", src, "': stores ", scalar_bytes,
                     "-byte scalars; this build uses ", sizeof(Scalar));
@@ -158,7 +169,20 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
   const uint64_t nblobs = r.Get<uint64_t>("blob count");
   for (uint64_t i = 0; i < nblobs; ++i) {
     std::string name = r.GetString("blob name");
-    std::string bytes = r.GetString("blob bytes");
+    if (version == 1) {
+      c.blobs.emplace_back(std::move(name), r.GetString("blob bytes"));
+      continue;
+    }
+    const uint64_t raw_size = r.Get<uint64_t>("blob size");
+    const std::string packed = r.GetString("blob bytes");
+    COPYCAT_CHECK_ARG(raw_size < (uint64_t{1} << 34), "checkpoint '", src, "': blob '", name,
+                      "' claims an implausible size ", raw_size);
+    std::string bytes(raw_size, '\0');
+    uLongf out_size = raw_size;
+    const int rc = uncompress(reinterpret_cast<Bytef*>(bytes.data()), &out_size,
+                              reinterpret_cast<const Bytef*>(packed.data()), packed.size());
+    COPYCAT_CHECK_ARG(rc == Z_OK && out_size == raw_size, "checkpoint '", src, "': blob '", name,
+                      "' does not decompress to its recorded size");
     c.blobs.emplace_back(std::move(name), std::move(bytes));
   }
   COPYCAT_CHECK_ARG(r.pos() == payload_end, "checkpoint '", src, "': ", payload_end - r.pos(),

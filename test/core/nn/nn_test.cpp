@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #include "copycat/common/check.h"
@@ -208,6 +209,18 @@ TEST(Checkpoint, BadFilesFailWithClearErrors) {
   std::string version = good;
   version[12] = 9;  // the version field follows the 12 magic bytes
   EXPECT_NE(LoadError(version).find("format version 9"), std::string::npos);
+  // A blob whose compressed bytes were damaged is caught (the checksum is recomputed to
+  // reach the decompression check).
+  Checkpoint with_blob;
+  with_blob.kind = "test";
+  with_blob.blobs.emplace_back("state", std::string(10000, 'x'));
+  std::string bytes = with_blob.Serialize();
+  const std::string back_ok = with_blob.Serialize();
+  EXPECT_EQ(Checkpoint::Parse(back_ok, "ok").Blob("state"), std::string(10000, 'x'));
+  bytes[bytes.size() - 12] ^= 0x55;  // inside the compressed stream
+  const uint64_t sum = Fnv1a(bytes.data(), bytes.size() - 8);
+  std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
+  EXPECT_NE(LoadError(bytes).find("does not decompress"), std::string::npos) << LoadError(bytes);
   try {
     Checkpoint::Load(TempPath("does_not_exist.ckpt"));
     FAIL();

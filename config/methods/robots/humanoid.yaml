@@ -1,0 +1,4 @@
+# Per-robot adversary settings (paper Table 6): D learning rate and D embedding noise std.
+model:
+  adam_d: {lr: 0.0004, beta1: 0.5, beta2: 0.999}
+  d_noise_std: 1.5

@@ -1,0 +1,69 @@
+// Offline training of any method of the FCA family from demonstrations: windows, split by
+// trajectory, per-dimension normalisation, minibatch iterations with step learning-rate
+// decays, test loss, and the checkpoints the paper averages (from `keep_from` on).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "copycat/data/demonstrations.h"
+#include "copycat/il/policy.h"
+
+namespace copycat::il {
+
+struct TrainOptions {
+  std::string method = "fca";
+  FcaOptions model;
+  int history = 2;
+  int64_t iterations = 300000;
+  int batch = 64;
+  std::vector<int64_t> lr_milestones;  // empty: three decays, at 1/3, 2/3 and the end
+  double lr_gamma = 0.1;
+  double test_fraction = 0.2;
+  int64_t report_every = 5000;  // test loss and progress
+  int64_t keep_from = 280000;   // save a checkpoint every report_every from here on
+  uint64_t seed = 0;
+
+  template <typename Self, typename V>
+  static void Fields(Self& self, V& v) {
+    v("method", self.method);
+    v("model", self.model);
+    v("history", self.history);
+    v("iterations", self.iterations);
+    v("batch", self.batch);
+    v("lr_milestones", self.lr_milestones);
+    v("lr_gamma", self.lr_gamma);
+    v("test_fraction", self.test_fraction);
+    v("report_every", self.report_every);
+    v("keep_from", self.keep_from);
+    v("seed", self.seed);
+  }
+  void Validate() const;
+};
+
+struct TrainProgress {
+  int64_t iteration = 0;
+  FcaLosses train;        // of the last iteration
+  double test_bc = 0;     // squared error of a_t on the held-out trajectories (eval mode)
+  double elapsed_s = 0;
+};
+
+struct TrainResult {
+  std::vector<std::string> kept;  // checkpoint paths, in iteration order (the final one last)
+  double final_test_bc = 0;
+  int train_windows = 0, test_windows = 0;
+  double iterations_per_s = 0;
+};
+
+// Trains and writes `out` (the final policy) plus `<out minus .ckpt>.<iteration>.ckpt` for
+// iterations >= keep_from at every report. `progress` (optional) is called at each report.
+TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
+                  const std::function<void(const TrainProgress&)>& progress = nullptr);
+
+// The method names and the options each one implies on top of a base config.
+const std::vector<std::string>& MethodNames();
+void ApplyMethod(const std::string& method, FcaOptions* model);
+
+}  // namespace copycat::il

@@ -141,6 +141,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(core_tests copycat_core)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp)
+  target_link_libraries(il_tests copycat_core)
+
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
   target_link_libraries(rl_tests copycat_core)
 

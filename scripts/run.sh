@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The main job on a fresh Debian 12 machine: installs what is missing, builds, and runs
-# the default job. Today that is the robot table and the robots' self-check; it becomes
-# the default Hopper pipeline once the pipeline exists.
+# The main job on a fresh Debian 12 machine: installs what is missing, builds, checks the
+# robots, then runs the default Hopper pipeline in-process (record 20k expert transitions
+# with the shipped expert -> train BC-OH and FCA for 20k iterations each -> evaluate) and
+# prints its result table. Pass options through to `copycat pipeline`, e.g.
+#   bash scripts/run.sh --iterations 300000 --episodes 50
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
@@ -9,6 +11,5 @@ source "$here/env.sh"
 
 bash "$here/setup.sh" >&2
 copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
-"$copycat" envs
-echo
-"$copycat" envs --check
+"$copycat" envs --check >&2
+"$copycat" pipeline --env hopper --out "$COPYCAT_ROOT/runs/pipeline_hopper" "$@"

@@ -13,5 +13,6 @@ int RunTrainExpert(const std::vector<std::string>& args);
 int RunEvaluate(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
+int RunPipeline(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

@@ -21,6 +21,8 @@ const Command kCommands[] = {
      &copycat::cli::RunTrainExpert},
     {"record", "record expert demonstrations into a bag", &copycat::cli::RunRecord},
     {"train", "train an offline imitation method from a demonstration bag", &copycat::cli::RunTrain},
+    {"pipeline", "record -> train -> evaluate on one robot, in-process; prints the comparison",
+     &copycat::cli::RunPipeline},
     {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };

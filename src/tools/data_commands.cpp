@@ -1,11 +1,13 @@
 // `copycat record`: expert demonstrations into a bag (the same bag the recorder node writes).
 #include <iostream>
+#include <sstream>
 
 #include "cli_args.h"
 #include "commands.h"
 #include "copycat/common/check.h"
 #include "copycat/common/table.h"
 #include "copycat/common/paths.h"
+#include "copycat/eval/evaluate.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat_ros/demo_bag.h"
@@ -114,6 +116,89 @@ int RunTrain(const std::vector<std::string>& argv) {
   std::cout << Format("trained %s on %s: %d train / %d test windows, test loss %.4f, %.0f it/s -> %s\n",
                       method.c_str(), demos.env.robot.c_str(), result.train_windows, result.test_windows,
                       result.final_test_bc, result.iterations_per_s, args.Get("out").c_str());
+  return 0;
+}
+
+namespace {
+
+il::TrainOptions MethodOptions(const std::string& method, const std::string& robot, int64_t iterations,
+                               uint64_t seed) {
+  il::TrainOptions o = LoadOptionsFile<il::TrainOptions>(FindDataFile("config/methods/" + method + ".yaml"), "train");
+  const std::string robot_file = DataRoot() + "/config/methods/robots/" + robot + ".yaml";
+  if (FileExists(robot_file)) {
+    const il::FcaOptions r = LoadOptionsFile<il::FcaOptions>(robot_file, "model");
+    o.model.adam_d = r.adam_d;
+    o.model.d_noise_std = r.d_noise_std;
+  }
+  o.keep_from = o.keep_from * iterations / o.iterations;
+  o.report_every = std::max<int64_t>(1, o.report_every * iterations / o.iterations);
+  o.iterations = iterations;
+  o.seed = seed;
+  return o;
+}
+
+}  // namespace
+
+int RunPipeline(const std::vector<std::string>& argv) {
+  Args args("pipeline",
+            "The default job, in-process: record expert demonstrations (paper protocol), train\n"
+            "offline methods on them, evaluate each and the expert, and print the comparison.\n"
+            "Everything goes under --out.",
+            {{"env", "robot", true, "hopper"},
+             {"expert", "expert checkpoint", true, "experts/<robot>/expert.ckpt"},
+             {"transitions", "demonstration size", true, "20000"},
+             {"methods", "comma-separated methods", true, "bc_oh,fca"},
+             {"iterations", "training iterations per method (the paper: 300000)", true, "20000"},
+             {"episodes", "evaluation episodes", true, "10"},
+             {"seed", "random seed", true, "0"},
+             {"out", "output directory", true, "runs/pipeline"}});
+  args.Parse(argv);
+  if (args.help()) {
+    std::cout << args.Usage();
+    return 0;
+  }
+  const std::string robot = args.Get("env"), out = args.Get("out");
+  const std::string expert_path =
+      args.Has("expert") ? args.Get("expert") : FindDataFile("experts/" + robot + "/expert.ckpt");
+  const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
+  const int episodes = static_cast<int>(args.GetInt("episodes"));
+  MakeDirs(out);
+
+  auto expert = rl::Expert::Load(expert_path);
+  COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat pipeline: expert '", expert_path, "' is for '",
+                    expert->robot(), "'");
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.clip_actions = true;
+  ExpertPolicy policy(*expert);
+  data::DemoSet recorded = data::Record(env, policy, args.GetInt("transitions"), seed);
+  recorded.expert_checksum = expert->checksum();
+  recorded.expert_path = expert_path;
+  const std::string bag = out + "/demos.bag";
+  copycat_ros::WriteDemoBag(bag, recorded);
+  const data::DemoSet demos = copycat_ros::ReadDemoBag(bag);
+  std::cerr << Format("pipeline: recorded %lld transitions in %zu episodes -> %s\n",
+                      static_cast<long long>(demos.transitions()), demos.episodes.size(), bag.c_str());
+
+  const eval::Evaluation expert_eval = eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, seed, 2);
+  Table table({"method", "return (paper protocol)", "normalized return", "test loss a_t", "train it/s"});
+  table.AddRow({"expert (TRPO)", Format("%.1f ± %.1f", expert_eval.stats.mean, expert_eval.stats.std), "1.000", "-", "-"});
+  std::stringstream methods(args.Get("methods"));
+  for (std::string m; std::getline(methods, m, ',');) {
+    const il::TrainOptions o = MethodOptions(m, robot, args.GetInt("iterations"), seed);
+    const std::string ckpt = out + "/" + m + ".ckpt";
+    std::cerr << "pipeline: training " << m << " (" << o.iterations << " iterations) ..." << std::endl;
+    const il::TrainResult r = il::Train(demos, o, ckpt);
+    const eval::Evaluation ev = eval::EvaluateCheckpoint(ckpt, sim::Protocol::kPaper, episodes, seed, 2);
+    table.AddRow({m, Format("%.1f ± %.1f", ev.stats.mean, ev.stats.std),
+                  Format("%.3f", ev.stats.mean / expert_eval.stats.mean), Format("%.4f", r.final_test_bc),
+                  Format("%.0f", r.iterations_per_s)});
+  }
+  std::cout << Format("## %s: %lld demonstration transitions, %lld iterations per method, %d evaluation episodes, seed %llu\n\n",
+                      robot.c_str(), static_cast<long long>(demos.transitions()),
+                      static_cast<long long>(args.GetInt("iterations")), episodes,
+                      static_cast<unsigned long long>(seed))
+            << table.ToMarkdown();
   return 0;
 }
 

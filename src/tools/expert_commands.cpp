@@ -14,7 +14,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
-#include "copycat/eval/rollout.h"
+#include "copycat/eval/evaluate.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/trpo.h"
 
@@ -49,24 +49,6 @@ std::string Eta(double seconds) {
 
 namespace {
 
-class ExpertActor : public eval::Actor {
- public:
-  explicit ExpertActor(const std::string& path) : expert_(rl::Expert::Load(path)) {}
-  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
-  void Act(const sim::Env& env, double* action) override {
-    env.Observe(sim::ObsMode::kFull, obs_.data());
-    expert_->Act(obs_.data(), action);
-  }
-
- private:
-  std::unique_ptr<rl::Expert> expert_;
-  std::vector<double> obs_;
-};
-
-}  // namespace
-
-namespace {
-
 // Mean deterministic return of an expert file under the paper protocol (model selection).
 double PaperReturn(const std::string& expert_path, const std::string& robot, int episodes) {
   sim::EnvOptions env;
@@ -74,7 +56,7 @@ double PaperReturn(const std::string& expert_path, const std::string& robot, int
   env.protocol = sim::Protocol::kPaper;
   env.clip_actions = true;
   const auto results = eval::RunEpisodes(env, episodes, /*seed=*/999, 1,
-                                         [&] { return std::make_unique<ExpertActor>(expert_path); });
+                                         [&] { return eval::MakeActor(expert_path); });
   return eval::Summarize(results).mean;
 }
 
@@ -194,38 +176,6 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   return 0;
 }
 
-namespace {
-
-// An imitation policy on its observation mode with the history window.
-class HistoryActor : public eval::Actor {
- public:
-  explicit HistoryActor(const std::string& path) : policy_(il::Policy::Load(path)) {}
-  void BeginEpisode(const sim::Env& env) override {
-    obs_.resize(env.obs_dim(policy_->info().obs_mode));
-    window_ = std::make_unique<il::HistoryWindow>(policy_->info().history, policy_->info().obs_dim);
-    env.Observe(policy_->info().obs_mode, obs_.data());
-    window_->Reset(obs_.data());
-    first_ = true;
-  }
-  void Act(const sim::Env& env, double* action) override {
-    if (!first_) {
-      env.Observe(policy_->info().obs_mode, obs_.data());
-      window_->Push(obs_.data());
-    }
-    first_ = false;
-    const nn::Mat& a = policy_->Act(window_->window());
-    for (int i = 0; i < a.rows(); ++i) action[i] = a(i, 0);
-  }
-
- private:
-  std::unique_ptr<il::Policy> policy_;
-  std::unique_ptr<il::HistoryWindow> window_;
-  std::vector<double> obs_;
-  bool first_ = true;
-};
-
-}  // namespace
-
 int RunEvaluate(const std::vector<std::string>& argv) {
   Args args("evaluate",
             "Rolls a policy out (deterministic actions) and reports its return. Episode e is\n"
@@ -246,28 +196,17 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   }
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
   const std::string path = args.Get("policy");
-  const nn::Checkpoint probe = nn::Checkpoint::Load(path);
-  const bool is_expert = probe.kind == "expert/trpo";
-  COPYCAT_CHECK_ARG(is_expert || probe.kind.rfind("policy/", 0) == 0, "copycat evaluate: '", path, "' holds '",
-                    probe.kind, "'; expected an expert (expert/trpo) or an imitation policy (policy/*)");
-  const std::string robot = is_expert ? rl::Expert::Load(path)->robot() : il::Policy::Load(path)->info().robot;
-  if (args.Has("env")) {
-    COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot,
-                      "', not '", args.Get("env"), "'");
-  }
-  sim::EnvOptions env;
-  env.robot = robot;
-  env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
-  env.clip_actions = true;
   const int episodes = static_cast<int>(args.GetInt("episodes"));
-  COPYCAT_CHECK_ARG(episodes >= 1, "copycat evaluate: --episodes is ", episodes, "; expected >= 1");
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
-  const auto results = eval::RunEpisodes(env, episodes, seed, static_cast<int>(args.GetInt("threads")),
-                                         [&]() -> std::unique_ptr<eval::Actor> {
-                                           if (is_expert) return std::make_unique<ExpertActor>(path);
-                                           return std::make_unique<HistoryActor>(path);
-                                         });
-  const eval::ReturnStats s = eval::Summarize(results);
+  const eval::Evaluation ev =
+      eval::EvaluateCheckpoint(path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"), episodes,
+                               seed, static_cast<int>(args.GetInt("threads")));
+  const std::string& robot = ev.robot;
+  if (args.Has("env")) {
+    COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
+                      args.Get("env"), "'");
+  }
+  const eval::ReturnStats& s = ev.stats;
   if (args.Has("json")) {
     std::cout << Format("{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
                         "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "

@@ -1,0 +1,27 @@
+// Evaluating a checkpoint, whatever it holds: a TRPO expert (full observation) or an
+// imitation policy (its observation window, edge-padded at the episode start). Actions are
+// clipped to the bounds.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "copycat/eval/rollout.h"
+
+namespace copycat::eval {
+
+struct Evaluation {
+  std::string robot;
+  std::string kind;  // "expert/trpo" or "policy/<method>"
+  ReturnStats stats;
+  std::vector<EpisodeResult> episodes;
+};
+
+// Throws InvalidArgument for a checkpoint of another kind (naming it).
+Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
+                              int threads);
+
+// One actor for the checkpoint at `path` (loaded per call: one per worker thread).
+std::unique_ptr<Actor> MakeActor(const std::string& path);
+
+}  // namespace copycat::eval

@@ -1,0 +1,86 @@
+#include "copycat/eval/evaluate.h"
+
+#include "copycat/common/check.h"
+#include "copycat/il/policy.h"
+#include "copycat/rl/trpo.h"
+
+namespace copycat::eval {
+namespace {
+
+class ExpertActor : public Actor {
+ public:
+  explicit ExpertActor(const std::string& path) : expert_(rl::Expert::Load(path)) {}
+  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
+  void Act(const sim::Env& env, double* action) override {
+    env.Observe(sim::ObsMode::kFull, obs_.data());
+    expert_->Act(obs_.data(), action);
+  }
+
+ private:
+  std::unique_ptr<rl::Expert> expert_;
+  std::vector<double> obs_;
+};
+
+class HistoryActor : public Actor {
+ public:
+  explicit HistoryActor(const std::string& path) : policy_(il::Policy::Load(path)) {}
+  void BeginEpisode(const sim::Env& env) override {
+    const il::PolicyInfo& info = policy_->info();
+    COPYCAT_CHECK_ARG(env.obs_dim(info.obs_mode) == info.obs_dim, "policy expects ", info.obs_dim,
+                      " observation values; ", env.spec().name, " gives ", env.obs_dim(info.obs_mode));
+    obs_.resize(info.obs_dim);
+    window_ = std::make_unique<il::HistoryWindow>(info.history, info.obs_dim);
+    env.Observe(info.obs_mode, obs_.data());
+    window_->Reset(obs_.data());
+    first_ = true;
+  }
+  void Act(const sim::Env& env, double* action) override {
+    if (!first_) {
+      env.Observe(policy_->info().obs_mode, obs_.data());
+      window_->Push(obs_.data());
+    }
+    first_ = false;
+    const nn::Mat& a = policy_->Act(window_->window());
+    for (Eigen::Index i = 0; i < a.rows(); ++i) action[i] = a(i, 0);
+  }
+
+ private:
+  std::unique_ptr<il::Policy> policy_;
+  std::unique_ptr<il::HistoryWindow> window_;
+  std::vector<double> obs_;
+  bool first_ = true;
+};
+
+}  // namespace
+
+std::unique_ptr<Actor> MakeActor(const std::string& path) {
+  const nn::Checkpoint c = nn::Checkpoint::Load(path);
+  if (c.kind == "expert/trpo") return std::make_unique<ExpertActor>(path);
+  if (c.kind.rfind("policy/", 0) == 0) return std::make_unique<HistoryActor>(path);
+  throw InvalidArgument(StrCat("checkpoint '", path, "' holds '", c.kind,
+                               "'; expected an expert (expert/trpo) or an imitation policy (policy/*)"));
+}
+
+Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
+                              int threads) {
+  COPYCAT_CHECK_ARG(episodes >= 1, "evaluate: episodes is ", episodes, "; expected >= 1");
+  const nn::Checkpoint c = nn::Checkpoint::Load(path);
+  Evaluation ev;
+  ev.kind = c.kind;
+  if (c.kind == "expert/trpo") {
+    ev.robot = rl::Expert::Load(path)->robot();
+  } else {
+    COPYCAT_CHECK_ARG(c.kind.rfind("policy/", 0) == 0, "checkpoint '", path, "' holds '", c.kind,
+                      "'; expected an expert (expert/trpo) or an imitation policy (policy/*)");
+    ev.robot = il::Policy::FromCheckpoint(c)->info().robot;
+  }
+  sim::EnvOptions env;
+  env.robot = ev.robot;
+  env.protocol = protocol;
+  env.clip_actions = true;
+  ev.episodes = RunEpisodes(env, episodes, seed, threads, [&] { return MakeActor(path); });
+  ev.stats = Summarize(ev.episodes);
+  return ev;
+}
+
+}  // namespace copycat::eval

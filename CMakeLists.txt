@@ -173,7 +173,8 @@ if(CATKIN_ENABLE_TESTING)
   # The command line, end to end.
   catkin_add_gtest(cli_tests test/gtest_main.cpp test/core/cli_test.cpp)
   target_link_libraries(cli_tests copycat_core)
-  target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>")
+  target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>"
+                                              COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_tests copycat)
 endif()
 

@@ -89,4 +89,26 @@ TEST(Cli, BadInputIsAClearErrorOnStderr) {
   EXPECT_EQ(Copycat("frobnicate").code, 2);
 }
 
+TEST(Cli, RecordTrainEvaluateChain) {
+  const std::string dir = ::testing::TempDir() + "/cli_chain";
+  const std::string expert = std::string(COPYCAT_SOURCE_DIR) + "/experts/hopper/expert.ckpt";
+  CliRun r = Copycat("record --env hopper --expert " + expert + " --transitions 300 --seed 1 --out " + dir + "/d.bag");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("recorded hopper"), std::string::npos);
+  r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 200 --out " + dir + "/p.ckpt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"policy\"", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"robot\": \"hopper\""), std::string::npos);
+  // Bad inputs: an unknown method, a missing bag, an expert for another robot.
+  r = Copycat("train --method gail --demos " + dir + "/d.bag");
+  EXPECT_NE(r.err.find("config/methods/gail.yaml"), std::string::npos) << r.err;
+  r = Copycat("train --method fca --demos " + dir + "/nope.bag");
+  EXPECT_NE(r.err.find("nope.bag"), std::string::npos) << r.err;
+  r = Copycat("record --env walker2d --expert " + expert + " --out " + dir + "/w.bag");
+  EXPECT_NE(r.err.find("is for 'hopper'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.code, 1);
+}
+
 }  // namespace

@@ -49,7 +49,7 @@ def main(root):
     lines = [
         "# Shipped TRPO experts",
         "",
-        "Each expert was trained by `scripts/train_experts.sh` (`copycat train-expert --env <robot>`",
+        "Each expert was trained by the stages of `scripts/train_experts.sh` (`copycat train-expert`",
         "with `config/experts/<robot>.yaml`: gym protocol, full state, actions clipped to the",
         "bounds, seed 0) and evaluated with",
         "`copycat evaluate --policy experts/<robot>/expert.ckpt --protocol {paper,gym} --episodes 50 --seed 0 --json`",

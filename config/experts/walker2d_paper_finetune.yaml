@@ -9,7 +9,7 @@ trpo:
   num_envs: 16
   threads: 2
   steps_per_iteration: 8192
-  total_env_steps: 4000000
+  total_env_steps: 8000000
   gamma: 0.9975
   lambda: 0.995
   max_kl: 0.01

@@ -12,6 +12,18 @@ import sys
 PAPER_ROW = {"ant": 2348, "hopper": 1780, "humanoid": 4963, "reacher": -10, "walker2d": 2428,
              "half_cheetah": 1336}
 BASELINES_1M = {"hopper": 1912.9, "walker2d": 2342.6, "half_cheetah": 1289.7, "reacher": -4.82}
+NOTES = {
+    "hopper": "The gym-trained stage alone reached 1753.5 ± 1.6 (paper, 50 episodes) at 2M steps and "
+              "1758.3 ± 2.9 (20 episodes) at 3M; the paper-protocol fine-tune lifted it over the row.",
+    "walker2d": "The gym-trained stage gave 2070.2 ± 21.3 under the paper protocol (50 episodes); the two "
+                "fine-tune stages lifted it to the value above, 93% of the row. Not reached with the compute "
+                "here; next: longer gym training or a larger policy.",
+    "reacher": "Trained on gym's 50-step episodes, the expert oscillates in the paper protocol's 1000-step "
+               "episodes (large spread). A paper-protocol fine-tune (config/experts/reacher_paper_finetune.yaml, "
+               "2M steps, experts/reacher_finetune/) gave -15.8 ± 11.0 (50 episodes): not better, not shipped.",
+    "humanoid": "3M steps only (compute budget of this session). TRPO is weak on Humanoid (Tianshou reports "
+                "810 at 1M steps); the paper's 4963 needs a much stronger expert.",
+}
 ORDER = ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]
 # Training stages behind each shipped expert (experts/<robot>/expert.ckpt): directory and config.
 STAGES = {
@@ -97,6 +109,9 @@ def main(root):
                     f"(by a 5-episode paper-protocol check at every checkpoint). Paper protocol: "
                     f"{fmt(ev['paper'])} (min {ev['paper']['min_return']:.1f}, mean length "
                     f"{ev['paper']['mean_length']:.0f}); gym protocol: {fmt(ev['gym'])}.")
+        if robot in NOTES:
+            card.append("")
+            card.append(NOTES[robot])
         card.append("")
         cards.append("\n".join(card))
     lines.append("")

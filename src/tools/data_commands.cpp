@@ -85,25 +85,10 @@ int RunTrain(const std::vector<std::string>& argv) {
   }
   COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
   const std::string method = args.Get("method");
-  const std::string config = args.Has("config") ? args.Get("config") : FindDataFile("config/methods/" + method + ".yaml");
-  il::TrainOptions o = LoadOptionsFile<il::TrainOptions>(config, "train");
-  COPYCAT_CHECK_ARG(o.method == method || args.Has("config"), "copycat train: config '", config, "' is for method '",
-                    o.method, "', not '", method, "'");
-  if (!args.Has("config")) o.method = method;
   const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
   COPYCAT_CHECK_ARG(!demos.episodes.empty(), "copycat train: bag '", args.Get("demos"), "' holds no finished episode");
-  const std::string robot_file = DataRoot() + "/config/methods/robots/" + demos.env.robot + ".yaml";
-  if (FileExists(robot_file)) {
-    const il::FcaOptions robot = LoadOptionsFile<il::FcaOptions>(robot_file, "model");
-    o.model.adam_d = robot.adam_d;
-    o.model.d_noise_std = robot.d_noise_std;
-  }
-  if (args.Has("iterations")) {
-    const int64_t n = args.GetInt("iterations");
-    o.keep_from = o.keep_from * n / o.iterations;
-    o.report_every = std::max<int64_t>(1, o.report_every * n / o.iterations);
-    o.iterations = n;
-  }
+  il::TrainOptions o = il::ResolveTrainOptions(method, args.Get("config"), demos.env.robot,
+                                               args.Has("iterations") ? args.GetInt("iterations") : 0);
   if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
   MakeParentDirs(args.Get("out"));
   const auto result = il::Train(demos, o, args.Get("out"), [&](const il::TrainProgress& p) {
@@ -118,26 +103,6 @@ int RunTrain(const std::vector<std::string>& argv) {
                       result.final_test_bc, result.iterations_per_s, args.Get("out").c_str());
   return 0;
 }
-
-namespace {
-
-il::TrainOptions MethodOptions(const std::string& method, const std::string& robot, int64_t iterations,
-                               uint64_t seed) {
-  il::TrainOptions o = LoadOptionsFile<il::TrainOptions>(FindDataFile("config/methods/" + method + ".yaml"), "train");
-  const std::string robot_file = DataRoot() + "/config/methods/robots/" + robot + ".yaml";
-  if (FileExists(robot_file)) {
-    const il::FcaOptions r = LoadOptionsFile<il::FcaOptions>(robot_file, "model");
-    o.model.adam_d = r.adam_d;
-    o.model.d_noise_std = r.d_noise_std;
-  }
-  o.keep_from = o.keep_from * iterations / o.iterations;
-  o.report_every = std::max<int64_t>(1, o.report_every * iterations / o.iterations);
-  o.iterations = iterations;
-  o.seed = seed;
-  return o;
-}
-
-}  // namespace
 
 int RunPipeline(const std::vector<std::string>& argv) {
   Args args("pipeline",
@@ -185,7 +150,8 @@ int RunPipeline(const std::vector<std::string>& argv) {
   table.AddRow({"expert (TRPO)", Format("%.1f ± %.1f", expert_eval.stats.mean, expert_eval.stats.std), "1.000", "-", "-"});
   std::stringstream methods(args.Get("methods"));
   for (std::string m; std::getline(methods, m, ',');) {
-    const il::TrainOptions o = MethodOptions(m, robot, args.GetInt("iterations"), seed);
+    il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, args.GetInt("iterations"));
+    o.seed = seed;
     const std::string ckpt = out + "/" + m + ".ckpt";
     std::cerr << "pipeline: training " << m << " (" << o.iterations << " iterations) ..." << std::endl;
     const il::TrainResult r = il::Train(demos, o, ckpt);

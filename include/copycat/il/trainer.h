@@ -62,6 +62,12 @@ struct TrainResult {
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress = nullptr);
 
+// The options of `method` from `config` (empty: config/methods/<method>.yaml), with the
+// robot's adversary settings (paper Table 6, config/methods/robots/<robot>.yaml) and, if
+// iterations > 0, that budget (keep_from and report_every scale with it).
+TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config, const std::string& robot,
+                                 int64_t iterations);
+
 // The method names and the options each one implies on top of a base config.
 const std::vector<std::string>& MethodNames();
 void ApplyMethod(const std::string& method, FcaOptions* model);

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "copycat/common/check.h"
+#include "copycat/common/paths.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/data/windows.h"
 #include "copycat/nn/loss.h"
@@ -36,6 +37,28 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   std::string names;
   for (const auto& n : MethodNames()) names += (names.empty() ? "" : ", ") + n;
   throw InvalidArgument(StrCat("unknown method '", m, "'; expected one of: ", names));
+}
+
+TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config, const std::string& robot,
+                                 int64_t iterations) {
+  const std::string path = config.empty() ? FindDataFile("config/methods/" + method + ".yaml") : config;
+  TrainOptions o = LoadOptionsFile<TrainOptions>(path, "train");
+  COPYCAT_CHECK_ARG(o.method == method || !config.empty(), "config '", path, "' is for method '", o.method,
+                    "', not '", method, "'");
+  o.method = method;
+  const std::string robot_file = DataRoot() + "/config/methods/robots/" + robot + ".yaml";
+  if (FileExists(robot_file)) {
+    const FcaOptions r = LoadOptionsFile<FcaOptions>(robot_file, "model");
+    o.model.adam_d = r.adam_d;
+    o.model.d_noise_std = r.d_noise_std;
+  }
+  if (iterations > 0) {
+    o.keep_from = o.keep_from * iterations / o.iterations;
+    o.report_every = std::max<int64_t>(1, o.report_every * iterations / o.iterations);
+    o.iterations = iterations;
+  }
+  o.Validate();
+  return o;
 }
 
 void TrainOptions::Validate() const {

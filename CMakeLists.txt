@@ -178,6 +178,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(cli_tests copycat)
 endif()
 
-install(PROGRAMS scripts/build.sh scripts/env.sh scripts/plot_curve.py scripts/setup.sh scripts/summarize_tests.py
+install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts/plot_curve.py scripts/run.sh
+                 scripts/setup.sh scripts/summarize_tests.py scripts/train_experts.sh
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

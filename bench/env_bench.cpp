@@ -21,8 +21,8 @@ using sim::Protocol;
 // reset and to which state, so that the raw side replays exactly the same physics.
 struct Workload {
   int steps = 0;
-  std::vector<double> actions;          // steps x nu
-  std::vector<int> reset_before_step;   // 1 where the wrapper reset before this step
+  std::vector<double> actions;                 // steps x nu
+  std::vector<int> reset_before_step;          // 1 where the wrapper reset before this step
   std::vector<double> reset_qpos, reset_qvel;  // one per reset, in order (first = initial)
 };
 
@@ -127,8 +127,7 @@ OverheadRow MeasureOverhead(const EnvOptions& options, const EnvBenchOptions& o)
 }
 
 // Total env steps/s of a VecEnv with `threads` threads.
-double VecStepsPerSecond(const EnvOptions& options, int num_envs, int threads, int rounds,
-                         uint64_t seed) {
+double VecStepsPerSecond(const EnvOptions& options, int num_envs, int threads, int rounds, uint64_t seed) {
   sim::VecEnv vec(options, num_envs, threads, /*auto_reset=*/true);
   vec.Reset(seed);
   const int nu = vec.action_dim();
@@ -174,8 +173,8 @@ int RunEnvBench(const EnvBenchOptions& o, std::ostream& out, std::ostream& log) 
   out << "## Environment wrapper vs raw mj_step (same model, same actions, same resets)\n\n"
       << overhead.ToMarkdown() << "\n";
 
-  Table vec({"robot", "copies", "1 thread steps/s", "2 threads steps/s", "speed-up (median)",
-             "speed-up min..max"});
+  Table vec(
+      {"robot", "copies", "1 thread steps/s", "2 threads steps/s", "speed-up (median)", "speed-up min..max"});
   double headline_speedup = 0.0;
   constexpr int kCopies = 16;
   for (const auto& robot : robots) {
@@ -196,13 +195,11 @@ int RunEnvBench(const EnvBenchOptions& o, std::ostream& out, std::ostream& log) 
     }
     const double speedup = Median(speedups);
     if (robot == "hopper" || headline_speedup == 0.0) headline_speedup = speedup;
-    vec.AddRow({robot, std::to_string(kCopies), Format("%.0f", Median(one)),
-                Format("%.0f", Median(two)), Format("%.2f", speedup),
-                Format("%.2f..%.2f", Min(speedups), Max(speedups))});
+    vec.AddRow({robot, std::to_string(kCopies), Format("%.0f", Median(one)), Format("%.0f", Median(two)),
+                Format("%.2f", speedup), Format("%.2f..%.2f", Min(speedups), Max(speedups))});
   }
   out << "## Vectorised runner, paper protocol: 2 threads vs 1\n\n" << vec.ToMarkdown() << "\n";
-  out << Format("RESULT env_overhead_worst_ratio=%.3f vec_speedup_2t=%.2f\n", worst,
-                headline_speedup);
+  out << Format("RESULT env_overhead_worst_ratio=%.3f vec_speedup_2t=%.2f\n", worst, headline_speedup);
   return 0;
 }
 

@@ -12,7 +12,7 @@ struct EnvBenchOptions {
   double seconds = 0.5;  // per measured side and repeat
   int repeats = 5;       // alternating wrapper/raw repeats; medians are reported
   uint64_t seed = 0;
-  std::string robots;    // comma-separated; empty = all
+  std::string robots;  // comma-separated; empty = all
 };
 
 // Writes tables and a final `RESULT env_overhead_worst_ratio=<x> vec_speedup_2t=<y>` line

@@ -128,8 +128,8 @@ double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, d
                 const std::string& key, std::string* json) {
   const std::string script = FindDataFile("bench/torch_peer.py");
   std::string cmd = unset_openblas_env ? "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " : "";
-  cmd += "/usr/bin/python3 " + script + " --mode " + mode + " --threads " +
-         std::to_string(threads) + " --seconds " + std::to_string(seconds) + " 2>/dev/null";
+  cmd += "/usr/bin/python3 " + script + " --mode " + mode + " --threads " + std::to_string(threads) +
+         " --seconds " + std::to_string(seconds) + " 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return 0;
   std::string text;
@@ -171,8 +171,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
       const double b = TorchRun("bc_oh", c.threads, c.unset_env, o.seconds, "iters_per_s", nullptr);
       const double p99 = TorchRun("infer", c.threads, c.unset_env, o.seconds, "p99_us", nullptr);
       const double p50 = TorchRun("infer", c.threads, c.unset_env, 1.0, "p50_us", nullptr);
-      torch_table.AddRow({c.Describe(), Format("%.1f", f), Format("%.1f", b), Format("%.0f", p50),
-                          Format("%.0f", p99)});
+      torch_table.AddRow(
+          {c.Describe(), Format("%.1f", f), Format("%.1f", b), Format("%.0f", p50), Format("%.0f", p99)});
       if (f > torch_fca) torch_fca = f, best_fca = c;
       if (b > torch_bc) torch_bc = b, best_bc = c;
       if (p99 > 0 && p99 < torch_p99) torch_p99 = p99, torch_p50 = p50, best_infer = c;
@@ -184,9 +184,13 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   for (int r = 0; r < o.repeats; ++r) {
     log << "bench nn: repeat " << r + 1 << "/" << o.repeats << " ..." << std::endl;
     ours_fca.push_back(OursItersPerSecond(FcaConfig(), o.seconds));
-    if (o.torch) peer_fca.push_back(TorchRun("fca", best_fca.threads, best_fca.unset_env, o.seconds, "iters_per_s", nullptr));
+    if (o.torch)
+      peer_fca.push_back(
+          TorchRun("fca", best_fca.threads, best_fca.unset_env, o.seconds, "iters_per_s", nullptr));
     ours_bc.push_back(OursItersPerSecond(BcConfig(), o.seconds));
-    if (o.torch) peer_bc.push_back(TorchRun("bc_oh", best_bc.threads, best_bc.unset_env, o.seconds, "iters_per_s", nullptr));
+    if (o.torch)
+      peer_bc.push_back(
+          TorchRun("bc_oh", best_bc.threads, best_bc.unset_env, o.seconds, "iters_per_s", nullptr));
   }
   double p50 = 0, p99 = 0;
   OursInference(o.seconds, &p50, &p99);
@@ -197,23 +201,31 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
 
   out << "## Neural-network core vs PyTorch (Hopper sizes: in 10, act 3, batch 64, width 300)\n\n";
   if (o.torch) out << "PyTorch configurations tried (one run each):\n\n" << torch_table.ToMarkdown() << "\n";
-  Table t({"iteration", "ours it/s (1 thread)", "PyTorch it/s (best config)", "speed-up",
-           "ours GFLOP/s", "fraction of GEMM rate", "GEMM MFLOP/iter"});
-  t.AddRow({"FCA (D step + E/F step, bottleneck)", Format("%.0f [%.0f..%.0f]", fca, Min(ours_fca), Max(ours_fca)),
-            o.torch ? Format("%.1f [%.1f..%.1f] (%s)", tf, Min(peer_fca), Max(peer_fca), best_fca.Describe().c_str()) : "-",
-            o.torch ? Format("%.2f", fca / tf) : "-", Format("%.1f", fca_gflops),
-            Format("%.2f", fca_gflops / gemm), Format("%.1f", fca_flops / 1e6)});
+  Table t({"iteration", "ours it/s (1 thread)", "PyTorch it/s (best config)", "speed-up", "ours GFLOP/s",
+           "fraction of GEMM rate", "GEMM MFLOP/iter"});
+  t.AddRow(
+      {"FCA (D step + E/F step, bottleneck)", Format("%.0f [%.0f..%.0f]", fca, Min(ours_fca), Max(ours_fca)),
+       o.torch
+           ? Format("%.1f [%.1f..%.1f] (%s)", tf, Min(peer_fca), Max(peer_fca), best_fca.Describe().c_str())
+           : "-",
+       o.torch ? Format("%.2f", fca / tf) : "-", Format("%.1f", fca_gflops),
+       Format("%.2f", fca_gflops / gemm), Format("%.1f", fca_flops / 1e6)});
   t.AddRow({"BC-OH (E/F step)", Format("%.0f [%.0f..%.0f]", bc, Min(ours_bc), Max(ours_bc)),
-            o.torch ? Format("%.1f [%.1f..%.1f] (%s)", tb, Min(peer_bc), Max(peer_bc), best_bc.Describe().c_str()) : "-",
+            o.torch
+                ? Format("%.1f [%.1f..%.1f] (%s)", tb, Min(peer_bc), Max(peer_bc), best_bc.Describe().c_str())
+                : "-",
             o.torch ? Format("%.2f", bc / tb) : "-", Format("%.1f", bc_gflops),
             Format("%.2f", bc_gflops / gemm), Format("%.1f", bc_flops / 1e6)});
   out << t.ToMarkdown() << "\n";
   out << Format("Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s\n\n", gemm);
   out << Format("Policy inference at batch 1 (E eval + F): ours p50 %.1f us, p99 %.1f us", p50, p99);
-  if (o.torch) out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99, best_infer.Describe().c_str());
+  if (o.torch)
+    out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99,
+                  best_infer.Describe().c_str());
   out << "\n\n";
-  out << Format("RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f\n",
-                o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99);
+  out << Format(
+      "RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f\n",
+      o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99);
   return 0;
 }
 

@@ -37,7 +37,8 @@ double EvaluatePaper(rl::GaussianPolicy& pi, int episodes, sim::Protocol protoco
   env.protocol = protocol;
   env.clip_actions = true;
   // One thread: the actor shares the trainer's policy object.
-  const auto results = eval::RunEpisodes(env, episodes, 1234, 1, [&] { return std::make_unique<PolicyActor>(pi); });
+  const auto results =
+      eval::RunEpisodes(env, episodes, 1234, 1, [&] { return std::make_unique<PolicyActor>(pi); });
   return eval::Summarize(results).mean;
 }
 
@@ -49,7 +50,8 @@ int RunTrpoBench(const TrpoBenchOptions& o, std::ostream& out, std::ostream& log
       LoadOptionsFile<rl::TrpoOptions>(FindDataFile("config/experts/hopper.yaml"), "trpo");
   const rl::TrpoOptions stage2 =
       LoadOptionsFile<rl::TrpoOptions>(FindDataFile("config/experts/hopper_paper_finetune.yaml"), "trpo");
-  Table curve({"stage", "env steps", "train wall min", "batch return (stochastic)", "deterministic paper return"});
+  Table curve(
+      {"stage", "env steps", "train wall min", "batch return (stochastic)", "deterministic paper return"});
   double train_s = 0, minutes_to_row = -1, last_batch = std::nan("");
   const std::string tmp = "/tmp/copycat_bench_trpo_stage1.ckpt";
   auto run = [&](rl::Trpo& trpo, const char* stage, int64_t budget_steps, int eval_every) {
@@ -65,8 +67,8 @@ int RunTrpoBench(const TrpoBenchOptions& o, std::ostream& out, std::ostream& log
                     static_cast<long long>(s.env_steps), train_s / 60, last_batch, paper);
       const bool reached = paper >= kPaperHopperRow;
       if (s.env_steps >= next_mark || reached) {
-        curve.AddRow({stage, std::to_string(s.env_steps), Format("%.2f", train_s / 60), Format("%.0f", last_batch),
-                      Format("%.0f", paper)});
+        curve.AddRow({stage, std::to_string(s.env_steps), Format("%.2f", train_s / 60),
+                      Format("%.0f", last_batch), Format("%.0f", paper)});
         next_mark += 500000;
       }
       if (reached) {
@@ -101,7 +103,8 @@ int RunTrpoBench(const TrpoBenchOptions& o, std::ostream& out, std::ostream& log
                 kBaselinesHopper1M)
       << Format("Paper RL-expert row (paper protocol): %.0f; %s of training (%lld + %lld env steps).\n\n",
                 kPaperHopperRow,
-                minutes_to_row < 0 ? "not reached within the budget" : Format("reached after %.2f min", minutes_to_row).c_str(),
+                minutes_to_row < 0 ? "not reached within the budget"
+                                   : Format("reached after %.2f min", minutes_to_row).c_str(),
                 static_cast<long long>(steps1), static_cast<long long>(steps2))
       << Format("RESULT trpo_env_steps_per_s=%.0f hopper_minutes_to_paper_row=%.2f\n", sps, minutes_to_row);
   return 0;

@@ -14,8 +14,7 @@ copycat_imitation::Observation MakeObservationMsg(const copycat::sim::Env& env, 
                                                   const ros::Time& stamp);
 copycat_imitation::FullState MakeFullStateMsg(const copycat::sim::Env& env, uint32_t episode,
                                               const ros::Time& stamp);
-copycat_imitation::StepInfo MakeStepInfoMsg(const copycat::sim::StepResult& result,
-                                            uint32_t episode, uint32_t step,
-                                            const ros::Time& stamp);
+copycat_imitation::StepInfo MakeStepInfoMsg(const copycat::sim::StepResult& result, uint32_t episode,
+                                            uint32_t step, const ros::Time& stamp);
 
 }  // namespace copycat_ros

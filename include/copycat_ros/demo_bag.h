@@ -27,8 +27,8 @@ class DemoBagWriter {
   DemoBagWriter(const std::string& path, const std::string& metadata_yaml, double dt_s);
   ~DemoBagWriter();
   void WriteStep(uint32_t episode, uint32_t step, const Eigen::VectorXd& positions,
-                 const Eigen::VectorXd& full, const Eigen::VectorXd& action, double reward,
-                 bool terminated, bool truncated);
+                 const Eigen::VectorXd& full, const Eigen::VectorXd& action, double reward, bool terminated,
+                 bool truncated);
   void Close();
 
  private:

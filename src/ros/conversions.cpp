@@ -22,9 +22,8 @@ copycat_imitation::FullState MakeFullStateMsg(const copycat::sim::Env& env, uint
   return msg;
 }
 
-copycat_imitation::StepInfo MakeStepInfoMsg(const copycat::sim::StepResult& result,
-                                            uint32_t episode, uint32_t step,
-                                            const ros::Time& stamp) {
+copycat_imitation::StepInfo MakeStepInfoMsg(const copycat::sim::StepResult& result, uint32_t episode,
+                                            uint32_t step, const ros::Time& stamp) {
   copycat_imitation::StepInfo msg;
   msg.header.stamp = stamp;
   msg.episode = episode;

@@ -21,7 +21,9 @@ using copycat::StrCat;
 
 namespace {
 
-std::vector<double> ToVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+std::vector<double> ToVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 
 }  // namespace
 
@@ -87,8 +89,9 @@ void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set) {
     const auto& ep = set.episodes[e];
     for (int t = 0; t < ep.length(); ++t) {
       const bool last = t + 1 == ep.length();
-      writer.WriteStep(static_cast<uint32_t>(e), static_cast<uint32_t>(t), ep.positions.col(t), ep.full.col(t),
-                       ep.actions.col(t), ep.rewards[t], last && ep.terminated, last && !ep.terminated);
+      writer.WriteStep(static_cast<uint32_t>(e), static_cast<uint32_t>(t), ep.positions.col(t),
+                       ep.full.col(t), ep.actions.col(t), ep.rewards[t], last && ep.terminated,
+                       last && !ep.terminated);
     }
   }
   writer.Close();
@@ -110,7 +113,9 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {
-    throw InvalidArgument(StrCat("bag '", path, "': unindexed (the writer was killed before closing it); run `rosbag reindex ", path, "` first"));
+    throw InvalidArgument(
+        StrCat("bag '", path, "': unindexed (the writer was killed before closing it); run `rosbag reindex ",
+               path, "` first"));
   } catch (const rosbag::BagException& e) {
     throw InvalidArgument(StrCat("bag '", path, "': cannot be read as a rosbag: ", e.what()));
   }
@@ -128,7 +133,8 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
         auto s = m.instantiate<std_msgs::String>();
         if (!s) continue;
         const YAML::Node meta = YAML::Load(s->data);
-        set.env = copycat::LoadOptions<copycat::sim::EnvOptions>(meta["env"], StrCat("bag '", path, "' metadata: env"));
+        set.env = copycat::LoadOptions<copycat::sim::EnvOptions>(meta["env"],
+                                                                 StrCat("bag '", path, "' metadata: env"));
         set.seed = meta["seed"].as<uint64_t>(0);
         set.expert_checksum = meta["expert_checksum"].as<std::string>("");
         set.expert_path = meta["expert_path"].as<std::string>("");
@@ -146,7 +152,8 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
         s.action = a->action;
         s.have_action = true;
       } else if (auto i = m.instantiate<copycat_imitation::StepInfo>()) {
-        COPYCAT_CHECK_ARG(i->step >= 1, "bag '", path, "': step_info of episode ", i->episode, " has step 0; expected >= 1");
+        COPYCAT_CHECK_ARG(i->step >= 1, "bag '", path, "': step_info of episode ", i->episode,
+                          " has step 0; expected >= 1");
         StepRecord& s = steps[i->episode][i->step - 1];
         s.reward = i->reward;
         s.terminated = i->terminated;
@@ -155,13 +162,16 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
       }
     }
   } catch (const rosbag::BagException& e) {
-    throw InvalidArgument(StrCat("bag '", path, "': read failed after ", r.messages, " messages: ", e.what()));
+    throw InvalidArgument(
+        StrCat("bag '", path, "': read failed after ", r.messages, " messages: ", e.what()));
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(StrCat("bag '", path, "': metadata is not valid YAML: ", e.what()));
   }
-  COPYCAT_CHECK_ARG(have_meta, "bag '", path, "': no ", kMetadataTopic, " message; not a copycat demonstration bag");
+  COPYCAT_CHECK_ARG(have_meta, "bag '", path, "': no ", kMetadataTopic,
+                    " message; not a copycat demonstration bag");
   const copycat::sim::Env probe(set.env);
-  const int np = probe.obs_dim(copycat::sim::ObsMode::kPositions), nf = probe.obs_dim(copycat::sim::ObsMode::kFull);
+  const int np = probe.obs_dim(copycat::sim::ObsMode::kPositions),
+            nf = probe.obs_dim(copycat::sim::ObsMode::kFull);
   const int nu = probe.action_dim();
   for (auto& [episode, records] : steps) {
     const uint32_t n = static_cast<uint32_t>(records.size());
@@ -179,13 +189,17 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
     ep.actions.resize(nu, n);
     ep.rewards.resize(n);
     for (const auto& [t, s] : records) {
-      COPYCAT_CHECK_ARG(s.have_obs && s.have_full && s.have_action && s.have_info, "bag '", path, "': episode ",
-                        episode, " step ", t, " lacks ",
-                        !s.have_obs ? "observation" : !s.have_full ? "full_state" : !s.have_action ? "action" : "step_info");
+      COPYCAT_CHECK_ARG(s.have_obs && s.have_full && s.have_action && s.have_info, "bag '", path,
+                        "': episode ", episode, " step ", t, " lacks ",
+                        !s.have_obs      ? "observation"
+                        : !s.have_full   ? "full_state"
+                        : !s.have_action ? "action"
+                                         : "step_info");
       COPYCAT_CHECK_ARG(static_cast<int>(s.positions.size()) == np && static_cast<int>(s.full.size()) == nf &&
                             static_cast<int>(s.action.size()) == nu,
-                        "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(), "/",
-                        s.full.size(), "/", s.action.size(), "; expected ", np, "/", nf, "/", nu, " for ", set.env.robot);
+                        "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(),
+                        "/", s.full.size(), "/", s.action.size(), "; expected ", np, "/", nf, "/", nu,
+                        " for ", set.env.robot);
       ep.positions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.positions.data(), np);
       ep.full.col(t) = Eigen::Map<const Eigen::VectorXd>(s.full.data(), nf);
       ep.actions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.action.data(), nu);

@@ -16,8 +16,7 @@ const Args::Spec& Args::Find(const std::string& name) const {
   std::string known;
   for (const auto& s : specs_) known += (known.empty() ? "--" : ", --") + s.name;
   throw InvalidArgument(StrCat("copycat ", command_, ": unknown option '--", name,
-                               "'; expected one of: ", known.empty() ? "(none)" : known,
-                               " (see --help)"));
+                               "'; expected one of: ", known.empty() ? "(none)" : known, " (see --help)"));
 }
 
 void Args::Parse(const std::vector<std::string>& argv) {
@@ -40,12 +39,10 @@ void Args::Parse(const std::vector<std::string>& argv) {
     }
     const Spec& spec = Find(name);
     if (spec.takes_value && !inline_value) {
-      COPYCAT_CHECK_ARG(i + 1 < argv.size(), "copycat ", command_, ": option --", name,
-                        " expects a value");
+      COPYCAT_CHECK_ARG(i + 1 < argv.size(), "copycat ", command_, ": option --", name, " expects a value");
       value = argv[++i];
     } else if (!spec.takes_value) {
-      COPYCAT_CHECK_ARG(!inline_value, "copycat ", command_, ": option --", name,
-                        " takes no value");
+      COPYCAT_CHECK_ARG(!inline_value, "copycat ", command_, ": option --", name, " takes no value");
       value = "true";
     }
     values_[name] = value;
@@ -65,8 +62,7 @@ long Args::GetInt(const std::string& name) const {
     if (used == v.size()) return x;
   } catch (const std::exception&) {
   }
-  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v,
-                               "'; expected an integer"));
+  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer"));
 }
 
 double Args::GetDouble(const std::string& name) const {
@@ -77,8 +73,7 @@ double Args::GetDouble(const std::string& name) const {
     if (used == v.size()) return x;
   } catch (const std::exception&) {
   }
-  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v,
-                               "'; expected a number"));
+  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected a number"));
 }
 
 std::string Args::Usage() const {

@@ -5,8 +5,8 @@
 #include "cli_args.h"
 #include "commands.h"
 #include "copycat/common/check.h"
-#include "copycat/common/table.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -45,16 +45,18 @@ int RunRecord(const std::vector<std::string>& argv) {
   }
   COPYCAT_CHECK_ARG(args.Has("env"), "copycat record: --env is required");
   const std::string robot = args.Get("env");
-  const std::string expert_path = args.Has("expert") ? args.Get("expert") : "experts/" + robot + "/expert.ckpt";
+  const std::string expert_path =
+      args.Has("expert") ? args.Get("expert") : "experts/" + robot + "/expert.ckpt";
   auto expert = rl::Expert::Load(expert_path);
-  COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat record: expert '", expert_path, "' is for '", expert->robot(),
-                    "', not '", robot, "'");
+  COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat record: expert '", expert_path, "' is for '",
+                    expert->robot(), "', not '", robot, "'");
   sim::EnvOptions env;
   env.robot = robot;
   env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
   env.clip_actions = true;
   ExpertPolicy policy(*expert);
-  data::DemoSet set = data::Record(env, policy, args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
+  data::DemoSet set =
+      data::Record(env, policy, args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
   set.expert_checksum = expert->checksum();
   set.expert_path = expert_path;
   MakeParentDirs(args.Get("out"));
@@ -72,7 +74,8 @@ int RunTrain(const std::vector<std::string>& argv) {
             "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
             "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
             "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
-            {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib", true, "fca"},
+            {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib",
+              true, "fca"},
              {"demos", "demonstration bag", true, ""},
              {"config", "YAML with a `train:` section", true, ""},
              {"out", "policy checkpoint to write", true, "policy.ckpt"},
@@ -86,17 +89,18 @@ int RunTrain(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
   const std::string method = args.Get("method");
   const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
-  COPYCAT_CHECK_ARG(!demos.episodes.empty(), "copycat train: bag '", args.Get("demos"), "' holds no finished episode");
+  COPYCAT_CHECK_ARG(!demos.episodes.empty(), "copycat train: bag '", args.Get("demos"),
+                    "' holds no finished episode");
   il::TrainOptions o = il::ResolveTrainOptions(method, args.Get("config"), demos.env.robot,
                                                args.Has("iterations") ? args.GetInt("iterations") : 0);
   if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
   MakeParentDirs(args.Get("out"));
   const auto result = il::Train(demos, o, args.Get("out"), [&](const il::TrainProgress& p) {
     const double rate = p.iteration / std::max(p.elapsed_s, 1e-9);
-    std::cerr << Format("train %s: it %lld/%lld  bc %.4f  adv %.4f  kl %.3f  test %.4f  %.0f it/s  ETA %.0f s\n",
-                        method.c_str(), static_cast<long long>(p.iteration), static_cast<long long>(o.iterations),
-                        p.train.bc, p.train.adversary, p.train.kl, p.test_bc, rate,
-                        (o.iterations - p.iteration) / rate);
+    std::cerr << Format(
+        "train %s: it %lld/%lld  bc %.4f  adv %.4f  kl %.3f  test %.4f  %.0f it/s  ETA %.0f s\n",
+        method.c_str(), static_cast<long long>(p.iteration), static_cast<long long>(o.iterations), p.train.bc,
+        p.train.adversary, p.train.kl, p.test_bc, rate, (o.iterations - p.iteration) / rate);
   });
   std::cout << Format("trained %s on %s: %d train / %d test windows, test loss %.4f, %.0f it/s -> %s\n",
                       method.c_str(), demos.env.robot.c_str(), result.train_windows, result.test_windows,
@@ -145,9 +149,11 @@ int RunPipeline(const std::vector<std::string>& argv) {
   std::cerr << Format("pipeline: recorded %lld transitions in %zu episodes -> %s\n",
                       static_cast<long long>(demos.transitions()), demos.episodes.size(), bag.c_str());
 
-  const eval::Evaluation expert_eval = eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, seed, 2);
+  const eval::Evaluation expert_eval =
+      eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, seed, 2);
   Table table({"method", "return (paper protocol)", "normalized return", "test loss a_t", "train it/s"});
-  table.AddRow({"expert (TRPO)", Format("%.1f ± %.1f", expert_eval.stats.mean, expert_eval.stats.std), "1.000", "-", "-"});
+  table.AddRow({"expert (TRPO)", Format("%.1f ± %.1f", expert_eval.stats.mean, expert_eval.stats.std),
+                "1.000", "-", "-"});
   std::stringstream methods(args.Get("methods"));
   for (std::string m; std::getline(methods, m, ',');) {
     il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, args.GetInt("iterations"));
@@ -160,10 +166,12 @@ int RunPipeline(const std::vector<std::string>& argv) {
                   Format("%.3f", ev.stats.mean / expert_eval.stats.mean), Format("%.4f", r.final_test_bc),
                   Format("%.0f", r.iterations_per_s)});
   }
-  std::cout << Format("## %s: %lld demonstration transitions, %lld iterations per method, %d evaluation episodes, seed %llu\n\n",
-                      robot.c_str(), static_cast<long long>(demos.transitions()),
-                      static_cast<long long>(args.GetInt("iterations")), episodes,
-                      static_cast<unsigned long long>(seed))
+  std::cout << Format(
+                   "## %s: %lld demonstration transitions, %lld iterations per method, %d evaluation "
+                   "episodes, seed %llu\n\n",
+                   robot.c_str(), static_cast<long long>(demos.transitions()),
+                   static_cast<long long>(args.GetInt("iterations")), episodes,
+                   static_cast<unsigned long long>(seed))
             << table.ToMarkdown();
   return 0;
 }

@@ -23,13 +23,13 @@ std::string ActionRange(const Env& env) {
 }
 
 std::string ProtocolCell(const sim::Timing& t) {
-  return Format("skip %d, dt %g s, limit %d, reward x %g", t.frame_skip, t.dt_s,
-                t.max_episode_steps, t.reward_scale);
+  return Format("skip %d, dt %g s, limit %d, reward x %g", t.frame_skip, t.dt_s, t.max_episode_steps,
+                t.reward_scale);
 }
 
 int PrintTable() {
-  Table table({"robot", "nq", "nv", "nu", "obs full", "obs positions", "actions", "gym protocol",
-               "paper protocol"});
+  Table table(
+      {"robot", "nq", "nv", "nu", "obs full", "obs positions", "actions", "gym protocol", "paper protocol"});
   for (const auto& robot : sim::RobotNames()) {
     EnvOptions options;
     options.robot = robot;
@@ -91,8 +91,7 @@ std::vector<double> Trace(Env& env, int steps, uint64_t seed, CheckOutcome* outc
 }
 
 int RunCheck(int steps, uint64_t seed) {
-  Table table({"robot", "protocol", "steps", "episodes ended", "mean return", "deterministic",
-               "status"});
+  Table table({"robot", "protocol", "steps", "episodes ended", "mean return", "deterministic", "status"});
   int failures = 0;
   for (const auto& robot : sim::RobotNames()) {
     for (Protocol protocol : {Protocol::kGym, Protocol::kPaper}) {
@@ -113,19 +112,16 @@ int RunCheck(int steps, uint64_t seed) {
         status = std::string("error: ") + e.what();
       }
       if (status != "OK") ++failures;
-      table.AddRow({robot, EnumToString(protocol), std::to_string(steps),
-                    std::to_string(first.episodes), Format("%.2f", first.mean_return),
-                    same ? "yes" : "no", status});
+      table.AddRow({robot, EnumToString(protocol), std::to_string(steps), std::to_string(first.episodes),
+                    Format("%.2f", first.mean_return), same ? "yes" : "no", status});
     }
   }
   std::cout << table.ToMarkdown();
-  std::cout << (failures == 0 ? "envs check: all robots OK\n"
-                              : Format("envs check: %d FAILED\n", failures));
+  std::cout << (failures == 0 ? "envs check: all robots OK\n" : Format("envs check: %d FAILED\n", failures));
   return failures == 0 ? 0 : 1;
 }
 
-int RunRollout(const std::string& robot, Protocol protocol, int frame_skip, int steps,
-               uint64_t seed) {
+int RunRollout(const std::string& robot, Protocol protocol, int frame_skip, int steps, uint64_t seed) {
   EnvOptions options;
   options.robot = robot;
   options.protocol = protocol;
@@ -189,8 +185,8 @@ int RunEnvs(const std::vector<std::string>& argv) {
   }
   if (args.Has("rollout")) {
     const auto protocol = EnumFromString<Protocol>(args.Get("protocol"), "--protocol");
-    return RunRollout(args.Get("rollout"), protocol, static_cast<int>(args.GetInt("frame-skip")),
-                      steps, seed);
+    return RunRollout(args.Get("rollout"), protocol, static_cast<int>(args.GetInt("frame-skip")), steps,
+                      seed);
   }
   if (args.Has("check")) return RunCheck(args.Has("steps") ? steps : 300, seed);
   return PrintTable();

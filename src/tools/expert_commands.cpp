@@ -55,8 +55,8 @@ double PaperReturn(const std::string& expert_path, const std::string& robot, int
   env.robot = robot;
   env.protocol = sim::Protocol::kPaper;
   env.clip_actions = true;
-  const auto results = eval::RunEpisodes(env, episodes, /*seed=*/999, 1,
-                                         [&] { return eval::MakeActor(expert_path); });
+  const auto results =
+      eval::RunEpisodes(env, episodes, /*seed=*/999, 1, [&] { return eval::MakeActor(expert_path); });
   return eval::Summarize(results).mean;
 }
 
@@ -89,9 +89,10 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
     std::cout << args.Usage();
     return 0;
   }
-  COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config"), "copycat train-expert: --env or --config is required");
-  const std::string config = args.Has("config") ? args.Get("config")
-                                                : FindDataFile("config/experts/" + args.Get("env") + ".yaml");
+  COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config"),
+                    "copycat train-expert: --env or --config is required");
+  const std::string config =
+      args.Has("config") ? args.Get("config") : FindDataFile("config/experts/" + args.Get("env") + ".yaml");
   rl::TrpoOptions options = LoadOptionsFile<rl::TrpoOptions>(config, "trpo");
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(options.env.robot == args.Get("env"), "copycat train-expert: config '", config,
@@ -130,11 +131,10 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
     const rl::IterationStats s = trpo->Iterate();
     if (s.episodes > 0) recent_return = s.mean_return;
     const double wall = WallSeconds() - start;
-    std::ofstream(curve, std::ios::app) << Format("%lld,%lld,%.2f,%d,%.4f,%.1f,%.6f,%.4f,%.4f,%d\n",
-                                                  static_cast<long long>(s.iteration),
-                                                  static_cast<long long>(s.env_steps), wall, s.episodes,
-                                                  s.mean_return, s.mean_length, s.kl, s.entropy,
-                                                  s.value_loss, s.step_accepted ? 1 : 0);
+    std::ofstream(curve, std::ios::app)
+        << Format("%lld,%lld,%.2f,%d,%.4f,%.1f,%.6f,%.4f,%.4f,%d\n", static_cast<long long>(s.iteration),
+                  static_cast<long long>(s.env_steps), wall, s.episodes, s.mean_return, s.mean_length, s.kl,
+                  s.entropy, s.value_loss, s.step_accepted ? 1 : 0);
     if (s.iteration % trpo->options().checkpoint_every == 0) {
       trpo->SaveCheckpoint(state);
       trpo->SaveExpert(last);
@@ -199,8 +199,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const eval::Evaluation ev =
-      eval::EvaluateCheckpoint(path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"), episodes,
-                               seed, static_cast<int>(args.GetInt("threads")));
+      eval::EvaluateCheckpoint(path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
+                               episodes, seed, static_cast<int>(args.GetInt("threads")));
   const std::string& robot = ev.robot;
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
@@ -208,15 +208,17 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   }
   const eval::ReturnStats& s = ev.stats;
   if (args.Has("json")) {
-    std::cout << Format("{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
-                        "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "
-                        "\"max_return\": %.4f, \"mean_length\": %.1f}\n",
-                        path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes,
-                        static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length);
+    std::cout << Format(
+        "{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
+        "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "
+        "\"max_return\": %.4f, \"mean_length\": %.1f}\n",
+        path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes,
+        static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length);
   } else {
     Table t({"policy", "robot", "protocol", "episodes", "return mean ± std", "min..max", "mean length"});
-    t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes), Format("%.1f ± %.1f", s.mean, s.std),
-              Format("%.1f..%.1f", s.min, s.max), Format("%.0f", s.mean_length)});
+    t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes),
+              Format("%.1f ± %.1f", s.mean, s.std), Format("%.1f..%.1f", s.min, s.max),
+              Format("%.0f", s.mean_length)});
     std::cout << t.ToMarkdown();
   }
   return 0;

@@ -92,7 +92,8 @@ TEST(Cli, BadInputIsAClearErrorOnStderr) {
 TEST(Cli, RecordTrainEvaluateChain) {
   const std::string dir = ::testing::TempDir() + "/cli_chain";
   const std::string expert = std::string(COPYCAT_SOURCE_DIR) + "/experts/hopper/expert.ckpt";
-  CliRun r = Copycat("record --env hopper --expert " + expert + " --transitions 300 --seed 1 --out " + dir + "/d.bag");
+  CliRun r = Copycat("record --env hopper --expert " + expert + " --transitions 300 --seed 1 --out " + dir +
+                     "/d.bag");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("recorded hopper"), std::string::npos);
   r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 200 --out " + dir + "/p.ckpt");

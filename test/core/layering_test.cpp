@@ -1,8 +1,7 @@
 // The core stays ROS-free: no file under include/copycat or src/core includes a ROS header.
 // (On Debian, ROS headers live in /usr/include, so include paths alone cannot enforce it.)
-#include <gtest/gtest.h>
-
 #include <dirent.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <fstream>

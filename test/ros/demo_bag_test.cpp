@@ -1,12 +1,13 @@
 // Demonstration bags: recording is deterministic, bags round-trip exactly, and bad bags give
 // clear errors without losing finished episodes. No roscore needed.
+#include "copycat_ros/demo_bag.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
 
 #include "copycat/common/check.h"
-#include "copycat_ros/demo_bag.h"
 
 namespace copycat_ros {
 namespace {
@@ -111,7 +112,8 @@ TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
     // Episode 1 stops half-way (the recorder was stopped).
     const auto& half = set.episodes[1];
     for (int t = 0; t < half.length() / 2; ++t) {
-      w.WriteStep(1, t, half.positions.col(t), half.full.col(t), half.actions.col(t), half.rewards[t], false, false);
+      w.WriteStep(1, t, half.positions.col(t), half.full.col(t), half.actions.col(t), half.rewards[t], false,
+                  false);
     }
     w.Close();
   }

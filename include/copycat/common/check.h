@@ -39,7 +39,7 @@ std::string StrCat(const Args&... args) {
 }  // namespace copycat
 
 // COPYCAT_CHECK_ARG(cond, parts...) throws copycat::InvalidArgument(StrCat(parts...)).
-#define COPYCAT_CHECK_ARG(cond, ...)                                \
-  do {                                                              \
+#define COPYCAT_CHECK_ARG(cond, ...)                                               \
+  do {                                                                             \
     if (!(cond)) throw ::copycat::InvalidArgument(::copycat::StrCat(__VA_ARGS__)); \
   } while (0)

@@ -57,8 +57,7 @@ E EnumFromString(const std::string& text, const std::string& what) {
   for (const auto& [v, name] : EnumNames<E>::kValues) {
     if (text == name) return v;
   }
-  throw InvalidArgument(StrCat(what, ": unknown value '", text, "'; expected one of: ",
-                               EnumChoices<E>()));
+  throw InvalidArgument(StrCat(what, ": unknown value '", text, "'; expected one of: ", EnumChoices<E>()));
 }
 
 namespace internal {
@@ -69,8 +68,7 @@ struct NullVisitor {
   void operator()(const char*, U&) {}
 };
 template <typename T>
-struct HasFields<T, std::void_t<decltype(T::Fields(std::declval<T&>(),
-                                                    std::declval<NullVisitor&>()))>>
+struct HasFields<T, std::void_t<decltype(T::Fields(std::declval<T&>(), std::declval<NullVisitor&>()))>>
     : std::true_type {};
 template <typename T>
 struct IsVector : std::false_type {};
@@ -81,8 +79,7 @@ struct IsVector<std::vector<T>> : std::true_type {};
 // Reads fields from a YAML map and remembers which keys were asked for.
 class OptionsReader {
  public:
-  OptionsReader(YAML::Node node, std::string context)
-      : node_(std::move(node)), context_(std::move(context)) {
+  OptionsReader(YAML::Node node, std::string context) : node_(std::move(node)), context_(std::move(context)) {
     COPYCAT_CHECK_ARG(!node_ || node_.IsNull() || node_.IsMap(), context_,
                       ": expected a map of options, got ", Describe(node_));
   }
@@ -104,8 +101,7 @@ class OptionsReader {
       if (known_.count(key) == 0) {
         std::string choices;
         for (const auto& k : known_) choices += (choices.empty() ? "" : ", ") + k;
-        throw InvalidArgument(StrCat(context_, ": unknown key '", key,
-                                     "'; expected one of: ", choices));
+        throw InvalidArgument(StrCat(context_, ": unknown key '", key, "'; expected one of: ", choices));
       }
     }
   }
@@ -114,10 +110,14 @@ class OptionsReader {
   static std::string Describe(const YAML::Node& n) {
     if (!n) return "nothing";
     switch (n.Type()) {
-      case YAML::NodeType::Scalar: return StrCat("the scalar '", n.Scalar(), "'");
-      case YAML::NodeType::Sequence: return "a sequence";
-      case YAML::NodeType::Map: return "a map";
-      default: return "null";
+      case YAML::NodeType::Scalar:
+        return StrCat("the scalar '", n.Scalar(), "'");
+      case YAML::NodeType::Sequence:
+        return "a sequence";
+      case YAML::NodeType::Map:
+        return "a map";
+      default:
+        return "null";
     }
   }
 
@@ -128,8 +128,7 @@ class OptionsReader {
       T::Fields(value, child);
       child.Finish();
     } else if constexpr (std::is_enum_v<T>) {
-      COPYCAT_CHECK_ARG(n.IsScalar(), what, ": expected one of ", EnumChoices<T>(), ", got ",
-                        Describe(n));
+      COPYCAT_CHECK_ARG(n.IsScalar(), what, ": expected one of ", EnumChoices<T>(), ", got ", Describe(n));
       value = EnumFromString<T>(n.Scalar(), what);
     } else if constexpr (internal::IsVector<T>::value) {
       COPYCAT_CHECK_ARG(n.IsSequence(), what, ": expected a sequence, got ", Describe(n));
@@ -141,13 +140,11 @@ class OptionsReader {
       }
       value = std::move(out);
     } else {
-      COPYCAT_CHECK_ARG(n.IsScalar(), what, ": expected a ", TypeName<T>(), ", got ",
-                        Describe(n));
+      COPYCAT_CHECK_ARG(n.IsScalar(), what, ": expected a ", TypeName<T>(), ", got ", Describe(n));
       try {
         value = n.as<T>();
       } catch (const YAML::Exception&) {
-        throw InvalidArgument(StrCat(what, ": expected a ", TypeName<T>(), ", got '",
-                                     n.Scalar(), "'"));
+        throw InvalidArgument(StrCat(what, ": expected a ", TypeName<T>(), ", got '", n.Scalar(), "'"));
       }
     }
   }
@@ -219,8 +216,7 @@ T LoadOptionsFile(const std::string& path, const std::string& section = "") {
     throw InvalidArgument(StrCat("config file '", path, "': malformed YAML: ", e.what()));
   }
   if (section.empty()) return LoadOptions<T>(root, path);
-  COPYCAT_CHECK_ARG(root.IsMap(), "config file '", path, "': expected a map with key '",
-                    section, "'");
+  COPYCAT_CHECK_ARG(root.IsMap(), "config file '", path, "': expected a map with key '", section, "'");
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     COPYCAT_CHECK_ARG(key == section, "config file '", path, "': unknown top-level key '", key,

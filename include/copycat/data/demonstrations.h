@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,7 +23,7 @@ struct Episode {
 };
 
 struct DemoSet {
-  sim::EnvOptions env;          // robot and protocol the episodes were recorded under
+  sim::EnvOptions env;  // robot and protocol the episodes were recorded under
   uint64_t seed = 0;
   std::string expert_checksum;  // of the expert checkpoint file
   std::string expert_path;

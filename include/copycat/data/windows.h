@@ -12,9 +12,9 @@
 namespace copycat::data {
 
 struct Windows {
-  nn::Mat obs;       // (history * obs_dim) x N
-  nn::Mat act;       // act_dim x N: a_t
-  nn::Mat prev_act;  // act_dim x N: a_{t-1}
+  nn::Mat obs;               // (history * obs_dim) x N
+  nn::Mat act;               // act_dim x N: a_t
+  nn::Mat prev_act;          // act_dim x N: a_{t-1}
   std::vector<int> episode;  // source episode of each window
   std::vector<int> step;     // t of each window
   int size() const { return static_cast<int>(obs.cols()); }

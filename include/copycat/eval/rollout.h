@@ -25,8 +25,8 @@ struct EpisodeResult {
   bool terminated = false;
 };
 
-std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes, uint64_t seed,
-                                       int threads, const std::function<std::unique_ptr<Actor>()>& make_actor);
+std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes, uint64_t seed, int threads,
+                                       const std::function<std::unique_ptr<Actor>()>& make_actor);
 
 struct ReturnStats {
   double mean = 0, std = 0, min = 0, max = 0, mean_length = 0;

@@ -30,7 +30,7 @@ namespace copycat {
 template <>
 struct EnumNames<il::EncoderType> {
   static constexpr std::pair<il::EncoderType, const char*> kValues[] = {{il::EncoderType::kMlp, "mlp"},
-                                                                       {il::EncoderType::kGru, "gru"}};
+                                                                        {il::EncoderType::kGru, "gru"}};
 };
 }  // namespace copycat
 
@@ -38,17 +38,17 @@ namespace copycat::il {
 
 struct FcaOptions {
   EncoderType encoder = EncoderType::kMlp;  // gru: a GRU over the history (BC-OH RNN)
-  bool mask_history = false;  // zero every observation but the newest (BC-SO, as the authors)
-  double input_dropout = 0;   // dropout on the older observations of the window (Dropout-BC)
-  int width = 300;           // hidden width of E, F and D
-  int encoder_depth = 3;     // Linear-BN-LReLU blocks in E
-  int embedding = 100;       // size of e_t
-  bool bottleneck = true;    // E outputs [mu; log var], F sees a sample
-  bool adversary = true;     // train D and subtract alpha * its loss
-  bool target_conditioned = true;  // D sees [mu, a_t] (false: mu only)
-  double alpha = 2.0;        // adversary weight
-  double kl_weight = 1e-3;   // lambda
-  double d_noise_std = 0.0;  // noise on mu in the D step (paper Table 6)
+  bool mask_history = false;                // zero every observation but the newest (BC-SO, as the authors)
+  double input_dropout = 0;                 // dropout on the older observations of the window (Dropout-BC)
+  int width = 300;                          // hidden width of E, F and D
+  int encoder_depth = 3;                    // Linear-BN-LReLU blocks in E
+  int embedding = 100;                      // size of e_t
+  bool bottleneck = true;                   // E outputs [mu; log var], F sees a sample
+  bool adversary = true;                    // train D and subtract alpha * its loss
+  bool target_conditioned = true;           // D sees [mu, a_t] (false: mu only)
+  double alpha = 2.0;                       // adversary weight
+  double kl_weight = 1e-3;                  // lambda
+  double d_noise_std = 0.0;                 // noise on mu in the D step (paper Table 6)
   nn::AdamOptions adam_ef{2e-4, 0.5, 0.999, 1e-8};
   nn::AdamOptions adam_d{4e-4, 0.5, 0.999, 1e-8};
 
@@ -118,8 +118,7 @@ class FcaModel {
   void LoadTensors(const nn::Checkpoint& ckpt);
 
  private:
-  FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, bool backward,
-                bool apply);
+  FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, bool backward, bool apply);
   void FillAdversaryInput(const nn::Mat& mu, const nn::Mat& act, bool noisy);
   const nn::Mat& Masked(const nn::Mat& obs);
 

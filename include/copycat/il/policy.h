@@ -16,8 +16,8 @@ struct PolicyInfo {
   std::string method = "fca";  // bc_so, bc_oh, fca, ...
   std::string robot = "hopper";
   sim::ObsMode obs_mode = sim::ObsMode::kPositions;
-  int history = 2;   // observations per window, oldest first
-  int obs_dim = 0;   // one observation
+  int history = 2;  // observations per window, oldest first
+  int obs_dim = 0;  // one observation
   int act_dim = 0;
 
   template <typename Self, typename V>
@@ -43,7 +43,8 @@ struct Normalizer {
 // is filled with the first observation (edge padding), as the authors' StackMode does.
 class HistoryWindow {
  public:
-  HistoryWindow(int history, int obs_dim) : history_(history), obs_dim_(obs_dim), window_(history * obs_dim, 1) {}
+  HistoryWindow(int history, int obs_dim)
+      : history_(history), obs_dim_(obs_dim), window_(history * obs_dim, 1) {}
   void Reset(const double* first_obs);
   void Push(const double* obs);  // drops the oldest observation
   const nn::Mat& window() const { return window_; }

@@ -45,8 +45,8 @@ struct TrainOptions {
 
 struct TrainProgress {
   int64_t iteration = 0;
-  FcaLosses train;        // of the last iteration
-  double test_bc = 0;     // squared error of a_t on the held-out trajectories (eval mode)
+  FcaLosses train;     // of the last iteration
+  double test_bc = 0;  // squared error of a_t on the held-out trajectories (eval mode)
   double elapsed_s = 0;
 };
 
@@ -65,8 +65,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
 // The options of `method` from `config` (empty: config/methods/<method>.yaml), with the
 // robot's adversary settings (paper Table 6, config/methods/robots/<robot>.yaml) and, if
 // iterations > 0, that budget (keep_from and report_every scale with it).
-TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config, const std::string& robot,
-                                 int64_t iterations);
+TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config,
+                                 const std::string& robot, int64_t iterations);
 
 // The method names and the options each one implies on top of a base config.
 const std::vector<std::string>& MethodNames();

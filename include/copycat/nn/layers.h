@@ -25,9 +25,12 @@ namespace copycat {
 template <>
 struct EnumNames<nn::LayerType> {
   static constexpr std::pair<nn::LayerType, const char*> kValues[] = {
-      {nn::LayerType::kLinear, "linear"},       {nn::LayerType::kReLU, "relu"},
-      {nn::LayerType::kLeakyReLU, "leaky_relu"}, {nn::LayerType::kTanh, "tanh"},
-      {nn::LayerType::kBatchNorm, "batch_norm"}, {nn::LayerType::kDropout, "dropout"},
+      {nn::LayerType::kLinear, "linear"},
+      {nn::LayerType::kReLU, "relu"},
+      {nn::LayerType::kLeakyReLU, "leaky_relu"},
+      {nn::LayerType::kTanh, "tanh"},
+      {nn::LayerType::kBatchNorm, "batch_norm"},
+      {nn::LayerType::kDropout, "dropout"},
       {nn::LayerType::kGru, "gru"}};
 };
 }  // namespace copycat
@@ -37,15 +40,15 @@ namespace copycat::nn {
 // One layer of an MLP, as written in configs and checkpoints.
 struct LayerSpec {
   LayerType type = LayerType::kLinear;
-  int out = 0;              // linear: output features; gru: hidden size
-  int steps = 1;            // gru: the input is `steps` equal chunks, oldest first
-  bool bias = true;         // linear
-  double slope = 0.2;       // leaky_relu
-  double momentum = 0.1;    // batch_norm (PyTorch convention)
-  double eps = 1e-5;        // batch_norm
-  double p = 0.5;           // dropout: drop probability
-  int slice_begin = 0;      // dropout acts on input rows [slice_begin, slice_end)
-  int slice_end = -1;       // -1: to the end
+  int out = 0;            // linear: output features; gru: hidden size
+  int steps = 1;          // gru: the input is `steps` equal chunks, oldest first
+  bool bias = true;       // linear
+  double slope = 0.2;     // leaky_relu
+  double momentum = 0.1;  // batch_norm (PyTorch convention)
+  double eps = 1e-5;      // batch_norm
+  double p = 0.5;         // dropout: drop probability
+  int slice_begin = 0;    // dropout acts on input rows [slice_begin, slice_end)
+  int slice_end = -1;     // -1: to the end
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -72,11 +75,16 @@ class Layer {
   virtual const Mat& Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) = 0;
   // Forward-mode derivative at the last Forward input: dy = J dx (dparams = tangent of the
   // parameters, in CollectParams order, or nullptr for zero). Only for layers TRPO uses.
-  virtual void Jvp(const Mat& dx, const std::vector<const Mat*>* dparams, size_t* param_index,
-                   Mat* dy) const;
-  virtual void CollectParams(const std::string& prefix, std::vector<Param>* out) { (void)prefix; (void)out; }
+  virtual void Jvp(const Mat& dx, const std::vector<const Mat*>* dparams, size_t* param_index, Mat* dy) const;
+  virtual void CollectParams(const std::string& prefix, std::vector<Param>* out) {
+    (void)prefix;
+    (void)out;
+  }
   // Non-trainable state saved with checkpoints (BatchNorm running statistics).
-  virtual void CollectBuffers(const std::string& prefix, std::vector<Param>* out) { (void)prefix; (void)out; }
+  virtual void CollectBuffers(const std::string& prefix, std::vector<Param>* out) {
+    (void)prefix;
+    (void)out;
+  }
   const LayerSpec& spec() const { return spec_; }
 
  protected:
@@ -166,8 +174,8 @@ class Gru : public Layer {
  private:
   int step_dim_;
   Mat wi_, wh_, bi_, bh_, dwi_, dwh_, dbi_, dbh_;
-  std::vector<Mat> h_;                  // h_[0] = 0, h_[t+1] after step t
-  std::vector<Mat> r_, z_, n_, ghn_;    // per step
+  std::vector<Mat> h_;                // h_[0] = 0, h_[t+1] after step t
+  std::vector<Mat> r_, z_, n_, ghn_;  // per step
   Mat gi_, gh_, dh_, dgi_, dgh_, tmp_;
 };
 

@@ -14,8 +14,7 @@ double SquaredErrorLoss(const Mat& pred, const Mat& target, Mat* grad = nullptr,
 void GaussianLogLikelihood(const Mat& mean, const Mat& log_std, const Mat& actions, Mat* out);
 
 // mean over the batch of KL(N(mean_old, std_old) || N(mean_new, std_new)).
-double GaussianKl(const Mat& mean_old, const Mat& log_std_old, const Mat& mean_new,
-                  const Mat& log_std_new);
+double GaussianKl(const Mat& mean_old, const Mat& log_std_old, const Mat& mean_new, const Mat& log_std_new);
 
 // Differential entropy of the diagonal Gaussian (independent of the state).
 double GaussianEntropy(const Mat& log_std);

@@ -2,10 +2,10 @@
 // MLP of the normalised full observation.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <memory>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "copycat/common/rng.h"
 #include "copycat/nn/checkpoint.h"

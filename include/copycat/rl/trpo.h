@@ -72,14 +72,14 @@ struct TrpoStepStats {
 };
 
 // One TRPO policy update on a batch (normalised observations); modifies pi in place.
-TrpoStepStats TrpoStep(GaussianPolicy& pi, const SurrogateBatch& batch, double max_kl,
-                       double damping, int cg_iterations, int line_search_steps);
+TrpoStepStats TrpoStep(GaussianPolicy& pi, const SurrogateBatch& batch, double max_kl, double damping,
+                       int cg_iterations, int line_search_steps);
 
 struct IterationStats {
   int64_t iteration = 0;
   int64_t env_steps = 0;
-  int episodes = 0;            // episodes that ended in this iteration
-  double mean_return = 0;      // their mean return (NaN if none)
+  int episodes = 0;        // episodes that ended in this iteration
+  double mean_return = 0;  // their mean return (NaN if none)
   double mean_length = 0;
   double kl = 0;
   double entropy = 0;

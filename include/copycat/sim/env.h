@@ -35,13 +35,13 @@ enum class ContactForces { kMujoco150, kZero };
 namespace copycat {
 template <>
 struct EnumNames<sim::Protocol> {
-  static constexpr std::pair<sim::Protocol, const char*> kValues[] = {
-      {sim::Protocol::kGym, "gym"}, {sim::Protocol::kPaper, "paper"}};
+  static constexpr std::pair<sim::Protocol, const char*> kValues[] = {{sim::Protocol::kGym, "gym"},
+                                                                      {sim::Protocol::kPaper, "paper"}};
 };
 template <>
 struct EnumNames<sim::ObsMode> {
-  static constexpr std::pair<sim::ObsMode, const char*> kValues[] = {
-      {sim::ObsMode::kFull, "full"}, {sim::ObsMode::kPositions, "positions"}};
+  static constexpr std::pair<sim::ObsMode, const char*> kValues[] = {{sim::ObsMode::kFull, "full"},
+                                                                     {sim::ObsMode::kPositions, "positions"}};
 };
 template <>
 struct EnumNames<sim::ContactForces> {

@@ -21,8 +21,8 @@ struct RobotSpec {
   int gym_frame_skip = 1;
   int gym_episode_steps = 1000;
   int nq = 0, nv = 0, nu = 0;
-  int full_obs_dim = 0;       // gym's observation, for the expert
-  int positions_obs_dim = 0;  // the positional part only (DESIGN §5), for the learner
+  int full_obs_dim = 0;              // gym's observation, for the expert
+  int positions_obs_dim = 0;         // the positional part only (DESIGN §5), for the learner
   bool uses_contact_forces = false;  // reads cfrc_ext (Ant, Humanoid)
 };
 

@@ -28,9 +28,7 @@ class VecEnv {
   int action_dim() const { return envs_[0].action_dim(); }
 
   // num_envs x obs_dim(mode), row-major.
-  const std::vector<double>& obs(ObsMode mode) const {
-    return mode == ObsMode::kFull ? obs_full_ : obs_pos_;
-  }
+  const std::vector<double>& obs(ObsMode mode) const { return mode == ObsMode::kFull ? obs_full_ : obs_pos_; }
   const std::vector<double>& final_obs(ObsMode mode) const {
     return mode == ObsMode::kFull ? final_full_ : final_pos_;
   }

@@ -30,8 +30,7 @@ bool SpinUntil(Pred pred) {
 }  // namespace
 
 ThreadPool::ThreadPool(int num_threads) : num_threads_(num_threads) {
-  COPYCAT_CHECK_ARG(num_threads >= 1, "thread pool: num_threads is ", num_threads,
-                    "; expected >= 1");
+  COPYCAT_CHECK_ARG(num_threads >= 1, "thread pool: num_threads is ", num_threads, "; expected >= 1");
   for (int i = 1; i < num_threads_; ++i) workers_.emplace_back([this, i] { WorkerLoop(i); });
 }
 
@@ -86,8 +85,7 @@ void ThreadPool::WorkerLoop(int worker_index) {
   uint64_t seen = 0;
   for (;;) {
     auto ready = [&] {
-      return stop_.load(std::memory_order_acquire) ||
-             generation_.load(std::memory_order_acquire) != seen;
+      return stop_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen;
     };
     if (!SpinUntil(ready)) {
       std::unique_lock<std::mutex> lock(mutex_);

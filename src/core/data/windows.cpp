@@ -17,7 +17,8 @@ Windows MakeWindows(const DemoSet& set, const std::vector<int>& episodes, int hi
   const int first = std::max(history - 1, 1);
   int n = 0;
   for (int e : episodes) {
-    COPYCAT_CHECK_ARG(e >= 0 && e < static_cast<int>(set.episodes.size()), "windows: episode ", e, " out of range");
+    COPYCAT_CHECK_ARG(e >= 0 && e < static_cast<int>(set.episodes.size()), "windows: episode ", e,
+                      " out of range");
     n += std::max(0, set.episodes[e].length() - first);
   }
   Windows w;

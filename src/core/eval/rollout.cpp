@@ -7,7 +7,8 @@
 namespace copycat::eval {
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episodes, uint64_t seed,
-                                       int threads, const std::function<std::unique_ptr<Actor>()>& make_actor) {
+                                       int threads,
+                                       const std::function<std::unique_ptr<Actor>()>& make_actor) {
   std::vector<EpisodeResult> results(episodes);
   const sim::SharedMjModel model = sim::LoadEnvModel(options);
   ThreadPool pool(threads);

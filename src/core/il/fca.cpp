@@ -77,7 +77,8 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
     std::vector<nn::Param> bn;
     e_.layer(i).CollectParams("", &bn);
     Mat& gamma = *bn[0].value;
-    for (Eigen::Index k = 0; k < gamma.size(); ++k) gamma.data()[k] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
+    for (Eigen::Index k = 0; k < gamma.size(); ++k)
+      gamma.data()[k] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
   }
 }
 
@@ -101,12 +102,11 @@ void FcaModel::FillAdversaryInput(const Mat& mu, const Mat& act, bool noisy) {
   if (options_.target_conditioned) d_in_.bottomRows(act_dim_) = act;
 }
 
-FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, bool backward,
-                        bool apply) {
-  COPYCAT_CHECK_ARG(obs.rows() == in_dim_, "fca: observation window has ", obs.rows(),
-                    " rows; expected ", in_dim_);
-  COPYCAT_CHECK_ARG(act.rows() == act_dim_ && prev_act.rows() == act_dim_ &&
-                        act.cols() == obs.cols() && prev_act.cols() == obs.cols(),
+FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, bool backward, bool apply) {
+  COPYCAT_CHECK_ARG(obs.rows() == in_dim_, "fca: observation window has ", obs.rows(), " rows; expected ",
+                    in_dim_);
+  COPYCAT_CHECK_ARG(act.rows() == act_dim_ && prev_act.rows() == act_dim_ && act.cols() == obs.cols() &&
+                        prev_act.cols() == obs.cols(),
                     "fca: actions must be ", act_dim_, "x", obs.cols());
   FcaLosses out;
   const Mat& h = e_.Forward(Masked(obs), Mode::kTrain);
@@ -136,8 +136,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
   if (options_.adversary) {
     FillAdversaryInput(*mu, act, /*noisy=*/false);
     const Mat& pred_prev = d_.Forward(d_in_, Mode::kTrain);
-    out.adversary = nn::SquaredErrorLoss(pred_prev, prev_act, backward ? &grad_d_ : nullptr,
-                                         -options_.alpha);
+    out.adversary = nn::SquaredErrorLoss(pred_prev, prev_act, backward ? &grad_d_ : nullptr, -options_.alpha);
     if (backward) {
       const Mat& dd_in = d_.Backward(grad_d_, /*need_input_grad=*/true, /*need_param_grads=*/false);
       nn::EnsureShape(demb_, options_.embedding, obs.cols());

@@ -37,8 +37,8 @@ Policy::Policy(const PolicyInfo& info, const FcaOptions& options, uint64_t seed)
 
 const nn::Mat& Policy::Act(const nn::Mat& window) {
   COPYCAT_CHECK_ARG(window.rows() == info_.input_dim(), "policy (", info_.method,
-                    "): observation window has ", window.rows(), " values; expected ",
-                    info_.input_dim(), " (", info_.history, " x ", info_.obs_dim, ")");
+                    "): observation window has ", window.rows(), " values; expected ", info_.input_dim(),
+                    " (", info_.history, " x ", info_.obs_dim, ")");
   normalizer_.Apply(window, &scratch_);
   return model_.Act(scratch_);
 }

@@ -16,8 +16,8 @@ double Now() {
 }  // namespace
 
 const std::vector<std::string>& MethodNames() {
-  static const std::vector<std::string> kNames = {"bc_so",  "bc_oh",            "bc_oh_rnn",  "dropout_bc",
-                                                  "fca",    "fca_no_adversary", "fca_no_tca", "fca_no_ib"};
+  static const std::vector<std::string> kNames = {
+      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"};
   return kNames;
 }
 
@@ -39,8 +39,8 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   throw InvalidArgument(StrCat("unknown method '", m, "'; expected one of: ", names));
 }
 
-TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config, const std::string& robot,
-                                 int64_t iterations) {
+TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config,
+                                 const std::string& robot, int64_t iterations) {
   const std::string path = config.empty() ? FindDataFile("config/methods/" + method + ".yaml") : config;
   TrainOptions o = LoadOptionsFile<TrainOptions>(path, "train");
   COPYCAT_CHECK_ARG(o.method == method || !config.empty(), "config '", path, "' is for method '", o.method,
@@ -81,8 +81,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       data::SplitByTrajectory(static_cast<int>(demos.episodes.size()), options.test_fraction, options.seed);
   const data::Windows train = data::MakeWindows(demos, split.train, options.history);
   const data::Windows test = data::MakeWindows(demos, split.test, options.history);
-  COPYCAT_CHECK_ARG(train.size() >= options.batch, "train: only ", train.size(), " training windows for a batch of ",
-                    options.batch, " (record more demonstrations)");
+  COPYCAT_CHECK_ARG(train.size() >= options.batch, "train: only ", train.size(),
+                    " training windows for a batch of ", options.batch, " (record more demonstrations)");
 
   PolicyInfo info;
   info.method = options.method;
@@ -108,7 +108,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   extra["demos_seed"] = demos.seed;
   extra["expert_checksum"] = demos.expert_checksum;
   const std::string extra_yaml = EmitYaml(extra);
-  const std::string stem = out.size() > 5 && out.substr(out.size() - 5) == ".ckpt" ? out.substr(0, out.size() - 5) : out;
+  const std::string stem =
+      out.size() > 5 && out.substr(out.size() - 5) == ".ckpt" ? out.substr(0, out.size() - 5) : out;
 
   Rng rng(MixSeed(options.seed, 17));
   const int b = options.batch;

@@ -26,7 +26,8 @@ void Adam::Step() {
   ++t_;
   const double b1 = options_.beta1, b2 = options_.beta2;
   const Scalar step = static_cast<Scalar>(lr_ / (1.0 - std::pow(b1, static_cast<double>(t_))));
-  const Scalar inv_sqrt_bc2 = static_cast<Scalar>(1.0 / std::sqrt(1.0 - std::pow(b2, static_cast<double>(t_))));
+  const Scalar inv_sqrt_bc2 =
+      static_cast<Scalar>(1.0 / std::sqrt(1.0 - std::pow(b2, static_cast<double>(t_))));
   const Scalar sb1 = static_cast<Scalar>(b1), sb2 = static_cast<Scalar>(b2);
   const Scalar eps = static_cast<Scalar>(options_.eps);
   const Scalar one_minus_b1 = Scalar(1) - sb1, one_minus_b2 = Scalar(1) - sb2;

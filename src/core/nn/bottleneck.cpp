@@ -7,8 +7,8 @@
 namespace copycat::nn {
 
 const Mat& GaussianBottleneck::Forward(const Mat& h, Mode mode, Rng& rng) {
-  COPYCAT_CHECK_ARG(h.rows() == 2 * dim_, "bottleneck: input has ", h.rows(), " rows; expected ",
-                    2 * dim_, " (mu and log variance)");
+  COPYCAT_CHECK_ARG(h.rows() == 2 * dim_, "bottleneck: input has ", h.rows(), " rows; expected ", 2 * dim_,
+                    " (mu and log variance)");
   mode_ = mode;
   const Eigen::Index b = h.cols();
   EnsureShape(mu_, dim_, b);

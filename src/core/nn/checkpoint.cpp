@@ -1,11 +1,11 @@
 #include "copycat/nn/checkpoint.h"
 
+#include <zlib.h>
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
-
-#include <zlib.h>
 
 #include "copycat/common/check.h"
 
@@ -80,9 +80,8 @@ void Checkpoint::AddAll(const std::vector<Param>& params) {
 const Mat& Checkpoint::Get(const std::string& name, Eigen::Index rows, Eigen::Index cols) const {
   for (const auto& t : tensors) {
     if (t.name != name) continue;
-    COPYCAT_CHECK_ARG(t.value.rows() == rows && t.value.cols() == cols, "checkpoint '", source,
-                      "': tensor '", name, "' is ", t.value.rows(), "x", t.value.cols(),
-                      "; expected ", rows, "x", cols);
+    COPYCAT_CHECK_ARG(t.value.rows() == rows && t.value.cols() == cols, "checkpoint '", source, "': tensor '",
+                      name, "' is ", t.value.rows(), "x", t.value.cols(), "; expected ", rows, "x", cols);
     return t.value;
   }
   throw InvalidArgument(StrCat("checkpoint '", source, "' (", kind, "): missing tensor '", name, "'"));
@@ -133,8 +132,8 @@ std::string Checkpoint::Serialize() const {
 Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
   COPYCAT_CHECK_ARG(bytes.size() >= sizeof(kMagic) && std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) == 0,
                     "checkpoint '", src, "': not a copycat checkpoint (bad magic bytes)");
-  COPYCAT_CHECK_ARG(bytes.size() >= sizeof(kMagic) + 8 + 8, "checkpoint '", src,
-                    "': truncated: only ", bytes.size(), " bytes");
+  COPYCAT_CHECK_ARG(bytes.size() >= sizeof(kMagic) + 8 + 8, "checkpoint '", src, "': truncated: only ",
+                    bytes.size(), " bytes");
   const size_t payload_end = bytes.size() - sizeof(uint64_t);
   Reader r(bytes, payload_end, src);
   char magic[sizeof(kMagic)];
@@ -160,8 +159,8 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
     t.name = r.GetString("tensor name");
     const uint64_t rows = r.Get<uint64_t>("tensor rows");
     const uint64_t cols = r.Get<uint64_t>("tensor cols");
-    COPYCAT_CHECK_ARG(rows < (1u << 30) && cols < (1u << 30), "checkpoint '", src, "': tensor '",
-                      t.name, "' has an implausible shape ", rows, "x", cols);
+    COPYCAT_CHECK_ARG(rows < (1u << 30) && cols < (1u << 30), "checkpoint '", src, "': tensor '", t.name,
+                      "' has an implausible shape ", rows, "x", cols);
     t.value.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     r.GetBytes(t.value.data(), sizeof(Scalar) * rows * cols, "tensor data");
     c.tensors.push_back(std::move(t));

@@ -21,8 +21,8 @@ void LayerSpec::Validate() const {
   }
   if (type == LayerType::kDropout) {
     COPYCAT_CHECK_ARG(p >= 0 && p < 1, what, ": p is ", p, "; expected in [0, 1)");
-    COPYCAT_CHECK_ARG(slice_begin >= 0 && (slice_end < 0 || slice_end > slice_begin), what,
-                      ": slice [", slice_begin, ", ", slice_end, ") is empty or negative");
+    COPYCAT_CHECK_ARG(slice_begin >= 0 && (slice_end < 0 || slice_end > slice_begin), what, ": slice [",
+                      slice_begin, ", ", slice_end, ") is empty or negative");
   }
 }
 
@@ -63,8 +63,7 @@ const Mat& Linear::Backward(const Mat& dy, bool need_input_grad, bool need_param
   return dx_;
 }
 
-void Linear::Jvp(const Mat& dx, const std::vector<const Mat*>* dparams, size_t* index,
-                 Mat* dy) const {
+void Linear::Jvp(const Mat& dx, const std::vector<const Mat*>* dparams, size_t* index, Mat* dy) const {
   EnsureShape(*dy, spec_.out, dx.cols());
   dy->noalias() = w_ * dx;
   if (dparams != nullptr) {
@@ -208,7 +207,9 @@ void BatchNorm::CollectBuffers(const std::string& prefix, std::vector<Param>* ou
 
 // ---------------------------------------------------------------------------- Dropout
 Dropout::Dropout(const LayerSpec& spec, int in_dim, Rng& rng)
-    : Layer(spec, in_dim), rng_(rng), begin_(spec.slice_begin),
+    : Layer(spec, in_dim),
+      rng_(rng),
+      begin_(spec.slice_begin),
       end_(spec.slice_end < 0 ? in_dim : spec.slice_end) {
   COPYCAT_CHECK_ARG(end_ <= in_dim, "dropout: slice end ", end_, " exceeds the input size ", in_dim);
 }
@@ -242,13 +243,18 @@ const Mat& Dropout::Backward(const Mat& dy, bool need_input_grad, bool) {
 std::unique_ptr<Layer> MakeLayer(const LayerSpec& spec, int in_dim, Rng& rng) {
   spec.Validate();
   switch (spec.type) {
-    case LayerType::kLinear: return std::make_unique<Linear>(spec, in_dim, rng);
+    case LayerType::kLinear:
+      return std::make_unique<Linear>(spec, in_dim, rng);
     case LayerType::kReLU:
     case LayerType::kLeakyReLU:
-    case LayerType::kTanh: return std::make_unique<Activation>(spec, in_dim);
-    case LayerType::kBatchNorm: return std::make_unique<BatchNorm>(spec, in_dim);
-    case LayerType::kDropout: return std::make_unique<Dropout>(spec, in_dim, rng);
-    case LayerType::kGru: return std::make_unique<Gru>(spec, in_dim, rng);
+    case LayerType::kTanh:
+      return std::make_unique<Activation>(spec, in_dim);
+    case LayerType::kBatchNorm:
+      return std::make_unique<BatchNorm>(spec, in_dim);
+    case LayerType::kDropout:
+      return std::make_unique<Dropout>(spec, in_dim, rng);
+    case LayerType::kGru:
+      return std::make_unique<Gru>(spec, in_dim, rng);
   }
   throw InvalidArgument("unknown layer type");
 }
@@ -303,7 +309,8 @@ const Mat& Gru::Forward(const Mat& x, Mode) {
     EnsureShape(ghn_[t], h, b);
     EnsureShape(h_[t + 1], h, b);
     r_[t] = (Scalar(1) / (Scalar(1) + (-(gi_.topRows(h) + gh_.topRows(h))).array().exp())).matrix();
-    z_[t] = (Scalar(1) / (Scalar(1) + (-(gi_.middleRows(h, h) + gh_.middleRows(h, h))).array().exp())).matrix();
+    z_[t] =
+        (Scalar(1) / (Scalar(1) + (-(gi_.middleRows(h, h) + gh_.middleRows(h, h))).array().exp())).matrix();
     ghn_[t] = gh_.bottomRows(h);
     n_[t] = (gi_.bottomRows(h).array() + r_[t].array() * ghn_[t].array()).tanh().matrix();
     h_[t + 1] = ((Scalar(1) - z_[t].array()) * n_[t].array() + z_[t].array() * h_[t].array()).matrix();

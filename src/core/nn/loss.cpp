@@ -33,16 +33,14 @@ void GaussianLogLikelihood(const Mat& mean, const Mat& log_std, const Mat& actio
   }
 }
 
-double GaussianKl(const Mat& mean_old, const Mat& log_std_old, const Mat& mean_new,
-                  const Mat& log_std_new) {
+double GaussianKl(const Mat& mean_old, const Mat& log_std_old, const Mat& mean_new, const Mat& log_std_new) {
   // sum_i log(s_new/s_old) + (s_old^2 + (m_old - m_new)^2) / (2 s_new^2) - 1/2
   const auto lo = log_std_old.col(0).array(), ln = log_std_new.col(0).array();
   const auto var_new = (2 * ln).exp();
-  const double per_state = (ln - lo).sum() + ((2 * lo).exp() / (2 * var_new)).sum() -
-                           0.5 * static_cast<double>(mean_old.rows());
-  const double mean_term =
-      ((mean_old - mean_new).array().square().colwise() / (2 * var_new)).sum() /
-      static_cast<double>(mean_old.cols());
+  const double per_state =
+      (ln - lo).sum() + ((2 * lo).exp() / (2 * var_new)).sum() - 0.5 * static_cast<double>(mean_old.rows());
+  const double mean_term = ((mean_old - mean_new).array().square().colwise() / (2 * var_new)).sum() /
+                           static_cast<double>(mean_old.cols());
   return per_state + mean_term;
 }
 

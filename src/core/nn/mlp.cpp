@@ -49,13 +49,15 @@ void Mlp::JvpParams(const std::vector<const Mat*>& dparams, Mat* dy) {
 
 std::vector<Param> Mlp::Params(const std::string& prefix) {
   std::vector<Param> out;
-  for (size_t i = 0; i < layers_.size(); ++i) layers_[i]->CollectParams(prefix + std::to_string(i) + ".", &out);
+  for (size_t i = 0; i < layers_.size(); ++i)
+    layers_[i]->CollectParams(prefix + std::to_string(i) + ".", &out);
   return out;
 }
 
 std::vector<Param> Mlp::Buffers(const std::string& prefix) {
   std::vector<Param> out;
-  for (size_t i = 0; i < layers_.size(); ++i) layers_[i]->CollectBuffers(prefix + std::to_string(i) + ".", &out);
+  for (size_t i = 0; i < layers_.size(); ++i)
+    layers_[i]->CollectBuffers(prefix + std::to_string(i) + ".", &out);
   return out;
 }
 

@@ -5,7 +5,8 @@
 
 namespace copycat::rl {
 
-RunningMeanStd::RunningMeanStd(int dim) : mean_(Eigen::VectorXd::Zero(dim)), var_(Eigen::VectorXd::Ones(dim)) {}
+RunningMeanStd::RunningMeanStd(int dim)
+    : mean_(Eigen::VectorXd::Zero(dim)), var_(Eigen::VectorXd::Ones(dim)) {}
 
 void RunningMeanStd::Update(const Eigen::MatrixXd& x) {
   const double n = static_cast<double>(x.cols());
@@ -15,7 +16,8 @@ void RunningMeanStd::Update(const Eigen::MatrixXd& x) {
   const double total = count_ + n;
   const Eigen::VectorXd delta = batch_mean - mean_;
   mean_ += delta * (n / total);
-  const Eigen::VectorXd m2 = var_ * count_ + batch_var * n + delta.array().square().matrix() * (count_ * n / total);
+  const Eigen::VectorXd m2 =
+      var_ * count_ + batch_var * n + delta.array().square().matrix() * (count_ * n / total);
   var_ = m2 / total;
   count_ = total;
 }

@@ -86,7 +86,8 @@ Trpo::Trpo(const TrpoOptions& options) : options_((options.Validate(), options))
   vec_->Reset(MixSeed(options_.seed, 1));
   const int obs_dim = vec_->obs_dim(sim::ObsMode::kFull), act_dim = vec_->action_dim();
   policy_ = std::make_unique<GaussianPolicy>(obs_dim, act_dim, options_.policy, rng_);
-  value_ = std::make_unique<nn::Mlp>(nn::PlainSpecs(options_.value_hidden, 1, nn::LayerType::kTanh), obs_dim, rng_);
+  value_ = std::make_unique<nn::Mlp>(nn::PlainSpecs(options_.value_hidden, 1, nn::LayerType::kTanh), obs_dim,
+                                     rng_);
   nn::AdamOptions adam;
   adam.lr = options_.value_lr;
   adam.beta1 = 0.9;
@@ -227,7 +228,8 @@ IterationStats Trpo::Iterate() {
   env_steps_ += total;
   stats.iteration = iteration_;
   stats.env_steps = env_steps_;
-  stats.mean_return = stats.episodes > 0 ? return_sum / stats.episodes : std::numeric_limits<double>::quiet_NaN();
+  stats.mean_return =
+      stats.episodes > 0 ? return_sum / stats.episodes : std::numeric_limits<double>::quiet_NaN();
   stats.mean_length = stats.episodes > 0 ? length_sum / stats.episodes : 0;
   stats.kl = step.kl;
   stats.step_accepted = step.accepted;
@@ -239,9 +241,9 @@ IterationStats Trpo::Iterate() {
 void Trpo::InitPolicyFrom(const std::string& expert_path) {
   auto expert = Expert::Load(expert_path);
   GaussianPolicy& src = expert->policy();
-  COPYCAT_CHECK_ARG(src.obs_dim() == policy_->obs_dim() && src.act_dim() == policy_->act_dim(),
-                    "expert '", expert_path, "' is ", src.obs_dim(), " -> ", src.act_dim(),
-                    "; this run needs ", policy_->obs_dim(), " -> ", policy_->act_dim());
+  COPYCAT_CHECK_ARG(src.obs_dim() == policy_->obs_dim() && src.act_dim() == policy_->act_dim(), "expert '",
+                    expert_path, "' is ", src.obs_dim(), " -> ", src.act_dim(), "; this run needs ",
+                    policy_->obs_dim(), " -> ", policy_->act_dim());
   nn::Vec flat;
   nn::FlattenValues(src.Params(), &flat);
   nn::SetValues(policy_->Params(), flat);
@@ -281,7 +283,8 @@ std::unique_ptr<Trpo> Trpo::Resume(const std::string& path) {
   auto t = std::make_unique<Trpo>(options);
   t->iteration_ = meta["iteration"].as<int64_t>();
   t->env_steps_ = meta["env_steps"].as<int64_t>();
-  COPYCAT_CHECK_ARG(t->rng_.RestoreState(meta["rng"].as<std::string>()), "checkpoint '", path, "': bad rng state");
+  COPYCAT_CHECK_ARG(t->rng_.RestoreState(meta["rng"].as<std::string>()), "checkpoint '", path,
+                    "': bad rng state");
   t->policy_->LoadFrom(c, "pi.", meta["policy"]);
   for (int i = 0; i < options.num_envs; ++i) {
     t->episode_return_[i] = FromHex(meta["episodes"]["return"][i]);
@@ -319,12 +322,15 @@ std::unique_ptr<Expert> Expert::Load(const std::string& path) {
   const YAML::Node meta = YAML::Load(c.metadata);
   auto e = std::make_unique<Expert>();
   e->robot_ = meta["robot"].as<std::string>();
-  const PolicyNetOptions po = LoadOptions<PolicyNetOptions>(meta["policy_options"], path + ": policy_options");
-  e->policy_ = std::make_unique<GaussianPolicy>(meta["obs_dim"].as<int>(), meta["act_dim"].as<int>(), po, e->rng_);
+  const PolicyNetOptions po =
+      LoadOptions<PolicyNetOptions>(meta["policy_options"], path + ": policy_options");
+  e->policy_ =
+      std::make_unique<GaussianPolicy>(meta["obs_dim"].as<int>(), meta["act_dim"].as<int>(), po, e->rng_);
   e->policy_->LoadFrom(c, "pi.", meta["policy"]);
   const std::string bytes = c.Serialize();
   char buf[20];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(nn::Fnv1a(bytes.data(), bytes.size())));
+  std::snprintf(buf, sizeof(buf), "%016llx",
+                static_cast<unsigned long long>(nn::Fnv1a(bytes.data(), bytes.size())));
   e->checksum_ = buf;
   return e;
 }

@@ -84,7 +84,8 @@ Eigen::VectorXd FisherVectorProduct(GaussianPolicy& pi, const nn::Mat& obs, cons
   Eigen::Index k = 0;
   for (size_t i = 0; i < np; ++i) {
     const nn::Mat& shape = *params[i].value;
-    tangents.push_back(Eigen::Map<const Eigen::MatrixXd>(v.data() + k, shape.rows(), shape.cols()).cast<nn::Scalar>());
+    tangents.push_back(
+        Eigen::Map<const Eigen::MatrixXd>(v.data() + k, shape.rows(), shape.cols()).cast<nn::Scalar>());
     k += shape.size();
   }
   std::vector<const nn::Mat*> tptr;

@@ -51,13 +51,11 @@ double AntTask::Reward(const mjModel& m, const mjData& d, const double* action, 
     const double f = std::clamp(d.cfrc_ext[i], -1.0, 1.0);
     contact += f * f;
   }
-  return forward + kHealthyReward - kCtrlCostWeight * SumSquares(action, m.nu) -
-         kContactCostWeight * contact;
+  return forward + kHealthyReward - kCtrlCostWeight * SumSquares(action, m.nu) - kContactCostWeight * contact;
 }
 
 bool AntTask::Healthy(const mjModel& m, const mjData& d) const {
-  return AllFinite(d.qpos, m.nq) && AllFinite(d.qvel, m.nv) && d.qpos[2] >= 0.2 &&
-         d.qpos[2] <= 1.0;
+  return AllFinite(d.qpos, m.nq) && AllFinite(d.qvel, m.nv) && d.qpos[2] >= 0.2 && d.qpos[2] <= 1.0;
 }
 
 void AntTask::FullObservation(const mjModel& m, const mjData& d, double* out) const {

@@ -13,8 +13,7 @@ namespace {
 
 // Warnings after which MuJoCo has reset or clamped the state: the episode is no longer
 // physically meaningful.
-constexpr int kInstabilityWarnings[] = {mjWARN_BADQACC, mjWARN_BADQPOS, mjWARN_BADQVEL,
-                                        mjWARN_BADCTRL};
+constexpr int kInstabilityWarnings[] = {mjWARN_BADQACC, mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADCTRL};
 
 int InstabilityCount(const mjData& d) {
   int n = 0;
@@ -99,14 +98,13 @@ StepResult Env::Step(const double* action, int size) {
   }
   for (int i = 0; i < size; ++i) {
     if (!std::isfinite(action[i])) {
-      throw InvalidArgument(StrCat(name, ": action[", i, "] is ", action[i],
-                                   "; expected a finite number"));
+      throw InvalidArgument(StrCat(name, ": action[", i, "] is ", action[i], "; expected a finite number"));
     }
   }
   if (done_) {
-    throw FailedPrecondition(
-        StrCat(name, ": Step() called after the episode ended (or before the first Reset()); "
-                     "call Reset() first"));
+    throw FailedPrecondition(StrCat(name,
+                                    ": Step() called after the episode ended (or before the first Reset()); "
+                                    "call Reset() first"));
   }
 
   const double* used = action;

@@ -50,8 +50,7 @@ double HumanoidTask::Reward(const mjModel& m, const mjData& d, const double*, do
                             double dt) const {
   const double forward = kForwardWeight * (CenterOfMassX(m, d) - before) / dt;
   const double ctrl = kCtrlCostWeight * SumSquares(d.ctrl, m.nu);
-  const double contact =
-      std::min(kContactCostWeight * SumSquares(d.cfrc_ext, 6 * m.nbody), kContactCostMax);
+  const double contact = std::min(kContactCostWeight * SumSquares(d.cfrc_ext, 6 * m.nbody), kContactCostMax);
   return forward + kHealthyReward - ctrl - contact;
 }
 

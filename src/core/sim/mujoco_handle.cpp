@@ -10,9 +10,7 @@
 namespace copycat::sim {
 namespace {
 
-void ThrowOnMujocoError(const char* message) {
-  throw std::runtime_error(StrCat("MuJoCo error: ", message));
-}
+void ThrowOnMujocoError(const char* message) { throw std::runtime_error(StrCat("MuJoCo error: ", message)); }
 
 void WarnToStderr(const char* message) { std::fprintf(stderr, "MuJoCo warning: %s\n", message); }
 

@@ -30,9 +30,7 @@ void PlanarTask::ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const {
   }
 }
 
-double PlanarTask::BeforeStep(const mjModel&, const mjData& d, const double*) const {
-  return d.qpos[0];
-}
+double PlanarTask::BeforeStep(const mjModel&, const mjData& d, const double*) const { return d.qpos[0]; }
 
 double PlanarTask::Reward(const mjModel& m, const mjData& d, const double* action, double before,
                           double dt) const {

@@ -50,8 +50,7 @@ double ReacherTask::BeforeStep(const mjModel& m, const mjData& d, const double* 
   return -std::sqrt(dx * dx + dy * dy + dz * dz) - SumSquares(action, m.nu);
 }
 
-double ReacherTask::Reward(const mjModel&, const mjData&, const double*, double before,
-                           double) const {
+double ReacherTask::Reward(const mjModel&, const mjData&, const double*, double before, double) const {
   return before;
 }
 

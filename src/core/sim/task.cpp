@@ -13,8 +13,8 @@ namespace copycat::sim {
 
 void Task::Bind(const mjModel& m) {
   COPYCAT_CHECK_ARG(m.nq == spec_.nq && m.nv == spec_.nv && m.nu == spec_.nu, spec_.name,
-                    ": model has nq=", m.nq, " nv=", m.nv, " nu=", m.nu, "; expected nq=",
-                    spec_.nq, " nv=", spec_.nv, " nu=", spec_.nu);
+                    ": model has nq=", m.nq, " nv=", m.nv, " nu=", m.nu, "; expected nq=", spec_.nq,
+                    " nv=", spec_.nv, " nu=", spec_.nu);
 }
 
 int Task::BodyId(const mjModel& m, const char* name) const {

@@ -107,8 +107,7 @@ std::string ExportUrdf(const mjModel& m, const std::string& robot_name) {
         mju_addTo3(joint_pos, rotated);
       }
       const bool limited = m.jnt_limited[j] != 0;
-      const char* urdf_type =
-          type == mjJNT_SLIDE ? "prismatic" : (limited ? "revolute" : "continuous");
+      const char* urdf_type = type == mjJNT_SLIDE ? "prismatic" : (limited ? "revolute" : "continuous");
       const std::string child = body + "__" + joint;
       out << "  <link name=\"" << child << "\"/>\n"
           << "  <joint name=\"" << joint << "\" type=\"" << urdf_type << "\">\n"

@@ -22,8 +22,7 @@ VecEnv::VecEnv(const EnvOptions& options, int num_envs, int num_threads, bool au
 void VecEnv::ObserveInto(int i, std::vector<double>& full, std::vector<double>& pos) const {
   const Env& e = envs_[i];
   e.Observe(ObsMode::kFull, full.data() + static_cast<size_t>(i) * e.obs_dim(ObsMode::kFull));
-  e.Observe(ObsMode::kPositions,
-            pos.data() + static_cast<size_t>(i) * e.obs_dim(ObsMode::kPositions));
+  e.Observe(ObsMode::kPositions, pos.data() + static_cast<size_t>(i) * e.obs_dim(ObsMode::kPositions));
 }
 
 void VecEnv::Reset(uint64_t seed) {

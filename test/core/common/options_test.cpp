@@ -1,8 +1,7 @@
 #include "copycat/common/options.h"
 
-#include <gtest/gtest.h>
-
 #include <dirent.h>
+#include <gtest/gtest.h>
 
 #include <fstream>
 

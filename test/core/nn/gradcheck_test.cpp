@@ -60,7 +60,8 @@ void CheckLayer(const LayerSpec& spec, int in_dim, int batch, Mode mode) {
   for (auto& p : params) grads.push_back(*p.grad);
   const std::string name = EnumToString(spec.type);
   CheckGradient(name + " input", x, dx, loss, rng);
-  for (size_t i = 0; i < params.size(); ++i) CheckGradient(name + " " + params[i].name, *params[i].value, grads[i], loss, rng);
+  for (size_t i = 0; i < params.size(); ++i)
+    CheckGradient(name + " " + params[i].name, *params[i].value, grads[i], loss, rng);
 }
 
 TEST(GradCheck, Linear) {

@@ -84,9 +84,9 @@ TEST(Dropout, KeepRateScaleAndSlice) {
   EXPECT_EQ(y.topRows(10), x.topRows(10));  // outside the slice: untouched
   const auto slice = y.bottomRows(10).array();
   const double kept = (slice != 0).cast<double>().mean();
-  EXPECT_NEAR(kept, 0.75, 0.01);  // 50000 draws: 4 sigma is ~0.008
+  EXPECT_NEAR(kept, 0.75, 0.01);                                    // 50000 draws: 4 sigma is ~0.008
   EXPECT_TRUE(((slice == 0.0f) || (slice == 1.0f / 0.75f)).all());  // kept entries scaled by 1/(1-p)
-  EXPECT_NEAR(y.bottomRows(10).mean(), 1.0, 0.015);  // inverted dropout keeps the mean
+  EXPECT_NEAR(y.bottomRows(10).mean(), 1.0, 0.015);                 // inverted dropout keeps the mean
   EXPECT_EQ(drop.Forward(x, Mode::kEval), x);
 }
 
@@ -237,7 +237,8 @@ TEST(Checkpoint, MismatchedModelIsRejectedByTensorName) {
     wider_input.LoadTensors(c);
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("'E.0.weight' is 32x10; expected 32x12"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'E.0.weight' is 32x10; expected 32x12"), std::string::npos)
+        << e.what();
   }
   il::FcaOptions no_ib = SmallFca();
   no_ib.bottleneck = false;
@@ -280,7 +281,8 @@ TEST(PolicyCheckpoint, HoldsInfoNormaliserAndOptions) {
     back->Act(nn::Mat::Random(10, 1));
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("has 10 values; expected 16 (2 x 8)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has 10 values; expected 16 (2 x 8)"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -302,7 +304,9 @@ TEST(PolicyCheckpoint, RejectsOtherKindsAndBadMetadata) {
 struct Holder {
   std::vector<nn::LayerSpec> layers;
   template <typename S, typename V>
-  static void Fields(S& s, V& v) { v("layers", s.layers); }
+  static void Fields(S& s, V& v) {
+    v("layers", s.layers);
+  }
   void Validate() const {}
 };
 

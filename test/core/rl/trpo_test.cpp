@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-
 #include <cmath>
 #include <cstdio>
 
@@ -21,10 +20,12 @@ TEST(ConjugateGradient, SolvesARandomSpdSystem) {
   const Eigen::MatrixXd a = m * m.transpose() + 0.5 * Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd b(n);
   for (int i = 0; i < n; ++i) b[i] = rng.Uniform(-1, 1);
-  const Eigen::VectorXd x = ConjugateGradient([&](const Eigen::VectorXd& v) { return Eigen::VectorXd(a * v); }, b, 200, 1e-24);
+  const Eigen::VectorXd x =
+      ConjugateGradient([&](const Eigen::VectorXd& v) { return Eigen::VectorXd(a * v); }, b, 200, 1e-24);
   EXPECT_LT((a * x - b).norm(), 1e-6 * b.norm());
   // In exact arithmetic CG finishes in n steps.
-  const Eigen::VectorXd x_n = ConjugateGradient([&](const Eigen::VectorXd& v) { return Eigen::VectorXd(a * v); }, b, n + 5, 1e-24);
+  const Eigen::VectorXd x_n =
+      ConjugateGradient([&](const Eigen::VectorXd& v) { return Eigen::VectorXd(a * v); }, b, n + 5, 1e-24);
   EXPECT_LT((x_n - a.ldlt().solve(b)).norm(), 1e-5);
 }
 
@@ -35,9 +36,9 @@ TEST(Gae, MatchesAHandComputedExample) {
   std::vector<double> adv, ret;
   const double g = 0.9, l = 0.8;
   ComputeGae(r, v, nv, term, end, g, l, &adv, &ret);
-  const double d1 = 2 + 0 - 1.0;          // terminal: no bootstrap
-  const double d0 = 1 + g * 1.0 - 0.5;    // bootstraps V(s1) = 1
-  const double d2 = 3 + g * 4.0 - 2.0;    // segment end: bootstraps V(s3) = 4
+  const double d1 = 2 + 0 - 1.0;        // terminal: no bootstrap
+  const double d0 = 1 + g * 1.0 - 0.5;  // bootstraps V(s1) = 1
+  const double d2 = 3 + g * 4.0 - 2.0;  // segment end: bootstraps V(s3) = 4
   EXPECT_NEAR(adv[1], d1, 1e-12);
   EXPECT_NEAR(adv[0], d0 + g * l * d1, 1e-12);
   EXPECT_NEAR(adv[2], d2, 1e-12);

@@ -63,12 +63,9 @@ TEST_P(EveryRobot, SameSeedGivesBitIdenticalTrajectories) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllRobots, EveryRobot,
-    ::testing::Combine(::testing::Values("hopper", "walker2d", "half_cheetah", "ant", "humanoid",
-                                         "reacher"),
+    ::testing::Combine(::testing::Values("hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"),
                        ::testing::Values(Protocol::kGym, Protocol::kPaper)),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_" + EnumToString(std::get<1>(info.param));
-    });
+    [](const auto& info) { return std::get<0>(info.param) + "_" + EnumToString(std::get<1>(info.param)); });
 
 // Expects `fn` to throw E with a message containing every one of `parts`.
 template <typename E, typename Fn>

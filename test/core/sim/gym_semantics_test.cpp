@@ -153,12 +153,9 @@ TEST_P(GymSemanticsTest, RewardTerminationAndObservationMatchTheSpec) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllRobots, GymSemanticsTest,
-    ::testing::Combine(::testing::Values("hopper", "walker2d", "half_cheetah", "ant", "humanoid",
-                                         "reacher"),
+    ::testing::Combine(::testing::Values("hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"),
                        ::testing::Values(Protocol::kGym, Protocol::kPaper)),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_" + EnumToString(std::get<1>(info.param));
-    });
+    [](const auto& info) { return std::get<0>(info.param) + "_" + EnumToString(std::get<1>(info.param)); });
 
 TEST(GymSemantics, HopperTerminatesWhenTheTorsoTiltsOrFalls) {
   Env env(Options("hopper"));
@@ -202,10 +199,8 @@ TEST(GymSemantics, HalfCheetahIsTruncatedAtTheLimitNotTerminated) {
 }
 
 TEST(GymSemantics, ResetNoiseHasTheSpecifiedRange) {
-  for (const auto& [robot, qpos_half_width] :
-       std::vector<std::pair<std::string, double>>{{"hopper", 5e-3}, {"walker2d", 5e-3},
-                                                   {"half_cheetah", 0.1}, {"ant", 0.1},
-                                                   {"humanoid", 0.01}}) {
+  for (const auto& [robot, qpos_half_width] : std::vector<std::pair<std::string, double>>{
+           {"hopper", 5e-3}, {"walker2d", 5e-3}, {"half_cheetah", 0.1}, {"ant", 0.1}, {"humanoid", 0.01}}) {
     Env env(Options(robot));
     const mjModel& m = *env.model();
     double max_dev = 0;

@@ -29,8 +29,7 @@ void ExpectSame(const char* field, const T* a, const T* b, int n) {
   }
 }
 
-#define EXPECT_SAME_ARRAY(field, count) \
-  ExpectSame(#field, ours_->field, ref_->field, (count))
+#define EXPECT_SAME_ARRAY(field, count) ExpectSame(#field, ours_->field, ref_->field, (count))
 
 TEST_P(ReferenceModelTest, CompiledPhysicsIsIdentical) {
   const mjModel& o = *ours_;

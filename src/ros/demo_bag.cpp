@@ -12,6 +12,7 @@
 #include "copycat_imitation/FullState.h"
 #include "copycat_imitation/Observation.h"
 #include "copycat_imitation/StepInfo.h"
+#include "copycat_ros/conversions.h"
 #include "copycat_ros/topics.h"
 
 namespace copycat_ros {
@@ -54,28 +55,10 @@ void DemoBagWriter::WriteStep(uint32_t episode, uint32_t step, const Eigen::Vect
   const ros::Time stamp(1.0 + static_cast<double>(ticks_) * dt_s_ + 1e-9);
   const ros::Time after(1.0 + static_cast<double>(ticks_ + 1) * dt_s_);
   ++ticks_;
-  copycat_imitation::Observation obs;
-  obs.header.stamp = stamp;
-  obs.episode = episode;
-  obs.step = step;
-  obs.positions = ToVector(positions);
-  copycat_imitation::FullState fs;
-  fs.header.stamp = stamp;
-  fs.episode = episode;
-  fs.step = step;
-  fs.observation = ToVector(full);
-  copycat_imitation::Action act;
-  act.header.stamp = stamp;
-  act.episode = episode;
-  act.step = step;
-  act.action = ToVector(action);
-  copycat_imitation::StepInfo info;
-  info.header.stamp = after;
-  info.episode = episode;
-  info.step = step + 1;
-  info.reward = reward;
-  info.terminated = terminated;
-  info.truncated = truncated;
+  const auto obs = ObservationMsg(episode, step, ToVector(positions), stamp);
+  const auto fs = FullStateMsg(episode, step, ToVector(full), stamp);
+  const auto act = ActionMsg(episode, step, ToVector(action), stamp);
+  const auto info = StepInfoMsg(episode, step + 1, reward, terminated, truncated, after);
   bag_.write(topics::kObservation, stamp, obs);
   bag_.write(topics::kFullState, stamp, fs);
   bag_.write(topics::kAction, stamp, act);

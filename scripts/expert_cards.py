@@ -20,7 +20,10 @@ NOTES = {
                 "here; next: longer gym training or a larger policy.",
     "reacher": "Trained on gym's 50-step episodes, the expert oscillates in the paper protocol's 1000-step "
                "episodes (large spread). A paper-protocol fine-tune (config/experts/reacher_paper_finetune.yaml, "
-               "2M steps, experts/reacher_finetune/) gave -15.8 ± 11.0 (50 episodes): not better, not shipped.",
+               "2M steps, experts/reacher_finetune/) gave -15.8 ± 11.0 (50 episodes), and training from scratch "
+               "under the paper protocol (config/experts/reacher_paper.yaml, 4M steps, experts/reacher_paper/) "
+               "-14.2 ± 11.8 with a worst episode of -75.7: neither reaches -10, so the gym-trained expert "
+               "(best under gym's protocol) stays shipped.",
     "humanoid": "3M steps only (compute budget of this session). TRPO is weak on Humanoid (Tianshou reports "
                 "810 at 1M steps); the paper's 4963 needs a much stronger expert.",
 }

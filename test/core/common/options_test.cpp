@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "copycat/common/paths.h"
+#include "copycat/il/trainer.h"
+#include "copycat/rl/trpo.h"
 #include "copycat/sim/env.h"
 
 namespace copycat {
@@ -69,20 +71,30 @@ TEST(Options, FileSectionRejectsOtherTopLevelKeys) {
   EXPECT_THROW(LoadOptionsFile<EnvOptions>("/nonexistent.yaml", "env"), InvalidArgument);
 }
 
-// Every shipped config under config/envs loads.
-TEST(Options, EveryShippedEnvConfigLoads) {
-  const std::string dir = DataRoot() + "/config/envs";
+// Loads every .yaml file of a shipped config directory as T (section `section`).
+template <typename T>
+int LoadAll(const std::string& relative, const std::string& section) {
+  const std::string dir = DataRoot() + "/" + relative;
   DIR* d = opendir(dir.c_str());
-  ASSERT_NE(d, nullptr) << dir;
+  EXPECT_NE(d, nullptr) << dir;
+  if (d == nullptr) return 0;
   int loaded = 0;
   while (dirent* entry = readdir(d)) {
     const std::string name = entry->d_name;
     if (name.size() < 5 || name.substr(name.size() - 5) != ".yaml") continue;
-    EXPECT_NO_THROW(LoadOptionsFile<EnvOptions>(dir + "/" + name, "env")) << name;
+    EXPECT_NO_THROW(LoadOptionsFile<T>(dir + "/" + name, section)) << relative << "/" << name;
     ++loaded;
   }
   closedir(d);
-  EXPECT_EQ(loaded, 6);
+  return loaded;
+}
+
+// Every shipped config file loads (unknown keys or bad values would throw).
+TEST(Options, EveryShippedConfigLoads) {
+  EXPECT_EQ(LoadAll<EnvOptions>("config/envs", "env"), 6);
+  EXPECT_GE(LoadAll<rl::TrpoOptions>("config/experts", "trpo"), 6);
+  EXPECT_EQ(LoadAll<il::TrainOptions>("config/methods", "train"), 8);
+  EXPECT_EQ(LoadAll<il::FcaOptions>("config/methods/robots", "model"), 6);
 }
 
 }  // namespace

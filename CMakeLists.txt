@@ -71,6 +71,7 @@ add_library(copycat_core
   src/core/data/demonstrations.cpp
   src/core/data/windows.cpp
   src/core/eval/evaluate.cpp
+  src/core/eval/predictability.cpp
   src/core/eval/rollout.cpp
   src/core/il/fca.cpp
   src/core/il/policy.cpp

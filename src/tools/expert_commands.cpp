@@ -15,6 +15,7 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
+#include "copycat/eval/predictability.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/trpo.h"
 
@@ -188,6 +189,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
              {"episodes", "number of episodes", true, "50"},
              {"seed", "random seed", true, "0"},
              {"threads", "worker threads", true, "2"},
+             {"predictability", "also report action predictability (paper Tables 2 and 4)", false, ""},
              {"json", "print one JSON object instead of a table", false, ""}});
   args.Parse(argv);
   if (args.help()) {
@@ -198,10 +200,20 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
-  const eval::Evaluation ev =
-      eval::EvaluateCheckpoint(path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
-                               episodes, seed, static_cast<int>(args.GetInt("threads")));
+  const eval::Evaluation ev = eval::EvaluateCheckpoint(
+      path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"), episodes, seed,
+      static_cast<int>(args.GetInt("threads")), args.Has("predictability"));
   const std::string& robot = ev.robot;
+  std::string extra_json, extra_cell = "-";
+  if (args.Has("predictability")) {
+    std::vector<Eigen::MatrixXd> actions;
+    for (const auto& e : ev.episodes) actions.push_back(e.actions);
+    eval::PredictabilityOptions po;
+    po.seed = seed;
+    const double mse = eval::ActionPredictabilityMse(actions, po);
+    extra_json = Format(", \"action_predictability_mse\": %.6f", mse);
+    extra_cell = Format("%.5f", mse);
+  }
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");
@@ -211,14 +223,16 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     std::cout << Format(
         "{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
         "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "
-        "\"max_return\": %.4f, \"mean_length\": %.1f}\n",
+        "\"max_return\": %.4f, \"mean_length\": %.1f%s}\n",
         path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes,
-        static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length);
+        static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length,
+        extra_json.c_str());
   } else {
-    Table t({"policy", "robot", "protocol", "episodes", "return mean ± std", "min..max", "mean length"});
+    Table t({"policy", "robot", "protocol", "episodes", "return mean ± std", "min..max", "mean length",
+             "action predictability MSE"});
     t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes),
               Format("%.1f ± %.1f", s.mean, s.std), Format("%.1f..%.1f", s.min, s.max),
-              Format("%.0f", s.mean_length)});
+              Format("%.0f", s.mean_length), extra_cell});
     std::cout << t.ToMarkdown();
   }
   return 0;

@@ -98,10 +98,11 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_NE(r.out.find("recorded hopper"), std::string::npos);
   r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 200 --out " + dir + "/p.ckpt");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --json");
+  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --predictability --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"policy\"", 0), 0u) << r.out;
   EXPECT_NE(r.out.find("\"robot\": \"hopper\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"action_predictability_mse\": "), std::string::npos) << r.out;
   // Bad inputs: an unknown method, a missing bag, an expert for another robot.
   r = Copycat("train --method gail --demos " + dir + "/d.bag");
   EXPECT_NE(r.err.find("config/methods/gail.yaml"), std::string::npos) << r.err;

@@ -18,8 +18,9 @@ struct Evaluation {
 };
 
 // Throws InvalidArgument for a checkpoint of another kind (naming it).
+// With record_actions, every episode keeps the actions the policy output.
 Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
-                              int threads);
+                              int threads, bool record_actions = false);
 
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);

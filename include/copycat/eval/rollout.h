@@ -2,6 +2,7 @@
 // MixSeed(seed, e), run in parallel; results do not depend on the thread count.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -23,10 +24,12 @@ struct EpisodeResult {
   double episode_return = 0;
   int length = 0;
   bool terminated = false;
+  Eigen::MatrixXd actions;  // act_dim x length: what the actor output, when recorded
 };
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes, uint64_t seed, int threads,
-                                       const std::function<std::unique_ptr<Actor>()>& make_actor);
+                                       const std::function<std::unique_ptr<Actor>()>& make_actor,
+                                       bool record_actions = false);
 
 struct ReturnStats {
   double mean = 0, std = 0, min = 0, max = 0, mean_length = 0;

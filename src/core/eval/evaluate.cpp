@@ -62,7 +62,7 @@ std::unique_ptr<Actor> MakeActor(const std::string& path) {
 }
 
 Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
-                              int threads) {
+                              int threads, bool record_actions) {
   COPYCAT_CHECK_ARG(episodes >= 1, "evaluate: episodes is ", episodes, "; expected >= 1");
   const nn::Checkpoint c = nn::Checkpoint::Load(path);
   Evaluation ev;
@@ -78,7 +78,8 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
   env.robot = ev.robot;
   env.protocol = protocol;
   env.clip_actions = true;
-  ev.episodes = RunEpisodes(env, episodes, seed, threads, [&] { return MakeActor(path); });
+  ev.episodes = RunEpisodes(
+      env, episodes, seed, threads, [&] { return MakeActor(path); }, record_actions);
   ev.stats = Summarize(ev.episodes);
   return ev;
 }

@@ -7,8 +7,8 @@
 namespace copycat::eval {
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episodes, uint64_t seed,
-                                       int threads,
-                                       const std::function<std::unique_ptr<Actor>()>& make_actor) {
+                                       int threads, const std::function<std::unique_ptr<Actor>()>& make_actor,
+                                       bool record_actions) {
   std::vector<EpisodeResult> results(episodes);
   const sim::SharedMjModel model = sim::LoadEnvModel(options);
   ThreadPool pool(threads);
@@ -20,13 +20,17 @@ std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episo
       env.Reset(MixSeed(seed, static_cast<uint64_t>(e)));
       actor->BeginEpisode(env);
       EpisodeResult& r = results[e];
+      if (record_actions) r.actions.resize(env.action_dim(), env.timing().max_episode_steps);
       for (;;) {
         actor->Act(env, action.data());
+        if (record_actions)
+          r.actions.col(r.length) = Eigen::Map<const Eigen::VectorXd>(action.data(), env.action_dim());
         const sim::StepResult s = env.Step(action);
         r.episode_return += s.reward;
         ++r.length;
         if (s.done()) {
           r.terminated = s.terminated;
+          if (record_actions) r.actions.conservativeResize(Eigen::NoChange, r.length);
           break;
         }
       }

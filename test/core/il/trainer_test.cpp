@@ -6,6 +6,7 @@
 #include <set>
 
 #include "copycat/data/windows.h"
+#include "copycat/eval/predictability.h"
 
 namespace copycat::il {
 namespace {
@@ -113,6 +114,31 @@ TEST(Methods, UnknownMethodListsTheKnownOnes) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("fca_no_tca"), std::string::npos);
   }
+}
+
+TEST(ActionPredictability, CopiedActionsArePredictableRandomOnesAreNot) {
+  Rng rng(5);
+  std::vector<Eigen::MatrixXd> copy, noise;
+  for (int e = 0; e < 10; ++e) {
+    // Slowly varying actions: a_t = a_{t-1} + small steps (almost a copy of the past).
+    Eigen::MatrixXd smooth(2, 200), iid(2, 200);
+    smooth.col(0) << rng.Uniform(-1, 1), rng.Uniform(-1, 1);
+    for (int t = 1; t < 200; ++t) {
+      smooth.col(t) = smooth.col(t - 1) + 0.01 * Eigen::Vector2d(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    }
+    for (int i = 0; i < iid.size(); ++i) iid.data()[i] = rng.Uniform(-1, 1);
+    copy.push_back(smooth);
+    noise.push_back(iid);
+  }
+  eval::PredictabilityOptions o;
+  o.epochs = 300;  // the authors train 300 epochs
+  o.batch = 256;
+  const double smooth_mse = eval::ActionPredictabilityMse(copy, o);
+  const double iid_mse = eval::ActionPredictabilityMse(noise, o);
+  // i.i.d. uniform(-1, 1) in 2 dims cannot be predicted: the best is the mean, MSE = 2/3.
+  EXPECT_NEAR(iid_mse, 2.0 / 3.0, 0.12);
+  EXPECT_LT(smooth_mse, 0.05 * iid_mse) << smooth_mse << " vs " << iid_mse;
+  EXPECT_THROW(eval::ActionPredictabilityMse({copy[0]}, o), InvalidArgument);
 }
 
 }  // namespace

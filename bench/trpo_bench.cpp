@@ -7,7 +7,7 @@
 #include "bench_util.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
-#include "copycat/eval/rollout.h"
+#include "copycat/eval/evaluate.h"
 #include "copycat/rl/trpo.h"
 
 namespace copycat::bench {
@@ -17,29 +17,8 @@ constexpr double kPaperHopperRow = 1780;  // paper Table 1, RL expert
 // OpenAI Baselines trpo_mpi at 1M steps, gym protocol (gym_mujoco_spec.md, section 6A).
 constexpr double kBaselinesHopper1M = 1912.9;
 
-class PolicyActor : public eval::Actor {
- public:
-  explicit PolicyActor(rl::GaussianPolicy& pi) : pi_(pi) {}
-  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
-  void Act(const sim::Env& env, double* action) override {
-    env.Observe(sim::ObsMode::kFull, obs_.data());
-    pi_.ActDeterministic(obs_.data(), action);
-  }
-
- private:
-  rl::GaussianPolicy& pi_;
-  std::vector<double> obs_;
-};
-
 double EvaluatePaper(rl::GaussianPolicy& pi, int episodes, sim::Protocol protocol) {
-  sim::EnvOptions env;
-  env.robot = "hopper";
-  env.protocol = protocol;
-  env.clip_actions = true;
-  // One thread: the actor shares the trainer's policy object.
-  const auto results =
-      eval::RunEpisodes(env, episodes, 1234, 1, [&] { return std::make_unique<PolicyActor>(pi); });
-  return eval::Summarize(results).mean;
+  return eval::EvaluatePolicy(pi, "hopper", protocol, episodes, 1234).mean;
 }
 
 }  // namespace

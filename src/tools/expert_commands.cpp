@@ -50,15 +50,9 @@ std::string Eta(double seconds) {
 
 namespace {
 
-// Mean deterministic return of an expert file under the paper protocol (model selection).
-double PaperReturn(const std::string& expert_path, const std::string& robot, int episodes) {
-  sim::EnvOptions env;
-  env.robot = robot;
-  env.protocol = sim::Protocol::kPaper;
-  env.clip_actions = true;
-  const auto results =
-      eval::RunEpisodes(env, episodes, /*seed=*/999, 1, [&] { return eval::MakeActor(expert_path); });
-  return eval::Summarize(results).mean;
+// Model selection: a short deterministic paper-protocol check (5 episodes, seed 999).
+double PaperReturn(rl::Trpo& trpo) {
+  return eval::EvaluatePolicy(trpo.policy(), trpo.options().env.robot, sim::Protocol::kPaper, 5, 999).mean;
 }
 
 double ReadBest(const std::string& path) {
@@ -140,7 +134,7 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
       trpo->SaveCheckpoint(state);
       trpo->SaveExpert(last);
       // Keep the best snapshot by a short paper-protocol evaluation (5 episodes, seed 999).
-      const double score = PaperReturn(last, trpo->options().env.robot, 5);
+      const double score = PaperReturn(*trpo);
       if (score > best) {
         best = score;
         trpo->SaveExpert(out + "/expert.ckpt");
@@ -163,7 +157,7 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   if (tty) std::cerr << "\n";
   trpo->SaveCheckpoint(state);
   trpo->SaveExpert(last);
-  if (PaperReturn(last, trpo->options().env.robot, 5) > best || !FileExists(out + "/expert.ckpt")) {
+  if (PaperReturn(*trpo) > best || !FileExists(out + "/expert.ckpt")) {
     trpo->SaveExpert(out + "/expert.ckpt");
   }
   const std::string plot = DataRoot() + "/scripts/plot_curve.py";

@@ -8,6 +8,10 @@
 
 #include "copycat/eval/rollout.h"
 
+namespace copycat::rl {
+class GaussianPolicy;
+}  // namespace copycat::rl
+
 namespace copycat::eval {
 
 struct Evaluation {
@@ -21,6 +25,11 @@ struct Evaluation {
 // With record_actions, every episode keeps the actions the policy output.
 Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
                               int threads, bool record_actions = false);
+
+// The deterministic return of an in-memory expert policy (e.g. the one TRPO is training),
+// actions clipped to the bounds. Single-threaded: the policy object is shared.
+ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
+                           int episodes, uint64_t seed);
 
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);

@@ -21,6 +21,21 @@ class ExpertActor : public Actor {
   std::vector<double> obs_;
 };
 
+// Acts with a policy owned elsewhere.
+class PolicyRefActor : public Actor {
+ public:
+  explicit PolicyRefActor(rl::GaussianPolicy& pi) : pi_(pi) {}
+  void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
+  void Act(const sim::Env& env, double* action) override {
+    env.Observe(sim::ObsMode::kFull, obs_.data());
+    pi_.ActDeterministic(obs_.data(), action);
+  }
+
+ private:
+  rl::GaussianPolicy& pi_;
+  std::vector<double> obs_;
+};
+
 class HistoryActor : public Actor {
  public:
   explicit HistoryActor(const std::string& path) : policy_(il::Policy::Load(path)) {}
@@ -52,6 +67,16 @@ class HistoryActor : public Actor {
 };
 
 }  // namespace
+
+ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
+                           int episodes, uint64_t seed) {
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.protocol = protocol;
+  env.clip_actions = true;
+  return Summarize(
+      RunEpisodes(env, episodes, seed, 1, [&] { return std::make_unique<PolicyRefActor>(policy); }));
+}
 
 std::unique_ptr<Actor> MakeActor(const std::string& path) {
   const nn::Checkpoint c = nn::Checkpoint::Load(path);

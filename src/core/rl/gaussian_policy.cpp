@@ -1,8 +1,5 @@
 #include "copycat/rl/gaussian_policy.h"
 
-#include <cstdio>
-#include <cstdlib>
-
 #include "copycat/common/check.h"
 #include "copycat/common/yaml_text.h"
 

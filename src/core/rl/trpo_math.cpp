@@ -41,10 +41,7 @@ void ComputeGae(const std::vector<double>& rewards, const std::vector<double>& v
   }
 }
 
-namespace {
 // d logp / d mean = (a - mu) / sigma^2; d logp / d log_std = ((a - mu) / sigma)^2 - 1.
-}
-
 double Surrogate(GaussianPolicy& pi, const SurrogateBatch& b, Eigen::VectorXd* grad) {
   const nn::Mat& mu = pi.Mean(*b.obs);
   nn::Mat logp;

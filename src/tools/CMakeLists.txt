@@ -8,6 +8,7 @@ add_executable(copycat
   copycat_main.cpp
   data_commands.cpp
   envs_command.cpp
+  experiment_command.cpp
   expert_commands.cpp
   ${PROJECT_SOURCE_DIR}/bench/env_bench.cpp
   ${PROJECT_SOURCE_DIR}/bench/nn_bench.cpp

@@ -14,5 +14,6 @@ int RunEvaluate(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
 int RunPipeline(const std::vector<std::string>& args);
+int RunExperiment(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

@@ -23,6 +23,8 @@ const Command kCommands[] = {
     {"train", "train an offline imitation method from a demonstration bag", &copycat::cli::RunTrain},
     {"pipeline", "record -> train -> evaluate on one robot, in-process; prints the comparison",
      &copycat::cli::RunPipeline},
+    {"experiment", "a robot x method x seed grid: train, evaluate, tables (resumable)",
+     &copycat::cli::RunExperiment},
     {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };

@@ -11,6 +11,7 @@
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat_ros/demo_bag.h"
+#include "demo_source.h"
 
 namespace copycat::cli {
 namespace {
@@ -25,6 +26,26 @@ class ExpertPolicy : public data::FullStatePolicy {
 };
 
 }  // namespace
+
+std::string DefaultExpertPath(const std::string& robot) {
+  return FindDataFile("experts/" + robot + "/expert.ckpt");
+}
+
+data::DemoSet RecordExpertDemos(const std::string& robot, const std::string& expert_path,
+                                sim::Protocol protocol, int64_t transitions, uint64_t seed) {
+  auto expert = rl::Expert::Load(expert_path);
+  COPYCAT_CHECK_ARG(expert->robot() == robot, "expert '", expert_path, "' is for '", expert->robot(),
+                    "', not '", robot, "'");
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.protocol = protocol;
+  env.clip_actions = true;
+  ExpertPolicy policy(*expert);
+  data::DemoSet set = data::Record(env, policy, transitions, seed);
+  set.expert_checksum = expert->checksum();
+  set.expert_path = expert_path;
+  return set;
+}
 
 int RunRecord(const std::vector<std::string>& argv) {
   Args args("record",
@@ -45,20 +66,10 @@ int RunRecord(const std::vector<std::string>& argv) {
   }
   COPYCAT_CHECK_ARG(args.Has("env"), "copycat record: --env is required");
   const std::string robot = args.Get("env");
-  const std::string expert_path =
-      args.Has("expert") ? args.Get("expert") : "experts/" + robot + "/expert.ckpt";
-  auto expert = rl::Expert::Load(expert_path);
-  COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat record: expert '", expert_path, "' is for '",
-                    expert->robot(), "', not '", robot, "'");
-  sim::EnvOptions env;
-  env.robot = robot;
-  env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
-  env.clip_actions = true;
-  ExpertPolicy policy(*expert);
-  data::DemoSet set =
-      data::Record(env, policy, args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
-  set.expert_checksum = expert->checksum();
-  set.expert_path = expert_path;
+  const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
+  const data::DemoSet set =
+      RecordExpertDemos(robot, expert_path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
+                        args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
   MakeParentDirs(args.Get("out"));
   copycat_ros::WriteDemoBag(args.Get("out"), set);
   std::cout << Format("recorded %s: %zu episodes, %lld transitions, mean return %.1f -> %s\n", robot.c_str(),
@@ -127,22 +138,13 @@ int RunPipeline(const std::vector<std::string>& argv) {
     return 0;
   }
   const std::string robot = args.Get("env"), out = args.Get("out");
-  const std::string expert_path =
-      args.Has("expert") ? args.Get("expert") : FindDataFile("experts/" + robot + "/expert.ckpt");
+  const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   MakeDirs(out);
 
-  auto expert = rl::Expert::Load(expert_path);
-  COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat pipeline: expert '", expert_path, "' is for '",
-                    expert->robot(), "'");
-  sim::EnvOptions env;
-  env.robot = robot;
-  env.clip_actions = true;
-  ExpertPolicy policy(*expert);
-  data::DemoSet recorded = data::Record(env, policy, args.GetInt("transitions"), seed);
-  recorded.expert_checksum = expert->checksum();
-  recorded.expert_path = expert_path;
+  const data::DemoSet recorded =
+      RecordExpertDemos(robot, expert_path, sim::Protocol::kPaper, args.GetInt("transitions"), seed);
   const std::string bag = out + "/demos.bag";
   copycat_ros::WriteDemoBag(bag, recorded);
   const data::DemoSet demos = copycat_ros::ReadDemoBag(bag);

@@ -184,6 +184,10 @@ int RunEvaluate(const std::vector<std::string>& argv) {
              {"seed", "random seed", true, "0"},
              {"threads", "worker threads", true, "2"},
              {"predictability", "also report action predictability (paper Tables 2 and 4)", false, ""},
+             {"average",
+              "average over the checkpoints the trainer kept (<stem>.<iteration>.ckpt, the paper's "
+              "280k..300k); predictability is of the final one",
+              false, ""},
              {"json", "print one JSON object instead of a table", false, ""}});
   args.Parse(argv);
   if (args.help()) {
@@ -194,9 +198,12 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
-  const eval::Evaluation ev = eval::EvaluateCheckpoint(
-      path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"), episodes, seed,
+  const std::vector<std::string> paths =
+      args.Has("average") ? eval::KeptCheckpoints(path) : std::vector<std::string>{path};
+  const eval::AveragedEvaluation averaged = eval::EvaluateAveraged(
+      paths, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"), episodes, seed,
       static_cast<int>(args.GetInt("threads")), args.Has("predictability"));
+  const eval::Evaluation& ev = averaged.per_checkpoint.back();
   const std::string& robot = ev.robot;
   std::string extra_json, extra_cell = "-";
   if (args.Has("predictability")) {
@@ -212,19 +219,26 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");
   }
-  const eval::ReturnStats& s = ev.stats;
+  eval::ReturnStats s = ev.stats;
+  if (paths.size() > 1) {
+    s.mean = averaged.mean_return;
+    s.std = averaged.std_over_checkpoints;
+    s.min = s.max = std::nan("");
+  }
   if (args.Has("json")) {
     std::cout << Format(
         "{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
+        "\"checkpoints\": %zu, "
         "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "
         "\"max_return\": %.4f, \"mean_length\": %.1f%s}\n",
-        path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes,
+        path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes, paths.size(),
         static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length,
         extra_json.c_str());
   } else {
-    Table t({"policy", "robot", "protocol", "episodes", "return mean ± std", "min..max", "mean length",
-             "action predictability MSE"});
-    t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes),
+    Table t({"policy", "robot", "protocol", "episodes", "checkpoints",
+             paths.size() > 1 ? "return mean ± std over checkpoints" : "return mean ± std", "min..max",
+             "mean length", "action predictability MSE"});
+    t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes), std::to_string(paths.size()),
               Format("%.1f ± %.1f", s.mean, s.std), Format("%.1f..%.1f", s.min, s.max),
               Format("%.0f", s.mean_length), extra_cell});
     std::cout << t.ToMarkdown();

@@ -31,6 +31,21 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
 ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
                            int episodes, uint64_t seed);
 
+// The paper's final reward: the mean over the last checkpoints of a training run of each one's
+// mean return (episodes seeded alike for each). `per_checkpoint` keeps every evaluation.
+struct AveragedEvaluation {
+  std::vector<std::string> paths;
+  std::vector<Evaluation> per_checkpoint;
+  double mean_return = 0;
+  double std_over_checkpoints = 0;
+};
+AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
+                                    int episodes, uint64_t seed, int threads, bool record_actions = false);
+
+// The checkpoints a training run kept for averaging: the trainer's `<stem>.<iteration>.ckpt`
+// siblings of `final_path` in iteration order, then `final_path`. Throws if it is missing.
+std::vector<std::string> KeptCheckpoints(const std::string& final_path);
+
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);
 

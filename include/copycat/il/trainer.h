@@ -62,8 +62,8 @@ struct TrainResult {
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress = nullptr);
 
-// The options of `method` from `config` (empty: config/methods/<method>.yaml), with the
-// robot's adversary settings (paper Table 6, config/methods/robots/<robot>.yaml) and, if
+// The options of `method` from `config`; with no config, config/methods/<method>.yaml with the
+// robot's adversary settings (paper Table 6, config/methods/robots/<robot>.yaml). If
 // iterations > 0, that budget (keep_from and report_every scale with it).
 TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config,
                                  const std::string& robot, int64_t iterations);

@@ -2,7 +2,9 @@
 
 #include <sys/stat.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
 #include "copycat/common/check.h"
 
@@ -14,6 +16,19 @@
 #endif
 
 namespace copycat {
+
+void WriteFileAtomic(const std::string& path, const std::string& bytes, const std::string& what) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    COPYCAT_CHECK_ARG(out.good(), what, " '", path, "': cannot open for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    COPYCAT_CHECK_ARG(out.good(), what, " '", path, "': write failed");
+  }
+  COPYCAT_CHECK_ARG(std::rename(tmp.c_str(), path.c_str()) == 0, what, " '", path,
+                    "': cannot move the temporary file into place");
+}
 
 bool FileExists(const std::string& path) {
   struct stat st {};

@@ -1,5 +1,9 @@
 #include "copycat/eval/evaluate.h"
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
 #include "copycat/common/check.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/trpo.h"
@@ -107,6 +111,54 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
       env, episodes, seed, threads, [&] { return MakeActor(path); }, record_actions);
   ev.stats = Summarize(ev.episodes);
   return ev;
+}
+
+AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
+                                    int episodes, uint64_t seed, int threads, bool record_actions) {
+  COPYCAT_CHECK_ARG(!paths.empty(), "evaluate: no checkpoint to average");
+  AveragedEvaluation out;
+  out.paths = paths;
+  double sum = 0, sum_sq = 0;
+  for (const auto& p : paths) {
+    out.per_checkpoint.push_back(EvaluateCheckpoint(p, protocol, episodes, seed, threads, record_actions));
+    const double m = out.per_checkpoint.back().stats.mean;
+    sum += m;
+    sum_sq += m * m;
+  }
+  const double n = static_cast<double>(paths.size());
+  out.mean_return = sum / n;
+  out.std_over_checkpoints = std::sqrt(std::max(0.0, sum_sq / n - out.mean_return * out.mean_return));
+  return out;
+}
+
+std::vector<std::string> KeptCheckpoints(const std::string& final_path) {
+  namespace fs = std::filesystem;
+  COPYCAT_CHECK_ARG(fs::exists(final_path), "checkpoint '", final_path, "' does not exist");
+  const std::string ext = ".ckpt";
+  const bool has_ext =
+      final_path.size() > ext.size() && final_path.substr(final_path.size() - ext.size()) == ext;
+  const fs::path stem = has_ext ? final_path.substr(0, final_path.size() - ext.size()) : final_path;
+  const fs::path dir = stem.has_parent_path() ? stem.parent_path() : fs::path(".");
+  const std::string base = stem.filename().string();
+  std::vector<std::pair<long long, std::string>> kept;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= base.size() + 1 + ext.size() || name.compare(0, base.size() + 1, base + ".") != 0 ||
+        name.substr(name.size() - ext.size()) != ext) {
+      continue;
+    }
+    const std::string middle = name.substr(base.size() + 1, name.size() - base.size() - 1 - ext.size());
+    if (middle.empty() ||
+        !std::all_of(middle.begin(), middle.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      continue;
+    }
+    kept.emplace_back(std::stoll(middle), (stem.has_parent_path() ? dir / name : fs::path(name)).string());
+  }
+  std::sort(kept.begin(), kept.end());
+  std::vector<std::string> out;
+  for (auto& k : kept) out.push_back(k.second);
+  out.push_back(final_path);
+  return out;
 }
 
 }  // namespace copycat::eval

@@ -1,14 +1,10 @@
 #include "copycat/eval/predictability.h"
 
 #include <algorithm>
-#include <numeric>
 
 #include "copycat/common/check.h"
-#include "copycat/common/rng.h"
 #include "copycat/data/windows.h"
-#include "copycat/nn/adam.h"
-#include "copycat/nn/loss.h"
-#include "copycat/nn/mlp.h"
+#include "copycat/eval/regressor.h"
 
 namespace copycat::eval {
 namespace {
@@ -44,36 +40,13 @@ double ActionPredictabilityMse(const std::vector<Eigen::MatrixXd>& episodes, con
   Samples(episodes, split.train, o.lags, &x, &y);
   Samples(episodes, split.test, o.lags, &tx, &ty);
   COPYCAT_CHECK_ARG(x.cols() >= 2 && tx.cols() >= 1, "action predictability: episodes too short");
-  Rng rng(MixSeed(o.seed, 3));
-  nn::LayerSpec hidden, act, out;
-  hidden.out = o.hidden;
-  act.type = nn::LayerType::kLeakyReLU;
-  act.slope = 0.2;
-  out.out = static_cast<int>(y.rows());
-  nn::Mlp mlp({hidden, act, out}, static_cast<int>(x.rows()), rng);
-  nn::AdamOptions adam_options;
-  adam_options.lr = o.lr;
-  adam_options.beta1 = 0.9;
-  nn::Adam adam(mlp.Params(), adam_options);
-  const int n = static_cast<int>(x.cols()), b = std::min(o.batch, n);
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  nn::Mat bx(x.rows(), b), by(y.rows(), b), grad;
-  for (int epoch = 0; epoch < o.epochs; ++epoch) {
-    // lr x 0.1 after each third of the epochs (the authors' schedule).
-    adam.set_lr(o.lr * (epoch >= 2 * o.epochs / 3 ? 0.01 : epoch >= o.epochs / 3 ? 0.1 : 1.0));
-    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng.Below(static_cast<uint64_t>(i) + 1)]);
-    for (int start = 0; start + b <= n; start += b) {
-      for (int j = 0; j < b; ++j) {
-        bx.col(j) = x.col(order[start + j]);
-        by.col(j) = y.col(order[start + j]);
-      }
-      nn::SquaredErrorLoss(mlp.Forward(bx, nn::Mode::kTrain), by, &grad);
-      mlp.Backward(grad, false, true);
-      adam.Step();
-    }
-  }
-  return nn::SquaredErrorLoss(mlp.Forward(tx, nn::Mode::kEval), ty);
+  RegressorOptions r;
+  r.hidden = o.hidden;
+  r.epochs = o.epochs;
+  r.batch = o.batch;
+  r.lr = o.lr;
+  r.seed = o.seed;
+  return FitRegressorTestMse(x, y, tx, ty, r);
 }
 
 }  // namespace copycat::eval

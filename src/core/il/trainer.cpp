@@ -47,7 +47,7 @@ TrainOptions ResolveTrainOptions(const std::string& method, const std::string& c
                     "', not '", method, "'");
   o.method = method;
   const std::string robot_file = DataRoot() + "/config/methods/robots/" + robot + ".yaml";
-  if (FileExists(robot_file)) {
+  if (config.empty() && FileExists(robot_file)) {
     const FcaOptions r = LoadOptionsFile<FcaOptions>(robot_file, "model");
     o.model.adam_d = r.adam_d;
     o.model.d_noise_std = r.d_noise_std;

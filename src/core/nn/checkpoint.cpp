@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "copycat/common/check.h"
+#include "copycat/common/paths.h"
 
 namespace copycat::nn {
 namespace {
@@ -190,17 +191,7 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
 }
 
 void Checkpoint::Save(const std::string& path) const {
-  const std::string bytes = Serialize();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    COPYCAT_CHECK_ARG(out.good(), "checkpoint '", path, "': cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    COPYCAT_CHECK_ARG(out.good(), "checkpoint '", path, "': write failed");
-  }
-  COPYCAT_CHECK_ARG(std::rename(tmp.c_str(), path.c_str()) == 0, "checkpoint '", path,
-                    "': cannot move the temporary file into place");
+  WriteFileAtomic(path, Serialize(), "checkpoint");
 }
 
 Checkpoint Checkpoint::Load(const std::string& path) {

@@ -1,0 +1,27 @@
+// The adversary probe of the paper's Table 3 and the test loss of its Tables 5 and 7: how
+// much a trained policy's embedding e_t still tells about the previous action. A fresh
+// regressor (eval/regressor.h) learns a_{t-1} from [e_t, a_t] on the windows of the
+// policy's training trajectories and is scored on its held-out trajectories (the trainer's
+// split: same test fraction and seed); the same for a_t alone (the bound: no excess
+// information). High MSE from [e_t, a_t] = little copycat information in e_t.
+#pragma once
+
+#include "copycat/data/demonstrations.h"
+#include "copycat/eval/regressor.h"
+#include "copycat/il/policy.h"
+
+namespace copycat::eval {
+
+struct ProbeResult {
+  double prev_from_embedding_and_action = 0;  // test MSE of a_{t-1} from [e_t, a_t]
+  double prev_from_action = 0;                // test MSE of a_{t-1} from a_t alone
+  double test_bc = 0;                         // test MSE of the policy's a_t
+  int train_windows = 0, test_windows = 0;
+};
+
+// Throws InvalidArgument if the demonstrations do not fit the policy or leave no held-out
+// trajectory (fewer than 2 episodes).
+ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
+                           uint64_t split_seed, const RegressorOptions& options);
+
+}  // namespace copycat::eval

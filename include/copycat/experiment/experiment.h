@@ -1,0 +1,151 @@
+// The experiment runner: a grid robot x method x seed of offline imitation runs (train,
+// evaluate with checkpoint averaging, action predictability, adversary probe), run on a
+// few worker threads, resumable cell by cell, with the results as CSV/JSON and the paper's
+// tables in markdown. Demonstrations come from a caller-supplied source (the CLI records and
+// reads them as bags through the ROS glue), so this layer stays ROS-free.
+//
+// On disk, under the output directory:
+//   <robot>/expert.json                     the expert's averaged return and predictability
+//   <robot>/<method>/seed<k>/policy*.ckpt   the kept checkpoints of the run
+//   <robot>/<method>/seed<k>/result.json    written last: a cell with it is finished
+//   results.csv, results.json, results.md   rebuilt from every finished cell
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "copycat/data/demonstrations.h"
+
+namespace copycat::experiment {
+
+struct ExperimentOptions {
+  std::vector<std::string> robots = {"hopper", "walker2d", "half_cheetah", "reacher"};
+  std::vector<std::string> methods = {
+      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"};
+  std::vector<int64_t> seeds = {0, 1, 2, 3, 4};
+  int64_t iterations = 0;            // per run; 0: each method config's own (the paper: 300000)
+  std::vector<int64_t> transitions;  // per robot, in `robots` order; empty: DESIGN §5 sizes
+  uint64_t demo_seed = 0;            // the demonstrations of every cell
+  int episodes = 10;                 // evaluation episodes per kept checkpoint
+  int expert_episodes = 50;          // evaluation episodes of the expert
+  uint64_t eval_seed = 1000;         // episode seeds of every evaluation (expert included)
+  int jobs = 2;                      // cells run at once (one thread each)
+  bool probe = true;                 // adversary probe (needs >= 2 demonstration episodes)
+  int probe_epochs = 100;
+  int predictability_epochs = 300;
+
+  template <typename Self, typename V>
+  static void Fields(Self& self, V& v) {
+    v("robots", self.robots);
+    v("methods", self.methods);
+    v("seeds", self.seeds);
+    v("iterations", self.iterations);
+    v("transitions", self.transitions);
+    v("demo_seed", self.demo_seed);
+    v("episodes", self.episodes);
+    v("expert_episodes", self.expert_episodes);
+    v("eval_seed", self.eval_seed);
+    v("jobs", self.jobs);
+    v("probe", self.probe);
+    v("probe_epochs", self.probe_epochs);
+    v("predictability_epochs", self.predictability_epochs);
+  }
+  void Validate() const;
+  int64_t TransitionsFor(const std::string& robot) const;
+};
+
+// return / expert return (the paper's normalized reward). For a robot whose returns are
+// costs (Reacher: both negative) the ratio is inverted, expert / return, so that 1 is the
+// expert and a worse policy scores lower, as it does everywhere else.
+double NormalizedReturn(double policy_return, double expert_return);
+
+// The demonstration sizes of DESIGN §5 (the paper's appendix).
+int64_t DefaultTransitions(const std::string& robot);
+
+struct ExpertReference {
+  std::string robot;
+  double return_mean = 0, return_std = 0;  // over the evaluation episodes
+  double action_predictability_mse = 0;
+
+  template <typename Self, typename V>
+  static void Fields(Self& self, V& v) {
+    v("robot", self.robot);
+    v("return_mean", self.return_mean);
+    v("return_std", self.return_std);
+    v("action_predictability_mse", self.action_predictability_mse);
+  }
+};
+
+// One finished cell. NaN marks a metric that does not apply (e.g. no held-out episode).
+struct CellResult {
+  std::string robot, method;
+  int64_t seed = 0;
+  double return_mean = 0;  // averaged over the kept checkpoints (the paper's final reward)
+  double return_std_checkpoints = 0;
+  double normalized_return = 0;                     // NormalizedReturn(return_mean, expert return)
+  double action_predictability_mse = 0;             // of the final policy's evaluation episodes
+  double test_bc = 0;                               // test MSE of a_t (held-out trajectories)
+  double probe_prev_from_embedding_and_action = 0;  // paper Table 3
+  double probe_prev_from_action = 0;
+  int64_t iterations = 0;
+  int64_t checkpoints = 0;
+  int64_t demo_transitions = 0;
+  double train_iterations_per_s = 0;
+  double train_seconds = 0;
+  double cell_seconds = 0;
+
+  template <typename Self, typename V>
+  static void Fields(Self& self, V& v) {
+    v("robot", self.robot);
+    v("method", self.method);
+    v("seed", self.seed);
+    v("return", self.return_mean);
+    v("normalized_return", self.normalized_return);
+    v("action_predictability_mse", self.action_predictability_mse);
+    v("return_std_checkpoints", self.return_std_checkpoints);
+    v("test_bc", self.test_bc);
+    v("probe_prev_from_embedding_and_action", self.probe_prev_from_embedding_and_action);
+    v("probe_prev_from_action", self.probe_prev_from_action);
+    v("iterations", self.iterations);
+    v("checkpoints", self.checkpoints);
+    v("demo_transitions", self.demo_transitions);
+    v("train_iterations_per_s", self.train_iterations_per_s);
+    v("train_seconds", self.train_seconds);
+    v("cell_seconds", self.cell_seconds);
+  }
+};
+
+struct ExperimentHooks {
+  // The demonstrations of `robot` (recorded with `seed`, at least `transitions` steps).
+  std::function<data::DemoSet(const std::string& robot, int64_t transitions, uint64_t seed)> demos;
+  // The expert checkpoint of `robot`.
+  std::function<std::string(const std::string& robot)> expert;
+  // Progress lines (optional); called from worker threads under a lock.
+  std::function<void(const std::string& line)> log;
+};
+
+struct ExperimentSummary {
+  std::vector<ExpertReference> experts;
+  std::vector<CellResult> cells;         // every finished cell of the grid, in grid order
+  int ran = 0, skipped = 0, failed = 0;  // cells run now / found finished / failed (logged)
+};
+
+ExperimentSummary RunExperiment(const ExperimentOptions& options, const std::string& out_dir,
+                                const ExperimentHooks& hooks);
+
+// One flat JSON object per record (NaN as null), and back.
+std::string ToJson(const CellResult& r);
+std::string ToJson(const ExpertReference& r);
+CellResult CellFromJson(const std::string& text, const std::string& what);
+ExpertReference ExpertFromJson(const std::string& text, const std::string& what);
+
+// results.csv: one row per cell with the expert's numbers alongside.
+std::string ResultsCsv(const ExperimentSummary& s);
+// The paper's tables from the cells: Table 1 (return, mean ± std over seeds), normalized
+// return, action predictability (Tables 2/4), adversary probe (Table 3), test loss (Tables
+// 5/7), and the claims check (BC-OH more predictable than the expert; FCA above BC-OH).
+std::string ResultsMarkdown(const ExperimentSummary& s);
+
+}  // namespace copycat::experiment

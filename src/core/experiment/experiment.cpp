@@ -1,0 +1,323 @@
+#include "copycat/experiment/experiment.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "copycat/common/check.h"
+#include "copycat/common/paths.h"
+#include "copycat/common/table.h"
+#include "copycat/eval/evaluate.h"
+#include "copycat/eval/predictability.h"
+#include "copycat/eval/probe.h"
+#include "copycat/il/trainer.h"
+
+namespace copycat::experiment {
+namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  COPYCAT_CHECK_ARG(in.good(), "cannot read '", path, "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Flat JSON objects through the records' field lists.
+class JsonWriter {
+ public:
+  void operator()(const char* key, const std::string& v) {
+    Key(key);
+    out_ += '"';
+    for (char c : v) {
+      if (c == '"' || c == '\\') out_ += '\\';
+      out_ += c;
+    }
+    out_ += '"';
+  }
+  void operator()(const char* key, const int64_t& v) {
+    Key(key);
+    out_ += std::to_string(v);
+  }
+  void operator()(const char* key, const double& v) {
+    Key(key);
+    out_ += std::isfinite(v) ? Format("%.10g", v) : "null";
+  }
+  std::string Finish() { return out_ + "}"; }
+
+ private:
+  void Key(const char* key) {
+    out_ += out_.empty() ? "{" : ", ";
+    out_ += StrCat("\"", key, "\": ");
+  }
+  std::string out_;
+};
+
+class JsonReader {
+ public:
+  JsonReader(const std::string& text, const std::string& what) : what_(what) {
+    try {
+      node_ = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw InvalidArgument(StrCat(what, ": not valid JSON (", e.what(), ")"));
+    }
+    COPYCAT_CHECK_ARG(node_.IsMap(), what, ": expected a JSON object");
+  }
+  template <typename T>
+  void operator()(const char* key, T& v) {
+    const YAML::Node n = node_[key];
+    COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
+    if constexpr (std::is_same_v<T, double>) {
+      if (n.IsNull()) {
+        v = std::nan("");
+        return;
+      }
+    }
+    try {
+      v = n.as<T>();
+    } catch (const YAML::Exception&) {
+      throw InvalidArgument(StrCat(what_, ": key '", key, "' has the wrong type"));
+    }
+  }
+
+ private:
+  std::string what_;
+  YAML::Node node_;
+};
+
+template <typename T>
+std::string Json(const T& r) {
+  JsonWriter w;
+  T::Fields(r, w);
+  return w.Finish();
+}
+
+template <typename T>
+T FromJson(const std::string& text, const std::string& what) {
+  T r;
+  JsonReader reader(text, what);
+  T::Fields(r, reader);
+  return r;
+}
+
+std::vector<Eigen::MatrixXd> Actions(const eval::Evaluation& ev) {
+  std::vector<Eigen::MatrixXd> out;
+  for (const auto& e : ev.episodes) out.push_back(e.actions);
+  return out;
+}
+
+double Predictability(const eval::Evaluation& ev, int epochs, uint64_t seed) {
+  if (ev.episodes.size() < 2) return std::nan("");
+  eval::PredictabilityOptions po;
+  po.epochs = epochs;
+  po.seed = seed;
+  return eval::ActionPredictabilityMse(Actions(ev), po);
+}
+
+ExpertReference EvaluateExpert(const ExperimentOptions& o, const std::string& robot,
+                               const std::string& path) {
+  const eval::Evaluation ev =
+      eval::EvaluateCheckpoint(path, sim::Protocol::kPaper, o.expert_episodes, o.eval_seed, o.jobs, true);
+  COPYCAT_CHECK_ARG(ev.robot == robot, "experiment: expert '", path, "' is for '", ev.robot, "', not '",
+                    robot, "'");
+  ExpertReference r;
+  r.robot = robot;
+  r.return_mean = ev.stats.mean;
+  r.return_std = ev.stats.std;
+  r.action_predictability_mse = Predictability(ev, o.predictability_epochs, o.eval_seed);
+  return r;
+}
+
+struct Cell {
+  std::string robot, method;
+  int64_t seed;
+  std::string dir;
+};
+
+CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSet& demos,
+                   const ExpertReference& expert) {
+  const double start = Now();
+  il::TrainOptions t = il::ResolveTrainOptions(c.method, "", c.robot, o.iterations);
+  t.seed = static_cast<uint64_t>(c.seed);
+  MakeDirs(c.dir);
+  const il::TrainResult tr = il::Train(demos, t, c.dir + "/policy.ckpt");
+  CellResult r;
+  r.robot = c.robot;
+  r.method = c.method;
+  r.seed = c.seed;
+  r.iterations = t.iterations;
+  r.checkpoints = static_cast<int64_t>(tr.kept.size());
+  r.demo_transitions = demos.transitions();
+  r.train_iterations_per_s = tr.iterations_per_s;
+  r.train_seconds = t.iterations / tr.iterations_per_s;
+  r.test_bc = tr.final_test_bc;
+
+  const eval::AveragedEvaluation av =
+      eval::EvaluateAveraged(tr.kept, sim::Protocol::kPaper, o.episodes, o.eval_seed, 1, true);
+  r.return_mean = av.mean_return;
+  r.return_std_checkpoints = av.std_over_checkpoints;
+  r.normalized_return = NormalizedReturn(av.mean_return, expert.return_mean);
+  r.action_predictability_mse =
+      Predictability(av.per_checkpoint.back(), o.predictability_epochs, static_cast<uint64_t>(c.seed));
+
+  r.probe_prev_from_embedding_and_action = r.probe_prev_from_action = std::nan("");
+  if (o.probe && demos.episodes.size() >= 2) {
+    auto policy = il::Policy::Load(tr.kept.back());
+    eval::RegressorOptions ro;
+    ro.epochs = o.probe_epochs;
+    ro.seed = static_cast<uint64_t>(c.seed);
+    const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, t.test_fraction, t.seed, ro);
+    r.probe_prev_from_embedding_and_action = p.prev_from_embedding_and_action;
+    r.probe_prev_from_action = p.prev_from_action;
+  }
+  r.cell_seconds = Now() - start;
+  return r;
+}
+
+}  // namespace
+
+double NormalizedReturn(double policy_return, double expert_return) {
+  if (expert_return < 0 && policy_return < 0) return expert_return / policy_return;
+  return policy_return / expert_return;
+}
+
+int64_t DefaultTransitions(const std::string& robot) {
+  if (robot == "hopper" || robot == "walker2d") return 20000;
+  if (robot == "humanoid") return 200000;
+  return 1000;  // half_cheetah, ant, reacher
+}
+
+void ExperimentOptions::Validate() const {
+  COPYCAT_CHECK_ARG(!robots.empty() && !methods.empty() && !seeds.empty(),
+                    "experiment: robots, methods and seeds must not be empty");
+  COPYCAT_CHECK_ARG(transitions.empty() || transitions.size() == robots.size(), "experiment.transitions has ",
+                    transitions.size(), " entries; expected none or one per robot (", robots.size(), ")");
+  for (int64_t t : transitions) COPYCAT_CHECK_ARG(t >= 1, "experiment.transitions: ", t, " is not >= 1");
+  for (const auto& m : methods) {
+    il::FcaOptions probe;
+    il::ApplyMethod(m, &probe);  // throws for an unknown method, naming the valid ones
+  }
+  COPYCAT_CHECK_ARG(iterations >= 0, "experiment.iterations is ", iterations, "; expected >= 0");
+  COPYCAT_CHECK_ARG(episodes >= 1, "experiment.episodes is ", episodes, "; expected >= 1");
+  COPYCAT_CHECK_ARG(expert_episodes >= 1, "experiment.expert_episodes is ", expert_episodes,
+                    "; expected >= 1");
+  COPYCAT_CHECK_ARG(jobs >= 1, "experiment.jobs is ", jobs, "; expected >= 1");
+  COPYCAT_CHECK_ARG(probe_epochs >= 1 && predictability_epochs >= 1,
+                    "experiment: probe_epochs and predictability_epochs must be >= 1");
+}
+
+int64_t ExperimentOptions::TransitionsFor(const std::string& robot) const {
+  for (size_t i = 0; i < robots.size(); ++i) {
+    if (robots[i] == robot && !transitions.empty()) return transitions[i];
+  }
+  return DefaultTransitions(robot);
+}
+
+std::string ToJson(const CellResult& r) { return Json(r); }
+std::string ToJson(const ExpertReference& r) { return Json(r); }
+CellResult CellFromJson(const std::string& text, const std::string& what) {
+  return FromJson<CellResult>(text, what);
+}
+ExpertReference ExpertFromJson(const std::string& text, const std::string& what) {
+  return FromJson<ExpertReference>(text, what);
+}
+
+ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& out,
+                                const ExperimentHooks& hooks) {
+  o.Validate();
+  COPYCAT_CHECK_ARG(hooks.demos && hooks.expert, "experiment: the demos and expert hooks are required");
+  std::mutex log_mutex;
+  auto log = [&](const std::string& line) {
+    if (!hooks.log) return;
+    std::lock_guard<std::mutex> lock(log_mutex);
+    hooks.log(line);
+  };
+  MakeDirs(out);
+  ExperimentSummary summary;
+
+  // Per robot: the demonstrations (shared read-only by its cells) and the expert reference.
+  std::map<std::string, data::DemoSet> demos;
+  std::map<std::string, ExpertReference> experts;
+  for (const auto& robot : o.robots) {
+    demos[robot] = hooks.demos(robot, o.TransitionsFor(robot), o.demo_seed);
+    COPYCAT_CHECK_ARG(!demos[robot].episodes.empty() && demos[robot].env.robot == robot,
+                      "experiment: the demonstrations of '", robot, "' are empty or of another robot");
+    const std::string path = out + "/" + robot + "/expert.json";
+    if (FileExists(path)) {
+      experts[robot] = ExpertFromJson(ReadFile(path), path);
+    } else {
+      log(StrCat("experiment: evaluating the ", robot, " expert (", o.expert_episodes, " episodes)"));
+      experts[robot] = EvaluateExpert(o, robot, hooks.expert(robot));
+      MakeDirs(out + "/" + robot);
+      WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
+    }
+    summary.experts.push_back(experts[robot]);
+  }
+
+  // The grid, in order; finished cells are read back, the rest run on `jobs` threads.
+  std::vector<Cell> grid, todo;
+  for (const auto& robot : o.robots) {
+    for (const auto& method : o.methods) {
+      for (int64_t seed : o.seeds) {
+        grid.push_back({robot, method, seed, StrCat(out, "/", robot, "/", method, "/seed", seed)});
+        if (!FileExists(grid.back().dir + "/result.json")) todo.push_back(grid.back());
+      }
+    }
+  }
+  summary.skipped = static_cast<int>(grid.size() - todo.size());
+  log(StrCat("experiment: ", grid.size(), " cells, ", summary.skipped, " already finished, ", todo.size(),
+             " to run on ", o.jobs, " thread(s)"));
+  std::atomic<size_t> next{0};
+  std::atomic<int> ran{0}, failed{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < todo.size(); i = next++) {
+      const Cell& c = todo[i];
+      try {
+        const CellResult r = RunCell(o, c, demos.at(c.robot), experts.at(c.robot));
+        WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
+        ++ran;
+        log(Format(
+            "experiment: %s %s seed %lld: return %.1f (normalized %.3f), predictability %.2e, %.0f s "
+            "[%d/%zu]",
+            c.robot.c_str(), c.method.c_str(), static_cast<long long>(c.seed), r.return_mean,
+            r.normalized_return, r.action_predictability_mse, r.cell_seconds, ran.load(), todo.size()));
+      } catch (const std::exception& e) {
+        ++failed;
+        log(StrCat("experiment: ", c.robot, " ", c.method, " seed ", c.seed, " FAILED: ", e.what()));
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::min<int>(o.jobs, static_cast<int>(todo.size())); ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  summary.ran = ran;
+  summary.failed = failed;
+
+  for (const Cell& c : grid) {
+    const std::string path = c.dir + "/result.json";
+    if (FileExists(path)) summary.cells.push_back(CellFromJson(ReadFile(path), path));
+  }
+  WriteFileAtomic(out + "/results.csv", ResultsCsv(summary), "results");
+  std::string json = "{\"experts\": [";
+  for (size_t i = 0; i < summary.experts.size(); ++i) json += (i ? ", " : "") + ToJson(summary.experts[i]);
+  json += "],\n \"cells\": [";
+  for (size_t i = 0; i < summary.cells.size(); ++i) json += (i ? ",\n  " : "\n  ") + ToJson(summary.cells[i]);
+  json += "]}\n";
+  WriteFileAtomic(out + "/results.json", json, "results");
+  WriteFileAtomic(out + "/results.md", ResultsMarkdown(summary), "results");
+  return summary;
+}
+
+}  // namespace copycat::experiment

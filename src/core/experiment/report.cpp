@@ -1,0 +1,362 @@
+// results.csv and the paper-form markdown tables of an experiment.
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "copycat/common/table.h"
+#include "copycat/experiment/experiment.h"
+
+namespace copycat::experiment {
+namespace {
+
+// The paper's Table 1 (return, mean and std over 5 seeds) and Table 2 (action
+// predictability of the expert and BC-OH), for the rows this project runs.
+struct PaperValue {
+  double mean, std;
+};
+const std::map<std::string, std::map<std::string, PaperValue>>& PaperTable1() {
+  static const std::map<std::string, std::map<std::string, PaperValue>> t = {
+      {"bc_so",
+       {{"ant", {1300, 148}},
+        {"hopper", {275, 40}},
+        {"humanoid", {587, 58}},
+        {"reacher", {-79, 5}},
+        {"walker2d", {363, 86}},
+        {"half_cheetah", {-38, 36}}}},
+      {"bc_oh",
+       {{"ant", {1750, 146}},
+        {"hopper", {293, 83}},
+        {"humanoid", {565, 80}},
+        {"reacher", {-64, 4}},
+        {"walker2d", {592, 124}},
+        {"half_cheetah", {820, 60}}}},
+      {"bc_oh_rnn",
+       {{"ant", {-311, 150}},
+        {"hopper", {315, 32}},
+        {"humanoid", {367, 64}},
+        {"reacher", {-75, 5}},
+        {"walker2d", {190, 14}},
+        {"half_cheetah", {830, 398}}}},
+      {"dropout_bc",
+       {{"ant", {830, 330}},
+        {"hopper", {223, 49}},
+        {"humanoid", {577, 65}},
+        {"reacher", {-80, 7}},
+        {"walker2d", {283, 194}},
+        {"half_cheetah", {406, 165}}}},
+      {"fca_no_adversary",
+       {{"ant", {2030, 88}},
+        {"hopper", {473, 129}},
+        {"humanoid", {638, 101}},
+        {"reacher", {-70, 3}},
+        {"walker2d", {962, 189}},
+        {"half_cheetah", {1260, 68}}}},
+      {"fca_no_tca",
+       {{"ant", {1629, 287}},
+        {"hopper", {322, 74}},
+        {"humanoid", {607, 58}},
+        {"reacher", {-55, 3}},
+        {"walker2d", {1310, 333}},
+        {"half_cheetah", {795, 398}}}},
+      {"fca_no_ib",
+       {{"ant", {1970, 107}},
+        {"hopper", {683, 132}},
+        {"humanoid", {696, 48}},
+        {"reacher", {-57, 4}},
+        {"walker2d", {929, 266}},
+        {"half_cheetah", {1260, 44}}}},
+      {"fca",
+       {{"ant", {2150, 34}},
+        {"hopper", {1086, 262}},
+        {"humanoid", {671, 61}},
+        {"reacher", {-54, 4}},
+        {"walker2d", {1296, 288}},
+        {"half_cheetah", {1250, 42}}}},
+      {"expert",
+       {{"ant", {2348, 5}},
+        {"hopper", {1780, 0}},
+        {"humanoid", {4963, 47}},
+        {"reacher", {-10, 0}},
+        {"walker2d", {2428, 2}},
+        {"half_cheetah", {1336, 4}}}},
+      {"dagger_100",
+       {{"ant", {2090, 34}},
+        {"hopper", {978, 216}},
+        {"humanoid", {688, 47}},
+        {"reacher", {-52, 4}},
+        {"walker2d", {701, 133}},
+        {"half_cheetah", {1080, 86}}}},
+      {"dagger_1000",
+       {{"ant", {2240, 14}},
+        {"hopper", {1120, 203}},
+        {"humanoid", {812, 99}},
+        {"reacher", {-15, 2}},
+        {"walker2d", {2170, 174}},
+        {"half_cheetah", {1270, 22}}}},
+  };
+  return t;
+}
+const std::map<std::string, std::map<std::string, double>>& PaperTable2() {
+  static const std::map<std::string, std::map<std::string, double>> t = {
+      {"expert",
+       {{"ant", 6.91e-2},
+        {"hopper", 8.60e-3},
+        {"humanoid", 6.93e-1},
+        {"reacher", 1.46e-5},
+        {"walker2d", 2.47e-2},
+        {"half_cheetah", 9.81e-2}}},
+      {"bc_oh",
+       {{"ant", 0.66e-2},
+        {"hopper", 1.07e-3},
+        {"humanoid", 0.18e-1},
+        {"reacher", 0.32e-5},
+        {"walker2d", 0.46e-2},
+        {"half_cheetah", 2.97e-2}}},
+  };
+  return t;
+}
+
+struct Stat {
+  double mean = std::nan(""), std = std::nan("");
+  int n = 0;
+};
+
+// Mean and population std over the finite values.
+Stat Over(const std::vector<double>& v) {
+  Stat s;
+  double sum = 0, sq = 0;
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    sum += x;
+    sq += x * x;
+    ++s.n;
+  }
+  if (s.n == 0) return s;
+  s.mean = sum / s.n;
+  s.std = std::sqrt(std::max(0.0, sq / s.n - s.mean * s.mean));
+  return s;
+}
+
+class Grid {
+ public:
+  explicit Grid(const ExperimentSummary& s) : s_(s) {
+    std::set<std::string> seen_r, seen_m;
+    for (const auto& e : s.experts) {
+      if (seen_r.insert(e.robot).second) robots_.push_back(e.robot);
+    }
+    for (const auto& c : s.cells) {
+      if (seen_r.insert(c.robot).second) robots_.push_back(c.robot);
+      if (seen_m.insert(c.method).second) methods_.push_back(c.method);
+    }
+  }
+  const std::vector<std::string>& robots() const { return robots_; }
+  const std::vector<std::string>& methods() const { return methods_; }
+  Stat Of(const std::string& robot, const std::string& method, double CellResult::*field) const {
+    std::vector<double> v;
+    for (const auto& c : s_.cells) {
+      if (c.robot == robot && c.method == method) v.push_back(c.*field);
+    }
+    return Over(v);
+  }
+  const ExpertReference* Expert(const std::string& robot) const {
+    for (const auto& e : s_.experts) {
+      if (e.robot == robot) return &e;
+    }
+    return nullptr;
+  }
+
+ private:
+  const ExperimentSummary& s_;
+  std::vector<std::string> robots_, methods_;
+};
+
+std::string Cell(const Stat& s, const char* fmt) {
+  if (s.n == 0) return "-";
+  return Format(fmt, s.mean) + " ± " + Format(fmt, s.std) + (s.n < 5 ? Format(" (n=%d)", s.n) : "");
+}
+
+std::string PaperReturn(const std::string& method, const std::string& robot) {
+  const auto& t = PaperTable1();
+  const auto m = t.find(method);
+  if (m == t.end()) return "";
+  const auto r = m->second.find(robot);
+  if (r == m->second.end()) return "";
+  return Format(" [%.0f ± %.0f]", r->second.mean, r->second.std);
+}
+
+std::vector<std::string> Header(const Grid& g, const std::string& first) {
+  std::vector<std::string> h = {first};
+  for (const auto& r : g.robots()) h.push_back(r);
+  return h;
+}
+
+template <typename T>
+std::string Csv(const T& v) {
+  if constexpr (std::is_same_v<T, double>) return std::isfinite(v) ? Format("%.9g", v) : "";
+  if constexpr (std::is_same_v<T, int64_t>) return std::to_string(v);
+  if constexpr (std::is_same_v<T, std::string>) return v;
+}
+
+struct CsvRow {
+  std::vector<std::string> keys, values;
+  template <typename T>
+  void operator()(const char* key, const T& v) {
+    keys.push_back(key);
+    values.push_back(Csv(v));
+  }
+};
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + v[i];
+  return out;
+}
+
+}  // namespace
+
+std::string ResultsCsv(const ExperimentSummary& s) {
+  std::string out;
+  for (size_t i = 0; i < s.cells.size(); ++i) {
+    CsvRow row;
+    CellResult::Fields(s.cells[i], row);
+    double expert_return = std::nan(""), expert_pred = std::nan("");
+    for (const auto& e : s.experts) {
+      if (e.robot == s.cells[i].robot) {
+        expert_return = e.return_mean;
+        expert_pred = e.action_predictability_mse;
+      }
+    }
+    row("expert_return", expert_return);
+    row("expert_action_predictability_mse", expert_pred);
+    if (i == 0) out += Join(row.keys) + "\n";
+    out += Join(row.values) + "\n";
+  }
+  return out;
+}
+
+std::string ResultsMarkdown(const ExperimentSummary& s) {
+  const Grid g(s);
+  std::string md;
+  int64_t iterations = 0, checkpoints = 0;
+  for (const auto& c : s.cells) {
+    iterations = std::max(iterations, c.iterations);
+    checkpoints = std::max(checkpoints, c.checkpoints);
+  }
+  md += Format(
+      "### Table 1: return per episode (paper protocol), mean ± std over seeds; [the paper's value]\n\n"
+      "Each seed's return is the mean over its last %lld checkpoints (%lld iterations per run).\n\n",
+      static_cast<long long>(checkpoints), static_cast<long long>(iterations));
+  {
+    Table t(Header(g, "method"));
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> row = {m};
+      for (const auto& r : g.robots())
+        row.push_back(Cell(g.Of(r, m, &CellResult::return_mean), "%.0f") + PaperReturn(m, r));
+      t.AddRow(row);
+    }
+    std::vector<std::string> row = {"expert (TRPO)"};
+    for (const auto& r : g.robots()) {
+      const ExpertReference* e = g.Expert(r);
+      row.push_back(e ? Format("%.0f ± %.0f", e->return_mean, e->return_std) + PaperReturn("expert", r)
+                      : "-");
+    }
+    t.AddRow(row);
+    md += t.ToMarkdown() + "\n";
+  }
+  md += "### Normalized return (return / expert return), mean ± std over seeds\n\n";
+  {
+    Table t(Header(g, "method"));
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> row = {m};
+      for (const auto& r : g.robots())
+        row.push_back(Cell(g.Of(r, m, &CellResult::normalized_return), "%.3f"));
+      t.AddRow(row);
+    }
+    md += t.ToMarkdown() + "\n";
+  }
+  md +=
+      "### Tables 2 and 4: action predictability (test MSE of a_t from a_{t-1..t-9}); [the paper's "
+      "value]\n\n";
+  {
+    Table t(Header(g, "policy"));
+    std::vector<std::string> row = {"expert"};
+    for (const auto& r : g.robots()) {
+      const ExpertReference* e = g.Expert(r);
+      std::string paper;
+      if (PaperTable2().at("expert").count(r)) paper = Format(" [%.2e]", PaperTable2().at("expert").at(r));
+      row.push_back(e && std::isfinite(e->action_predictability_mse)
+                        ? Format("%.2e", e->action_predictability_mse) + paper
+                        : "-");
+    }
+    t.AddRow(row);
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> r2 = {m};
+      for (const auto& r : g.robots()) {
+        std::string paper;
+        const auto p = PaperTable2().find(m);
+        if (p != PaperTable2().end() && p->second.count(r)) paper = Format(" [%.2e]", p->second.at(r));
+        r2.push_back(Cell(g.Of(r, m, &CellResult::action_predictability_mse), "%.2e") + paper);
+      }
+      t.AddRow(r2);
+    }
+    md += t.ToMarkdown() + "\n";
+  }
+  md +=
+      "### Table 3: adversary probe, test MSE of a_{t-1} from [e_t, a_t] (higher = less copycat "
+      "information)\n\n";
+  {
+    Table t(Header(g, "features"));
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> row = {"[e_t, a_t] of " + m};
+      bool any = false;
+      for (const auto& r : g.robots()) {
+        const Stat st = g.Of(r, m, &CellResult::probe_prev_from_embedding_and_action);
+        any = any || st.n > 0;
+        row.push_back(Cell(st, "%.2e"));
+      }
+      if (any) t.AddRow(row);
+    }
+    std::vector<std::string> row = {"a_t alone (bound)"};
+    for (const auto& r : g.robots()) {
+      std::vector<double> v;
+      for (const auto& c : s.cells) {
+        if (c.robot == r) v.push_back(c.probe_prev_from_action);
+      }
+      row.push_back(Cell(Over(v), "%.2e"));
+    }
+    t.AddRow(row);
+    md += t.ToMarkdown() + "\n";
+  }
+  md += "### Tables 5 and 7: test MSE of a_t on held-out trajectories\n\n";
+  {
+    Table t(Header(g, "method"));
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> row = {m};
+      for (const auto& r : g.robots()) row.push_back(Cell(g.Of(r, m, &CellResult::test_bc), "%.4f"));
+      t.AddRow(row);
+    }
+    md += t.ToMarkdown() + "\n";
+  }
+  md += "### The paper's claims on these runs\n\n";
+  {
+    Table t({"robot", "BC-OH more predictable than the expert", "fca above bc_oh (normalized return)"});
+    for (const auto& r : g.robots()) {
+      const ExpertReference* e = g.Expert(r);
+      const Stat bp = g.Of(r, "bc_oh", &CellResult::action_predictability_mse);
+      const Stat bn = g.Of(r, "bc_oh", &CellResult::normalized_return);
+      const Stat fn = g.Of(r, "fca", &CellResult::normalized_return);
+      std::string c1 = "-", c2 = "-";
+      if (e && bp.n > 0 && std::isfinite(e->action_predictability_mse)) {
+        c1 = Format("%s (%.2e vs %.2e)", bp.mean < e->action_predictability_mse ? "yes" : "no", bp.mean,
+                    e->action_predictability_mse);
+      }
+      if (bn.n > 0 && fn.n > 0)
+        c2 = Format("%s (%.3f vs %.3f)", fn.mean > bn.mean ? "yes" : "no", fn.mean, bn.mean);
+      t.AddRow({r, c1, c2});
+    }
+    md += t.ToMarkdown();
+  }
+  return md;
+}
+
+}  // namespace copycat::experiment

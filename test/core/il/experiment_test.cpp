@@ -1,0 +1,224 @@
+// The experiment runner and its metrics: probe regressor and adversary probe on synthetic
+// data with known answers, checkpoint averaging, result records, tables, and resuming.
+#include "copycat/experiment/experiment.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "copycat/common/check.h"
+#include "copycat/common/paths.h"
+#include "copycat/common/rng.h"
+#include "copycat/eval/evaluate.h"
+#include "copycat/eval/probe.h"
+#include "copycat/eval/regressor.h"
+#include "copycat/il/trainer.h"
+#include "copycat/nn/random.h"
+
+namespace copycat::experiment {
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/copycat_exp_" + name + "_" + std::to_string(::getpid());
+  MakeDirs(dir);
+  return dir;
+}
+
+void Touch(const std::string& path) { std::ofstream(path) << "x"; }
+
+TEST(Regressor, LearnsALinearMapAndCannotPredictNoise) {
+  Rng rng(5);
+  nn::Mat x(4, 2000), tx(4, 500);
+  nn::FillNormal(rng, &x);
+  nn::FillNormal(rng, &tx);
+  nn::Mat w(2, 4);
+  w << 0.5, -0.2, 0.1, 0.3, -0.4, 0.2, 0.0, 0.6;
+  eval::RegressorOptions o;
+  o.epochs = 60;
+  o.batch = 64;
+  EXPECT_LT(eval::FitRegressorTestMse(x, w * x, tx, w * tx, o), 5e-3);
+  // Targets independent of the inputs, variance 0.25 in each of 2 dims: the best test MSE
+  // is their total variance, 0.5; an over-fitting probe does worse, never better.
+  nn::Mat y(2, 2000), ty(2, 500);
+  nn::FillNormal(rng, &y);
+  nn::FillNormal(rng, &ty);
+  y *= 0.5f;
+  ty *= 0.5f;
+  const double mse = eval::FitRegressorTestMse(x, y, tx, ty, o);
+  EXPECT_GT(mse, 0.45);
+  EXPECT_LT(mse, 0.7);
+  EXPECT_THROW(eval::FitRegressorTestMse(x, y.leftCols(10), tx, ty, o), InvalidArgument);
+}
+
+// Demonstrations whose a_{t-1} is a_t minus a known step: predictable from a_t alone.
+data::DemoSet Demos(int episodes, int length) {
+  data::DemoSet s;
+  s.env.robot = "hopper";
+  for (int e = 0; e < episodes; ++e) {
+    data::Episode ep;
+    ep.positions.resize(5, length);
+    ep.full.setZero(11, length);
+    ep.actions.resize(3, length);
+    ep.rewards.setZero(length);
+    for (int t = 0; t < length; ++t) {
+      const double phase = 0.05 * t + e;
+      ep.positions.col(t) << std::sin(phase), std::cos(phase), std::sin(2 * phase), 0.1 * e,
+          std::cos(3 * phase);
+      for (int i = 0; i < 3; ++i) ep.actions(i, t) = 0.5 * std::sin(phase + i);
+    }
+    s.episodes.push_back(ep);
+  }
+  return s;
+}
+
+TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
+  const data::DemoSet demos = Demos(6, 200);
+  il::PolicyInfo info;
+  info.method = "bc_oh";
+  info.robot = "hopper";
+  info.obs_dim = 5;
+  info.act_dim = 3;
+  il::FcaOptions fo;
+  il::ApplyMethod("bc_oh", &fo);
+  fo.width = 32;
+  fo.embedding = 8;
+  il::Policy policy(info, fo, 1);
+  policy.normalizer().mean = nn::Mat::Zero(10, 1);
+  policy.normalizer().std = nn::Mat::Ones(10, 1);
+  eval::RegressorOptions ro;
+  ro.epochs = 200;
+  ro.batch = 64;
+  const eval::ProbeResult p = eval::ProbeAdversary(policy, demos, 0.34, 3, ro);
+  // 2 of 6 episodes held out, windows from t = 1: 4 x 199 and 2 x 199.
+  EXPECT_EQ(p.train_windows, 4 * 199);
+  EXPECT_EQ(p.test_windows, 2 * 199);
+  // a_{t-1} = 0.5 sin(phase - 0.05 + i) is a fixed linear map of a_t's phase: tiny error,
+  // far below the variance of a_{t-1} (3 x 0.125).
+  EXPECT_LT(p.prev_from_action, 0.01);
+  EXPECT_LT(p.prev_from_embedding_and_action, 0.05);
+  EXPECT_GT(p.test_bc, 0.0);
+  data::DemoSet one = Demos(1, 50);
+  EXPECT_THROW(eval::ProbeAdversary(policy, one, 0.2, 3, ro), InvalidArgument);
+}
+
+TEST(CheckpointAveraging, KeptCheckpointsInIterationOrderThenTheFinalOne) {
+  const std::string dir = TempDir("kept");
+  for (const char* f : {"p.ckpt", "p.100.ckpt", "p.20.ckpt", "p.x.ckpt", "pp.5.ckpt", "p.30.ckpt.tmp"}) {
+    Touch(dir + "/" + f);
+  }
+  const std::vector<std::string> kept = eval::KeptCheckpoints(dir + "/p.ckpt");
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept[0], dir + "/p.20.ckpt");
+  EXPECT_EQ(kept[1], dir + "/p.100.ckpt");
+  EXPECT_EQ(kept[2], dir + "/p.ckpt");
+  EXPECT_THROW(eval::KeptCheckpoints(dir + "/missing.ckpt"), InvalidArgument);
+}
+
+TEST(Results, NormalizedReturnIsOneForTheExpertAndLowerForWorse) {
+  EXPECT_DOUBLE_EQ(NormalizedReturn(890, 1780), 0.5);
+  EXPECT_DOUBLE_EQ(NormalizedReturn(-10, -10), 1.0);
+  EXPECT_DOUBLE_EQ(NormalizedReturn(-40, -10), 0.25);
+}
+
+TEST(Results, JsonRoundTripKeepsNaNAndRejectsBadRecords) {
+  CellResult r;
+  r.robot = "hopper";
+  r.method = "fca";
+  r.seed = 3;
+  r.return_mean = 1234.5;
+  r.probe_prev_from_action = std::nan("");
+  const CellResult back = CellFromJson(ToJson(r), "test");
+  EXPECT_EQ(back.robot, "hopper");
+  EXPECT_EQ(back.seed, 3);
+  EXPECT_DOUBLE_EQ(back.return_mean, 1234.5);
+  EXPECT_TRUE(std::isnan(back.probe_prev_from_action));
+  EXPECT_THROW(CellFromJson("{\"robot\": \"hopper\"}", "x.json"), InvalidArgument);
+  EXPECT_THROW(CellFromJson("{not json", "x.json"), InvalidArgument);
+}
+
+TEST(Results, TablesAndClaimsFromHandMadeCells) {
+  ExperimentSummary s;
+  s.experts.push_back({"hopper", 1000, 10, 0.01});
+  auto cell = [](const std::string& m, int64_t seed, double ret, double pred) {
+    CellResult c;
+    c.robot = "hopper";
+    c.method = m;
+    c.seed = seed;
+    c.return_mean = ret;
+    c.normalized_return = ret / 1000;
+    c.action_predictability_mse = pred;
+    c.test_bc = 0.005;
+    c.probe_prev_from_embedding_and_action = c.probe_prev_from_action = std::nan("");
+    c.iterations = 100;
+    c.checkpoints = 5;
+    return c;
+  };
+  s.cells = {cell("bc_oh", 0, 100, 0.001), cell("bc_oh", 1, 300, 0.003), cell("fca", 0, 600, 0.02),
+             cell("fca", 1, 800, 0.02)};
+  const std::string md = ResultsMarkdown(s);
+  EXPECT_NE(md.find("200 ± 100 (n=2) [293 ± 83]"), std::string::npos) << md;
+  EXPECT_NE(md.find("700 ± 100 (n=2) [1086 ± 262]"), std::string::npos) << md;
+  EXPECT_NE(md.find("yes (2.00e-03 vs 1.00e-02)"), std::string::npos) << md;
+  EXPECT_NE(md.find("yes (0.700 vs 0.200)"), std::string::npos) << md;
+  const std::string csv = ResultsCsv(s);
+  EXPECT_EQ(csv.substr(0, csv.find('\n'))
+                .rfind("robot,method,seed,return,normalized_return,action_predictability_mse", 0),
+            0u)
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
+}
+
+TEST(Runner, ResumesWithoutRedoingFinishedCells) {
+  const std::string out = TempDir("resume");
+  ExperimentOptions o;
+  o.robots = {"hopper"};
+  o.methods = {"bc_so", "bc_oh"};
+  o.seeds = {0, 1};
+  o.iterations = 300;
+  o.episodes = 2;
+  o.expert_episodes = 2;
+  o.probe_epochs = 2;
+  o.predictability_epochs = 2;
+  int demo_calls = 0;
+  ExperimentHooks hooks;
+  hooks.demos = [&](const std::string& robot, int64_t transitions, uint64_t) {
+    ++demo_calls;
+    EXPECT_EQ(robot, "hopper");
+    EXPECT_EQ(transitions, 20000);  // DESIGN §5 size
+    return Demos(4, 60);
+  };
+  hooks.expert = [](const std::string& robot) { return FindDataFile("experts/" + robot + "/expert.ckpt"); };
+  const ExperimentSummary first = RunExperiment(o, out, hooks);
+  EXPECT_EQ(first.ran, 4);
+  EXPECT_EQ(first.skipped, 0);
+  EXPECT_EQ(first.failed, 0);
+  ASSERT_EQ(first.cells.size(), 4u);
+  EXPECT_EQ(first.cells[2].method, "bc_oh");
+  EXPECT_EQ(first.cells[2].seed, 0);
+  EXPECT_EQ(first.cells[0].checkpoints, 5);  // the paper's 5 averaged checkpoints, scaled
+  EXPECT_TRUE(FileExists(out + "/results.csv") && FileExists(out + "/results.md"));
+
+  // Everything finished: nothing runs again and the records are the same.
+  const ExperimentSummary second = RunExperiment(o, out, hooks);
+  EXPECT_EQ(second.ran, 0);
+  EXPECT_EQ(second.skipped, 4);
+  EXPECT_EQ(ToJson(second.cells[1]), ToJson(first.cells[1]));
+
+  // One cell lost: only it is redone (and deterministically so).
+  std::remove((out + "/hopper/bc_oh/seed1/result.json").c_str());
+  const ExperimentSummary third = RunExperiment(o, out, hooks);
+  EXPECT_EQ(third.ran, 1);
+  EXPECT_EQ(third.skipped, 3);
+  EXPECT_DOUBLE_EQ(third.cells[3].return_mean, first.cells[3].return_mean);
+  EXPECT_DOUBLE_EQ(third.cells[3].test_bc, first.cells[3].test_bc);
+  EXPECT_EQ(demo_calls, 3);
+
+  o.methods = {"bc_oh", "nope"};
+  EXPECT_THROW(RunExperiment(o, out, hooks), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace copycat::experiment

@@ -46,7 +46,8 @@ pkg_check_modules(URDFDOM REQUIRED urdfdom)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 
-add_message_files(FILES Action.msg FullState.msg Observation.msg StepInfo.msg)
+add_message_files(FILES Action.msg FullState.msg Observation.msg SimStatus.msg StepInfo.msg TrainProgress.msg)
+add_service_files(FILES LoadPolicy.srv Reset.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(

@@ -4,3 +4,4 @@ Header header
 uint32 episode
 uint32 step       # the observation step this action answers
 float64[] action
+string source     # who produced it (policy checksum, "expert", ...); not recorded in bags

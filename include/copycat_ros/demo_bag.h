@@ -21,15 +21,20 @@ namespace copycat_ros {
 
 inline constexpr char kMetadataTopic[] = "/copycat/metadata";
 
+// Writes steps as they come; the metadata (which counts them) is written on Close, stamped
+// before every step so it reads first. A writer destroyed without Close leaves a bag the
+// reader rejects for its missing metadata.
 class DemoBagWriter {
  public:
-  // Opens (truncates) the bag and writes the metadata message.
-  DemoBagWriter(const std::string& path, const std::string& metadata_yaml, double dt_s);
+  // Opens (truncates) the bag. dt_s: the control period (the stamps' spacing).
+  DemoBagWriter(const std::string& path, double dt_s);
   ~DemoBagWriter();
   void WriteStep(uint32_t episode, uint32_t step, const Eigen::VectorXd& positions,
                  const Eigen::VectorXd& full, const Eigen::VectorXd& action, double reward, bool terminated,
                  bool truncated);
-  void Close();
+  // Every step of a finished episode (the demo_recorder writes whole episodes only).
+  void WriteEpisode(uint32_t episode, const copycat::data::Episode& ep);
+  void Close(const std::string& metadata_yaml);
 
  private:
   rosbag::Bag bag_;

@@ -5,6 +5,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(copycat_ros
   conversions.cpp
   demo_bag.cpp
+  node_params.cpp
 )
 target_include_directories(copycat_ros PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(copycat_ros PUBLIC copycat_core ${catkin_LIBRARIES})
@@ -15,3 +16,12 @@ if(CATKIN_ENABLE_TESTING)
                    ${PROJECT_SOURCE_DIR}/test/ros/demo_bag_test.cpp)
   target_link_libraries(ros_glue_tests copycat_ros ${catkin_LIBRARIES})
 endif()
+
+# The nodes: thin entry points over core and the glue above.
+foreach(node sim_node expert_node policy_node demo_recorder trainer_node)
+  add_executable(${node} nodes/${node}.cpp)
+  target_link_libraries(${node} copycat_ros ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
+  target_include_directories(${node} SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
+  add_dependencies(${node} ${PROJECT_NAME}_generate_messages_cpp)
+  install(TARGETS ${node} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()

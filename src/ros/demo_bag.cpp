@@ -28,24 +28,34 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-DemoBagWriter::DemoBagWriter(const std::string& path, const std::string& metadata_yaml, double dt_s)
-    : path_(path), dt_s_(dt_s) {
+DemoBagWriter::DemoBagWriter(const std::string& path, double dt_s) : path_(path), dt_s_(dt_s) {
   try {
     bag_.open(path, rosbag::bagmode::Write);
   } catch (const rosbag::BagException& e) {
     throw InvalidArgument(StrCat("bag '", path, "': cannot be written: ", e.what()));
   }
   open_ = true;
+}
+
+DemoBagWriter::~DemoBagWriter() {
+  if (open_) bag_.close();
+}
+
+void DemoBagWriter::Close(const std::string& metadata_yaml) {
+  if (!open_) return;
   std_msgs::String meta;
   meta.data = metadata_yaml;
   bag_.write(kMetadataTopic, ros::Time(1, 0), meta);
+  bag_.close();
+  open_ = false;
 }
 
-DemoBagWriter::~DemoBagWriter() { Close(); }
-
-void DemoBagWriter::Close() {
-  if (open_) bag_.close();
-  open_ = false;
+void DemoBagWriter::WriteEpisode(uint32_t episode, const copycat::data::Episode& ep) {
+  for (int t = 0; t < ep.length(); ++t) {
+    const bool last = t + 1 == ep.length();
+    WriteStep(episode, static_cast<uint32_t>(t), ep.positions.col(t), ep.full.col(t), ep.actions.col(t),
+              ep.rewards[t], last && ep.terminated, last && !ep.terminated);
+  }
 }
 
 void DemoBagWriter::WriteStep(uint32_t episode, uint32_t step, const Eigen::VectorXd& positions,
@@ -67,17 +77,10 @@ void DemoBagWriter::WriteStep(uint32_t episode, uint32_t step, const Eigen::Vect
 
 void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set) {
   const copycat::sim::Env probe(set.env);
-  DemoBagWriter writer(path, copycat::data::Metadata(set), probe.timing().dt_s);
-  for (size_t e = 0; e < set.episodes.size(); ++e) {
-    const auto& ep = set.episodes[e];
-    for (int t = 0; t < ep.length(); ++t) {
-      const bool last = t + 1 == ep.length();
-      writer.WriteStep(static_cast<uint32_t>(e), static_cast<uint32_t>(t), ep.positions.col(t),
-                       ep.full.col(t), ep.actions.col(t), ep.rewards[t], last && ep.terminated,
-                       last && !ep.terminated);
-    }
-  }
-  writer.Close();
+  DemoBagWriter writer(path, probe.timing().dt_s);
+  for (size_t e = 0; e < set.episodes.size(); ++e)
+    writer.WriteEpisode(static_cast<uint32_t>(e), set.episodes[e]);
+  writer.Close(copycat::data::Metadata(set));
 }
 
 namespace {

@@ -102,20 +102,15 @@ TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
   const DemoSet set = SmallSet(5);
   const std::string path = Temp("unfinished.bag");
   {
-    DemoBagWriter w(path, copycat::data::Metadata(set), 0.002);
-    const auto& ep = set.episodes[0];
-    for (int t = 0; t < ep.length(); ++t) {
-      const bool last = t + 1 == ep.length();
-      w.WriteStep(0, t, ep.positions.col(t), ep.full.col(t), ep.actions.col(t), ep.rewards[t],
-                  last && ep.terminated, last && !ep.terminated);
-    }
+    DemoBagWriter w(path, 0.002);
+    w.WriteEpisode(0, set.episodes[0]);
     // Episode 1 stops half-way (the recorder was stopped).
     const auto& half = set.episodes[1];
     for (int t = 0; t < half.length() / 2; ++t) {
       w.WriteStep(1, t, half.positions.col(t), half.full.col(t), half.actions.col(t), half.rewards[t], false,
                   false);
     }
-    w.Close();
+    w.Close(copycat::data::Metadata(set));
   }
   BagReadReport report;
   const DemoSet back = ReadDemoBag(path, &report);

@@ -138,4 +138,8 @@ class Expert {
   std::unique_ptr<GaussianPolicy> policy_;
 };
 
+// The expert shipped for `robot`: experts/<robot>/expert.ckpt in the data root (throws if
+// there is none).
+std::string ShippedExpertPath(const std::string& robot);
+
 }  // namespace copycat::rl

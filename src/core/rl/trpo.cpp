@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "copycat/common/check.h"
+#include "copycat/common/paths.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/nn/loss.h"
 #include "copycat/nn/random.h"
@@ -333,6 +334,10 @@ std::unique_ptr<Expert> Expert::Load(const std::string& path) {
                 static_cast<unsigned long long>(nn::Fnv1a(bytes.data(), bytes.size())));
   e->checksum_ = buf;
   return e;
+}
+
+std::string ShippedExpertPath(const std::string& robot) {
+  return FindDataFile("experts/" + robot + "/expert.ckpt");
 }
 
 }  // namespace copycat::rl

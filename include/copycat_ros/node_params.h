@@ -1,0 +1,37 @@
+// Private parameters of the nodes: read with a default, and checked as a whole so a
+// misspelt parameter is an error that names it and lists the known ones (never silently
+// ignored).
+#pragma once
+
+#include <ros/ros.h>
+
+#include <set>
+#include <string>
+
+namespace copycat_ros {
+
+class NodeParams {
+ public:
+  explicit NodeParams(const ros::NodeHandle& private_nh) : nh_(private_nh) {}
+
+  template <typename T>
+  T Get(const std::string& name, const T& default_value) {
+    known_.insert(name);
+    T v = default_value;
+    nh_.param(name, v, default_value);
+    return v;
+  }
+  // Throws copycat::InvalidArgument if the private namespace holds a parameter no Get asked
+  // for, naming it and the node's parameters.
+  void CheckNoUnknown() const;
+
+ private:
+  ros::NodeHandle nh_;
+  std::set<std::string> known_;
+};
+
+// ros::init, then the node body; an exception becomes a ROS_FATAL naming the node and exit
+// code 1. `init_options`: ros::init_options flags (e.g. NoSigintHandler).
+int RunNode(const char* name, int argc, char** argv, int (*body)(), uint32_t init_options = 0);
+
+}  // namespace copycat_ros

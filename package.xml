@@ -16,6 +16,7 @@
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
+  <depend>topic_tools</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>

@@ -8,6 +8,7 @@
   <arg name="episodes" default="0" doc="or after this many episodes (0: no limit)"/>
   <arg name="out" default="demos.bag" doc="bag to write"/>
   <arg name="expert" default="" doc="expert checkpoint (empty: experts/ROBOT/expert.ckpt)"/>
+  <arg name="required" default="true" doc="end the whole launch when the recorder is done"/>
   <include file="$(find copycat_imitation)/launch/sim.launch">
     <arg name="robot" value="$(arg robot)"/>
     <arg name="protocol" value="$(arg protocol)"/>
@@ -19,7 +20,7 @@
     <param name="robot" value="$(arg robot)"/>
     <param name="expert" value="$(arg expert)"/>
   </node>
-  <node name="recorder" pkg="copycat_imitation" type="demo_recorder" output="screen" required="true">
+  <node name="recorder" pkg="copycat_imitation" type="demo_recorder" output="screen" required="$(arg required)">
     <param name="robot" value="$(arg robot)"/>
     <param name="protocol" value="$(arg protocol)"/>
     <param name="seed" value="$(arg seed)"/>

@@ -15,6 +15,16 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(ros_glue_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/demo_bag_test.cpp)
   target_link_libraries(ros_glue_tests copycat_ros ${catkin_LIBRARIES})
+
+  # Node graphs (rostest launches a master). One test binary; each .test picks its tests.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(graph_tests ${PROJECT_SOURCE_DIR}/test/ros/record_graph.test
+                    ${PROJECT_SOURCE_DIR}/test/ros/graph_test.cpp)
+  target_link_libraries(graph_tests copycat_ros ${catkin_LIBRARIES})
+  add_dependencies(graph_tests sim_node expert_node policy_node demo_recorder)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/hot_swap.test DEPENDENCIES graph_tests)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
 endif()
 
 # The nodes: thin entry points over core and the glue above.

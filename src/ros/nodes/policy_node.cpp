@@ -45,9 +45,10 @@ class PolicyNode {
                         ros::TransportHints().tcpNoDelay());
     if (!initial.empty()) {
       Srv::Response res;
-      Validate(initial, &res);
+      Loaded l;
+      Validate(initial, nullptr, &res, &l);
       COPYCAT_CHECK_ARG(res.status == Srv::Response::OK, "~policy: ", res.message);
-      Install(std::move(candidate_));
+      Install(std::move(l));
     }
     // The service has its own queue and thread: it waits for a tick of the main queue.
     ros::NodeHandle srv_nh("~");
@@ -58,8 +59,11 @@ class PolicyNode {
   }
 
  private:
-  // Fills res with NOT_FOUND / CORRUPT / INCOMPATIBLE, or OK with candidate_ set.
-  void Validate(const std::string& path, Srv::Response* res) {
+  // Fills res with NOT_FOUND / CORRUPT / INCOMPATIBLE, or OK with *out set. `in_control` is
+  // the info of the policy in control (null: none). Runs without the lock: loading a
+  // checkpoint must not delay a tick.
+  void Validate(const std::string& path, const copycat::il::PolicyInfo* in_control, Srv::Response* res,
+                Loaded* out) {
     struct stat st {};
     if (path.empty() || ::stat(path.c_str(), &st) != 0) {
       res->status = Srv::Response::NOT_FOUND;
@@ -88,8 +92,8 @@ class PolicyNode {
     const copycat::il::PolicyInfo& n = l.policy->info();
     std::string why;
     if (!robot_.empty() && n.robot != robot_) why = StrCat("robot '", n.robot, "', expected '", robot_, "'");
-    if (current_.policy) {
-      const copycat::il::PolicyInfo& c = current_.policy->info();
+    if (in_control != nullptr) {
+      const copycat::il::PolicyInfo& c = *in_control;
       if (n.robot != c.robot) why = StrCat("robot '", n.robot, "' (in control: '", c.robot, "')");
       if (n.obs_mode != c.obs_mode) why = "a different observation mode than the policy in control";
       if (n.obs_dim != c.obs_dim || n.act_dim != c.act_dim) {
@@ -104,7 +108,7 @@ class PolicyNode {
       return;
     }
     res->status = Srv::Response::OK;
-    candidate_ = std::move(l);
+    *out = std::move(l);
   }
 
   void Install(Loaded l) {
@@ -121,13 +125,20 @@ class PolicyNode {
   }
 
   bool OnLoad(Srv::Request& req, Srv::Response& res) {
+    std::lock_guard<std::mutex> one_at_a_time(load_mutex_);
+    std::unique_ptr<copycat::il::PolicyInfo> in_control;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (current_.policy) in_control = std::make_unique<copycat::il::PolicyInfo>(current_.policy->info());
+    }
+    Loaded candidate;
+    Validate(req.path, in_control.get(), &res, &candidate);
     std::unique_lock<std::mutex> lock(mutex_);
-    Validate(req.path, &res);
     if (res.status == Srv::Response::OK) {
       if (!current_.policy) {
-        Install(std::move(candidate_));  // nothing in control: nothing to be bumpless with
+        Install(std::move(candidate));  // nothing in control: nothing to be bumpless with
       } else {
-        pending_ = std::make_unique<Loaded>(std::move(candidate_));
+        pending_ = std::make_unique<Loaded>(std::move(candidate));
         const double timeout = req.timeout_s > 0 ? req.timeout_s : 1.0;
         const bool swapped =
             cv_.wait_for(lock, std::chrono::duration<double>(timeout), [&] { return pending_ == nullptr; });
@@ -184,9 +195,9 @@ class PolicyNode {
   ros::ServiceServer srv_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
 
-  std::mutex mutex_;
+  std::mutex mutex_, load_mutex_;
   std::condition_variable cv_;
-  Loaded current_, candidate_;
+  Loaded current_;
   std::unique_ptr<Loaded> pending_;
   std::unique_ptr<copycat::il::HistoryWindow> window_;
   int history_ = 0, obs_dim_ = 0;

@@ -230,6 +230,7 @@ class SimNode {
       ++step_;
       PublishObservation();
     }
+    if (paused_) PublishStatus();  // single steps: report each one
     return true;
   }
 

@@ -1,0 +1,388 @@
+// rostests of the node graph (launch files under test/ros/*.test pick the tests with
+// --gtest_filter): the graph-recorded bag equals the in-process one, the recorder survives
+// SIGINT, a policy is hot-swapped into a 500 Hz loop, bad input is rejected while the loop
+// keeps running.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <signal.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <topic_tools/shape_shifter.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include "copycat/common/rng.h"
+#include "copycat/data/demonstrations.h"
+#include "copycat/il/policy.h"
+#include "copycat/il/trainer.h"
+#include "copycat/rl/trpo.h"
+#include "copycat_imitation/Action.h"
+#include "copycat_imitation/LoadPolicy.h"
+#include "copycat_imitation/Observation.h"
+#include "copycat_imitation/Reset.h"
+#include "copycat_imitation/SimStatus.h"
+#include "copycat_imitation/StepInfo.h"
+#include "copycat_ros/demo_bag.h"
+
+namespace {
+
+using copycat_imitation::LoadPolicy;
+
+std::string Param(const std::string& name, const std::string& def) {
+  std::string v;
+  ros::NodeHandle("~").param(name, v, def);
+  return v;
+}
+
+// Reads the bag once it is complete (its metadata is written at close) and newer than `since`.
+bool WaitForBag(const std::string& path, double timeout_s, std::time_t since) {
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::WallTime::now() < until) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && st.st_mtime >= since) {
+      try {
+        copycat_ros::ReadDemoBag(path);
+        return true;
+      } catch (const std::exception&) {
+      }
+    }
+    ros::WallDuration(0.2).sleep();
+  }
+  return false;
+}
+
+struct RawMessage {
+  std::string topic;
+  ros::Time time;
+  std::string bytes;
+};
+
+std::vector<RawMessage> ReadRaw(const std::string& path) {
+  rosbag::Bag bag(path, rosbag::bagmode::Read);
+  std::vector<RawMessage> out;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    auto s = m.instantiate<topic_tools::ShapeShifter>();
+    std::vector<uint8_t> buf(s->size());
+    ros::serialization::OStream os(buf.data(), static_cast<uint32_t>(buf.size()));
+    s->write(os);
+    out.push_back({m.getTopic(), m.getTime(), std::string(buf.begin(), buf.end())});
+  }
+  return out;
+}
+
+class ExpertAdapter : public copycat::data::FullStatePolicy {
+ public:
+  explicit ExpertAdapter(copycat::rl::Expert& e) : e_(e) {}
+  void Act(const double* obs, double* a) override { e_.Act(obs, a); }
+
+ private:
+  copycat::rl::Expert& e_;
+};
+
+// Observations and actions seen on the topics, by (episode, step).
+class Tap {
+ public:
+  Tap() {
+    ros::NodeHandle nh;
+    obs_ = nh.subscribe("observation", 10000, &Tap::OnObs, this, ros::TransportHints().tcpNoDelay());
+    act_ = nh.subscribe("action", 10000, &Tap::OnAct, this, ros::TransportHints().tcpNoDelay());
+    info_ = nh.subscribe("step_info", 10000, &Tap::OnInfo, this);
+    status_ = nh.subscribe("sim/status", 100, &Tap::OnStatus, this);
+  }
+  std::mutex mutex;
+  std::vector<std::pair<uint32_t, uint32_t>> observations;
+  std::vector<copycat_imitation::Action> actions;
+  std::vector<ros::WallTime> action_times;
+  int dones = 0;
+  copycat_imitation::SimStatus status;
+
+ private:
+  void OnObs(const copycat_imitation::Observation::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex);
+    observations.emplace_back(m->episode, m->step);
+  }
+  void OnAct(const copycat_imitation::Action::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex);
+    actions.push_back(*m);
+    action_times.push_back(ros::WallTime::now());
+  }
+  void OnInfo(const copycat_imitation::StepInfo::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex);
+    if (m->terminated || m->truncated) ++dones;
+  }
+  void OnStatus(const copycat_imitation::SimStatus::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex);
+    status = *m;
+  }
+  ros::Subscriber obs_, act_, info_, status_;
+};
+
+TEST(RecordGraph, BagEqualsInProcessRecordingMessageForMessage) {
+  const std::string graph_bag = Param("graph_bag", "");
+  const int seed = 3, transitions = 500;
+  Tap tap;
+  ASSERT_TRUE(WaitForBag(graph_bag, 60, std::time(nullptr) - 60)) << graph_bag;
+
+  // The same recording in-process.
+  auto expert = copycat::rl::Expert::Load(copycat::rl::ShippedExpertPath("hopper"));
+  ExpertAdapter policy(*expert);
+  copycat::sim::EnvOptions env;
+  env.robot = "hopper";
+  env.clip_actions = true;
+  copycat::data::DemoSet set = copycat::data::Record(env, policy, transitions, seed);
+  set.expert_checksum = expert->checksum();
+  set.expert_path = copycat::rl::ShippedExpertPath("hopper");
+  const std::string local = graph_bag + ".inprocess.bag";
+  copycat_ros::WriteDemoBag(local, set);
+
+  const auto a = ReadRaw(graph_bag), b = ReadRaw(local);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 4u * transitions);
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].topic, b[i].topic) << i;
+    ASSERT_EQ(a[i].time, b[i].time) << i;
+    ASSERT_EQ(a[i].bytes, b[i].bytes) << "message " << i << " on " << a[i].topic;
+  }
+}
+
+TEST(RecordGraph, LockStepTopicsAreContiguousAndAnsweredOnce) {
+  Tap tap;
+  ros::WallDuration(1.5).sleep();
+  std::lock_guard<std::mutex> l(tap.mutex);
+  ASSERT_GT(tap.observations.size(), 100u);
+  std::map<std::pair<uint32_t, uint32_t>, int> answered;
+  for (const auto& a : tap.actions) ++answered[{a.episode, a.step}];
+  for (size_t i = 1; i < tap.observations.size(); ++i) {
+    const auto& [e0, s0] = tap.observations[i - 1];
+    const auto& [e1, s1] = tap.observations[i];
+    EXPECT_TRUE((e1 == e0 && s1 == s0 + 1) || (e1 == e0 + 1 && s1 == 0))
+        << e0 << ":" << s0 << " -> " << e1 << ":" << s1;
+  }
+  for (size_t i = 0; i + 1 < tap.observations.size(); ++i) EXPECT_EQ(answered[tap.observations[i]], 1) << i;
+}
+
+TEST(RecordGraph, RecorderStoppedBySigintKeepsItsFinishedEpisodes) {
+  Tap tap;
+  const std::string bag = Param("graph_bag", "") + ".sigint.bag";
+  std::remove(bag.c_str());
+  const std::time_t start = std::time(nullptr);
+  // The recorder binary sits next to this one (the devel space's lib/copycat_imitation).
+  char self[4096] = {0};
+  ASSERT_GT(readlink("/proc/self/exe", self, sizeof(self) - 1), 0);
+  const std::string exe = std::string(self).substr(0, std::string(self).rfind('/')) + "/demo_recorder";
+  const std::string out_arg = "_out:=" + bag;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(exe.c_str(), exe.c_str(), "__name:=sigint_recorder", out_arg.c_str(), "_transitions:=10000000",
+          "_seed:=3", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Let it see at least two whole episodes (the sim runs ~2000-step Hopper episodes).
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(60);
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> l(tap.mutex);
+      if (tap.dones >= 3) break;
+    }
+    ASSERT_LT(ros::WallTime::now(), until) << "the graph did not finish episodes";
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  ASSERT_TRUE(WaitForBag(bag, 10, start)) << bag;
+  copycat_ros::BagReadReport report;
+  const copycat::data::DemoSet set = copycat_ros::ReadDemoBag(bag, &report);
+  EXPECT_GE(set.episodes.size(), 1u);
+  EXPECT_EQ(report.dropped_unfinished_episodes, 0);  // only whole episodes were written
+  for (const auto& ep : set.episodes) EXPECT_GT(ep.length(), 0);
+}
+
+// Two small hopper policies with different weights (their checksums tell them apart).
+std::string MakePolicy(const std::string& path, uint64_t seed, const std::string& robot = "hopper",
+                       int obs = 5, int act = 3) {
+  copycat::il::PolicyInfo info;
+  info.method = "bc_oh";
+  info.robot = robot;
+  info.obs_dim = obs;
+  info.act_dim = act;
+  copycat::il::FcaOptions o;
+  copycat::il::ApplyMethod("bc_oh", &o);
+  o.width = 64;
+  o.embedding = 16;
+  copycat::il::Policy p(info, o, seed);
+  p.normalizer().mean = copycat::nn::Mat::Zero(2 * obs, 1);
+  p.normalizer().std = copycat::nn::Mat::Ones(2 * obs, 1);
+  p.Save(path);
+  return path;
+}
+
+LoadPolicy::Response Load(const std::string& path, double timeout_s = 2.0) {
+  LoadPolicy srv;
+  srv.request.path = path;
+  srv.request.timeout_s = timeout_s;
+  EXPECT_TRUE(ros::service::waitForService("policy/load_policy", ros::Duration(20)));
+  EXPECT_TRUE(ros::service::call("policy/load_policy", srv));
+  return srv.response;
+}
+
+TEST(HotSwap, RealtimeLoopSwapsAtATickWithoutMissingOrDuplicatingTicks) {
+  const std::string dir = ::testing::TempDir();
+  const std::string a = MakePolicy(dir + "/swap_a.ckpt", 1), b = MakePolicy(dir + "/swap_b.ckpt", 2);
+  Tap tap;
+  const LoadPolicy::Response ra = Load(a);
+  ASSERT_EQ(ra.status, LoadPolicy::Response::OK) << ra.message;
+  ros::WallDuration(1.0).sleep();
+  size_t obs0, act0;
+  copycat_imitation::SimStatus s0;
+  {
+    std::lock_guard<std::mutex> l(tap.mutex);
+    obs0 = tap.observations.size();
+    act0 = tap.actions.size();
+    s0 = tap.status;
+  }
+  ros::WallDuration(5.0).sleep();
+  const ros::WallTime asked = ros::WallTime::now();
+  const LoadPolicy::Response rb = Load(b);
+  ASSERT_EQ(rb.status, LoadPolicy::Response::OK) << rb.message;
+  ASSERT_NE(rb.checksum, ra.checksum);
+  ros::WallDuration(5.0).sleep();
+  ros::WallDuration(0.5).sleep();  // the last status
+  std::lock_guard<std::mutex> l(tap.mutex);
+  const copycat_imitation::SimStatus& s1 = tap.status;
+  const uint64_t steps = s1.steps_total - s0.steps_total;
+  EXPECT_GT(steps, 4000u);  // >= 10 s at 500 Hz (less what the status period hides)
+  // Late actions are a timing matter (measured by `copycat bench ros`, not asserted to zero
+  // here); a swap that stalls the loop shows up as a burst far above this sanity bound.
+  const uint64_t missed = s1.missed_ticks - s0.missed_ticks,
+                 late = s1.duplicate_actions - s0.duplicate_actions;
+  std::printf("hot swap: %llu ticks, %llu missed, %llu late actions\n",
+              static_cast<unsigned long long>(steps), static_cast<unsigned long long>(missed),
+              static_cast<unsigned long long>(late));
+  EXPECT_LT(missed, steps / 100);
+  EXPECT_LT(s1.rejected_actions - s0.rejected_actions, steps / 100);
+  // Every observation in the window answered exactly once; A until the swap, then B only.
+  std::map<std::pair<uint32_t, uint32_t>, int> answered;
+  for (size_t i = act0; i < tap.actions.size(); ++i)
+    ++answered[{tap.actions[i].episode, tap.actions[i].step}];
+  for (size_t i = obs0; i + 1 < tap.observations.size(); ++i) {
+    ASSERT_EQ(answered[tap.observations[i]], 1)
+        << "observation " << tap.observations[i].first << ":" << tap.observations[i].second;
+  }
+  bool seen_b = false;
+  for (size_t i = act0; i < tap.actions.size(); ++i) {
+    const std::string& src = tap.actions[i].source;
+    if (src == rb.checksum) seen_b = true;
+    if (seen_b) {
+      ASSERT_EQ(src, rb.checksum) << "action " << i << " after the swap came from " << src;
+    } else {
+      ASSERT_EQ(src, ra.checksum);
+      ASSERT_LT(tap.action_times[i], asked + ros::WallDuration(0.5));
+    }
+  }
+  EXPECT_TRUE(seen_b);
+}
+
+TEST(BadInput, RejectedWhileTheLoopKeepsRunning) {
+  const std::string dir = ::testing::TempDir();
+  const std::string a = MakePolicy(dir + "/bad_a.ckpt", 1);
+  Tap tap;
+  ros::NodeHandle nh;
+  ros::Publisher bad = nh.advertise<copycat_imitation::Action>("action", 10);
+  const LoadPolicy::Response ra = Load(a);
+  ASSERT_EQ(ra.status, LoadPolicy::Response::OK) << ra.message;
+  ros::WallDuration(1.0).sleep();
+  auto steps = [&] {
+    std::lock_guard<std::mutex> l(tap.mutex);
+    return tap.status.steps_total;
+  };
+  auto status = [&] {
+    std::lock_guard<std::mutex> l(tap.mutex);
+    return tap.status;
+  };
+  const auto before = status();
+  // Wrong length, then NaN: rejected with a message that says what was wrong.
+  copycat_imitation::Action m;
+  m.episode = before.episode;
+  m.step = before.step;
+  m.action = {0.1, 0.2};
+  bad.publish(m);
+  ros::WallDuration(0.5).sleep();
+  auto s = status();
+  EXPECT_GE(s.rejected_actions, before.rejected_actions + 1);
+  EXPECT_NE(s.last_error.find("has 2 values"), std::string::npos) << s.last_error;
+  m.action = {0.1, std::nan(""), 0.3};
+  bad.publish(m);
+  ros::WallDuration(0.5).sleep();
+  s = status();
+  EXPECT_GE(s.rejected_actions, before.rejected_actions + 2);
+  EXPECT_NE(s.last_error.find("non-finite"), std::string::npos) << s.last_error;
+  EXPECT_GT(steps(), before.steps_total + 100) << "the loop stopped";
+
+  // Policies that must not get control: missing, corrupt, another robot's.
+  EXPECT_EQ(Load(dir + "/nope.ckpt").status, LoadPolicy::Response::NOT_FOUND);
+  const std::string corrupt = dir + "/corrupt.ckpt";
+  {
+    std::ifstream in(a, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    bytes[bytes.size() / 2] ^= 0x5a;
+    std::ofstream(corrupt, std::ios::binary) << bytes;
+  }
+  const auto rc = Load(corrupt);
+  EXPECT_EQ(rc.status, LoadPolicy::Response::CORRUPT);
+  EXPECT_NE(rc.message.find("checksum"), std::string::npos) << rc.message;
+  const auto ri = Load(MakePolicy(dir + "/walker.ckpt", 3, "walker2d", 8, 6));
+  EXPECT_EQ(ri.status, LoadPolicy::Response::INCOMPATIBLE) << ri.message;
+  EXPECT_EQ(ri.checksum, ra.checksum);  // A is still in control
+  const uint64_t mid = steps();
+  ros::WallDuration(0.5).sleep();
+  EXPECT_GT(steps(), mid + 50) << "the loop stopped after the rejected policies";
+
+  // Services around pause: step needs pause; reset while paused works and stays paused.
+  std_srvs::Trigger step;
+  ASSERT_TRUE(ros::service::call("sim/step", step));
+  EXPECT_FALSE(step.response.success);
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  ASSERT_TRUE(ros::service::call("sim/pause", pause));
+  ros::WallDuration(0.3).sleep();
+  const uint64_t paused_at = steps();
+  ros::WallDuration(0.5).sleep();
+  EXPECT_EQ(steps(), paused_at) << "stepped while paused";
+  copycat_imitation::Reset reset;
+  reset.request.use_seed = true;
+  reset.request.seed = 42;
+  ASSERT_TRUE(ros::service::call("sim/reset", reset));
+  EXPECT_TRUE(reset.response.ok);
+  EXPECT_NE(reset.response.message.find("paused"), std::string::npos) << reset.response.message;
+  ASSERT_TRUE(ros::service::call("sim/step", step));
+  EXPECT_TRUE(step.response.success) << step.response.message;
+  ros::WallDuration(0.5).sleep();
+  EXPECT_EQ(steps(), paused_at + 1);
+  pause.request.data = false;
+  ASSERT_TRUE(ros::service::call("sim/pause", pause));
+  ros::WallDuration(0.5).sleep();
+  EXPECT_GT(steps(), paused_at + 50);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "graph_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}

@@ -30,6 +30,7 @@ int RunExperiment(const std::vector<std::string>& argv) {
              {"out", "output directory", true, "runs/experiment"},
              {"jobs", "override experiment.jobs (cells at once)", true, ""},
              {"iterations", "override experiment.iterations", true, ""},
+             {"report", "run nothing: rebuild the results and plots from the finished cells", false, ""},
              {"no-plot", "skip scripts/plot_results.py", false, ""}});
   args.Parse(argv);
   if (args.help()) {
@@ -58,7 +59,8 @@ int RunExperiment(const std::vector<std::string>& argv) {
     return copycat_ros::ReadDemoBag(bag);
   };
   hooks.log = [](const std::string& line) { std::cerr << line << std::endl; };
-  const experiment::ExperimentSummary s = experiment::RunExperiment(o, out, hooks);
+  const experiment::ExperimentSummary s =
+      args.Has("report") ? experiment::CollectExperiment(o, out) : experiment::RunExperiment(o, out, hooks);
 
   if (!args.Has("no-plot")) {
     const std::string script = DataRoot() + "/scripts/plot_results.py";

@@ -135,6 +135,10 @@ struct ExperimentSummary {
 ExperimentSummary RunExperiment(const ExperimentOptions& options, const std::string& out_dir,
                                 const ExperimentHooks& hooks);
 
+// Reads every finished cell (and expert reference) of the grid under `out` without running
+// anything, and rewrites results.csv/json/md from them.
+ExperimentSummary CollectExperiment(const ExperimentOptions& options, const std::string& out_dir);
+
 // One flat JSON object per record (NaN as null), and back.
 std::string ToJson(const CellResult& r);
 std::string ToJson(const ExpertReference& r);

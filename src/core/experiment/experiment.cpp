@@ -233,6 +233,30 @@ ExpertReference ExpertFromJson(const std::string& text, const std::string& what)
   return FromJson<ExpertReference>(text, what);
 }
 
+ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::string& out) {
+  o.Validate();
+  ExperimentSummary summary;
+  for (const auto& robot : o.robots) {
+    const std::string path = out + "/" + robot + "/expert.json";
+    if (FileExists(path)) summary.experts.push_back(ExpertFromJson(ReadFile(path), path));
+    for (const auto& method : o.methods) {
+      for (int64_t seed : o.seeds) {
+        const std::string cell = StrCat(out, "/", robot, "/", method, "/seed", seed, "/result.json");
+        if (FileExists(cell)) summary.cells.push_back(CellFromJson(ReadFile(cell), cell));
+      }
+    }
+  }
+  WriteFileAtomic(out + "/results.csv", ResultsCsv(summary), "results");
+  std::string json = "{\"experts\": [";
+  for (size_t i = 0; i < summary.experts.size(); ++i) json += (i ? ", " : "") + ToJson(summary.experts[i]);
+  json += "],\n \"cells\": [";
+  for (size_t i = 0; i < summary.cells.size(); ++i) json += (i ? ",\n  " : "\n  ") + ToJson(summary.cells[i]);
+  json += "]}\n";
+  WriteFileAtomic(out + "/results.json", json, "results");
+  WriteFileAtomic(out + "/results.md", ResultsMarkdown(summary), "results");
+  return summary;
+}
+
 ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& out,
                                 const ExperimentHooks& hooks) {
   o.Validate();
@@ -305,18 +329,8 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
   summary.ran = ran;
   summary.failed = failed;
 
-  for (const Cell& c : grid) {
-    const std::string path = c.dir + "/result.json";
-    if (FileExists(path)) summary.cells.push_back(CellFromJson(ReadFile(path), path));
-  }
-  WriteFileAtomic(out + "/results.csv", ResultsCsv(summary), "results");
-  std::string json = "{\"experts\": [";
-  for (size_t i = 0; i < summary.experts.size(); ++i) json += (i ? ", " : "") + ToJson(summary.experts[i]);
-  json += "],\n \"cells\": [";
-  for (size_t i = 0; i < summary.cells.size(); ++i) json += (i ? ",\n  " : "\n  ") + ToJson(summary.cells[i]);
-  json += "]}\n";
-  WriteFileAtomic(out + "/results.json", json, "results");
-  WriteFileAtomic(out + "/results.md", ResultsMarkdown(summary), "results");
+  const ExperimentSummary collected = CollectExperiment(o, out);
+  summary.cells = collected.cells;
   return summary;
 }
 

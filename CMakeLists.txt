@@ -78,6 +78,7 @@ add_library(copycat_core
   src/core/eval/rollout.cpp
   src/core/experiment/experiment.cpp
   src/core/experiment/report.cpp
+  src/core/il/dagger.cpp
   src/core/il/fca.cpp
   src/core/il/policy.cpp
   src/core/il/trainer.cpp
@@ -148,7 +149,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(core_tests copycat_core)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-  catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp test/core/il/experiment_test.cpp)
+  catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp test/core/il/experiment_test.cpp
+                   test/core/il/dagger_test.cpp)
   target_link_libraries(il_tests copycat_core)
 
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)

@@ -59,8 +59,12 @@ struct TrainResult {
 
 // Trains and writes `out` (the final policy) plus `<out minus .ckpt>.<iteration>.ckpt` for
 // iterations >= keep_from at every report. `progress` (optional) is called at each report.
+// With `warm_start`, that policy (its weights, optimiser state and normaliser) is trained
+// further instead of a fresh one (DAgger's rounds); it must fit the demonstrations and the
+// method.
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
-                  const std::function<void(const TrainProgress&)>& progress = nullptr);
+                  const std::function<void(const TrainProgress&)>& progress = nullptr,
+                  Policy* warm_start = nullptr);
 
 // The options of `method` from `config`; with no config, config/methods/<method>.yaml with the
 // robot's adversary settings (paper Table 6, config/methods/robots/<robot>.yaml). If

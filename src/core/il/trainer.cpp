@@ -1,6 +1,7 @@
 #include "copycat/il/trainer.h"
 
 #include <chrono>
+#include <memory>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
@@ -73,7 +74,7 @@ void TrainOptions::Validate() const {
 }
 
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
-                  const std::function<void(const TrainProgress&)>& progress) {
+                  const std::function<void(const TrainProgress&)>& progress, Policy* warm_start) {
   options.Validate();
   FcaOptions model_options = options.model;
   ApplyMethod(options.method, &model_options);
@@ -91,8 +92,20 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   info.history = options.history;
   info.obs_dim = static_cast<int>(demos.episodes[0].positions.rows());
   info.act_dim = static_cast<int>(demos.episodes[0].actions.rows());
-  Policy policy(info, model_options, options.seed);
-  data::RowStatistics(train.obs, &policy.normalizer().mean, &policy.normalizer().std);
+  std::unique_ptr<Policy> own;
+  if (warm_start == nullptr) {
+    own = std::make_unique<Policy>(info, model_options, options.seed);
+    data::RowStatistics(train.obs, &own->normalizer().mean, &own->normalizer().std);
+  } else {
+    const PolicyInfo& w = warm_start->info();
+    COPYCAT_CHECK_ARG(w.method == info.method && w.robot == info.robot && w.history == info.history &&
+                          w.obs_dim == info.obs_dim && w.act_dim == info.act_dim,
+                      "train: the warm-start policy (", w.method, ", ", w.robot, ", history ", w.history,
+                      ", ", w.obs_dim, " obs, ", w.act_dim, " act) does not fit this run (", info.method,
+                      ", ", info.robot, ", history ", info.history, ", ", info.obs_dim, " obs, ",
+                      info.act_dim, " act)");
+  }
+  Policy& policy = warm_start != nullptr ? *warm_start : *own;
   nn::Mat train_x, test_x;
   policy.normalizer().Apply(train.obs, &train_x);
   policy.normalizer().Apply(test.obs, &test_x);

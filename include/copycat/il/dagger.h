@@ -1,0 +1,100 @@
+// DAgger (Ross et al. 2011) on the partially observed robot: the learner is any offline
+// method of the trainer (histories included) acting on positions; the expert labels the
+// full state. Round 0 trains on the offline demonstrations; each later round rolls out the
+// beta-mixture of expert and learner (per step: the expert acts with probability beta_i),
+// labels every visited state with the expert's action (one query each), aggregates with all
+// earlier data, and retrains the same policy further (warm start). The query budget is
+// exact: the queries are split over the rounds and a round's last episode stops at its share.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "copycat/data/demonstrations.h"
+#include "copycat/il/trainer.h"
+
+namespace copycat::il {
+
+enum class BetaSchedule { kConstant, kLinear, kExponential };
+
+}  // namespace copycat::il
+
+namespace copycat {
+template <>
+struct EnumNames<il::BetaSchedule> {
+  static constexpr std::pair<il::BetaSchedule, const char*> kValues[] = {
+      {il::BetaSchedule::kConstant, "constant"},
+      {il::BetaSchedule::kLinear, "linear"},
+      {il::BetaSchedule::kExponential, "exponential"}};
+};
+}  // namespace copycat
+
+namespace copycat::il {
+
+struct DaggerOptions {
+  std::string learner = "bc_oh";    // any offline method (config/methods/<learner>.yaml)
+  int64_t queries = 1000;           // expert-labelled states, exactly
+  int rounds = 5;                   // rounds after the offline round 0
+  int64_t initial_iterations = 0;   // round 0 (0: the learner config's)
+  int64_t round_iterations = 5000;  // each later round (warm start)
+  BetaSchedule beta_schedule = BetaSchedule::kExponential;
+  double beta0 = 1.0;       // beta of round 1 (Ross et al.: 1, i.e. the first round is expert-driven)
+  double beta_decay = 0.5;  // exponential: beta_i = beta0 decay^(i-1); linear: beta0 (1 - (i-1)/rounds)
+  uint64_t seed = 0;
+
+  template <typename Self, typename V>
+  static void Fields(Self& self, V& v) {
+    v("learner", self.learner);
+    v("queries", self.queries);
+    v("rounds", self.rounds);
+    v("initial_iterations", self.initial_iterations);
+    v("round_iterations", self.round_iterations);
+    v("beta_schedule", self.beta_schedule);
+    v("beta0", self.beta0);
+    v("beta_decay", self.beta_decay);
+    v("seed", self.seed);
+  }
+  void Validate() const;
+};
+
+// beta of round i (1-based) of `rounds`.
+double Beta(const DaggerOptions& o, int round);
+// Queries of round i (1-based): the budget split evenly, the remainder to the first rounds.
+int64_t QueriesOfRound(const DaggerOptions& o, int round);
+
+// What a round needs from the outside: the expert's action for a full state.
+class Labeller {
+ public:
+  virtual ~Labeller() = default;
+  virtual void Label(const double* full_state, double* action) = 0;
+};
+
+struct DaggerRound {
+  int round = 0;
+  double beta = 0;
+  int64_t queries = 0;        // labelled this round
+  int64_t total_queries = 0;  // so far
+  int64_t dataset_transitions = 0;
+  int64_t expert_steps = 0;  // of the mixture rollouts, steps the expert acted
+  std::string checkpoint;    // the policy after this round's training
+};
+
+// Rolls out the beta-mixture of `expert` and `policy` for exactly `queries` steps (whole
+// episodes, the last one cut at the budget), labelling each visited state. Episodes are
+// seeded MixSeed(seed, e). The returned episodes hold the positions, the full states and the
+// expert labels as actions.
+data::DemoSet CollectLabelled(const sim::EnvOptions& env, Policy& policy, Labeller& expert, double beta,
+                              int64_t queries, uint64_t seed, int64_t* expert_steps = nullptr);
+
+// Appends `more` to `into` (same robot): every earlier sample is kept.
+void Aggregate(data::DemoSet* into, const data::DemoSet& more);
+
+// The whole loop; writes `<dir>/round<i>.ckpt` and `<dir>/policy.ckpt` (the final one).
+// `on_round` (optional) sees each round and the aggregated data (e.g. to save it).
+std::vector<DaggerRound> RunDagger(
+    const data::DemoSet& demos, Labeller& expert, const DaggerOptions& options, const std::string& dir,
+    const std::function<void(const DaggerRound&, const data::DemoSet&)>& on_round = nullptr);
+
+}  // namespace copycat::il

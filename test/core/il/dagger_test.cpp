@@ -1,0 +1,135 @@
+// DAgger: exact budget, beta schedules, labelled collection, aggregation, the whole loop.
+#include "copycat/il/dagger.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "copycat/common/check.h"
+#include "copycat/common/paths.h"
+
+namespace copycat::il {
+namespace {
+
+// Labels a state with 0.1 x its first act_dim values (a made-up expert with a known answer).
+class ScaledState : public Labeller, public data::FullStatePolicy {
+ public:
+  explicit ScaledState(int nu) : nu_(nu) {}
+  void Label(const double* s, double* a) override {
+    for (int i = 0; i < nu_; ++i) a[i] = 0.1 * s[i];
+  }
+  void Act(const double* s, double* a) override { Label(s, a); }
+
+ private:
+  int nu_;
+};
+
+std::unique_ptr<Policy> SmallPolicy() {
+  PolicyInfo info;
+  info.method = "bc_oh";
+  info.robot = "hopper";
+  info.obs_dim = 5;
+  info.act_dim = 3;
+  FcaOptions o;
+  ApplyMethod("bc_oh", &o);
+  o.width = 16;
+  o.embedding = 8;
+  return std::make_unique<Policy>(info, o, 3);
+}
+
+sim::EnvOptions Hopper() {
+  sim::EnvOptions e;
+  e.robot = "hopper";
+  e.clip_actions = true;
+  return e;
+}
+
+TEST(Dagger, BudgetIsSplitExactly) {
+  DaggerOptions o;
+  for (int64_t q : {0, 1, 7, 100, 1000, 1003}) {
+    for (int rounds : {1, 3, 5, 7}) {
+      o.queries = q;
+      o.rounds = rounds;
+      int64_t sum = 0;
+      for (int i = 1; i <= rounds; ++i) sum += QueriesOfRound(o, i);
+      EXPECT_EQ(sum, q) << q << " / " << rounds;
+    }
+  }
+}
+
+TEST(Dagger, BetaSchedules) {
+  DaggerOptions o;
+  o.rounds = 4;
+  o.beta0 = 0.7;
+  o.beta_schedule = BetaSchedule::kConstant;
+  for (int i = 1; i <= 4; ++i) EXPECT_DOUBLE_EQ(Beta(o, i), 0.7);
+  o.beta0 = 1.0;
+  o.beta_schedule = BetaSchedule::kLinear;
+  EXPECT_DOUBLE_EQ(Beta(o, 1), 1.0);
+  EXPECT_DOUBLE_EQ(Beta(o, 2), 0.75);
+  EXPECT_DOUBLE_EQ(Beta(o, 4), 0.25);
+  o.beta_schedule = BetaSchedule::kExponential;
+  o.beta_decay = 0.5;
+  EXPECT_DOUBLE_EQ(Beta(o, 1), 1.0);
+  EXPECT_DOUBLE_EQ(Beta(o, 3), 0.25);
+  EXPECT_THROW(Beta(o, 5), InvalidArgument);
+}
+
+TEST(Dagger, CollectsExactlyTheQueriesWithExpertLabelsAndTheMixture) {
+  auto policy = SmallPolicy();
+  ScaledState expert(3);
+  for (double beta : {0.0, 0.3, 1.0}) {
+    int64_t by_expert = -1;
+    const data::DemoSet set = CollectLabelled(Hopper(), *policy, expert, beta, 2500, 9, &by_expert);
+    EXPECT_EQ(set.transitions(), 2500);
+    for (const auto& ep : set.episodes) {
+      EXPECT_TRUE(ep.actions.isApprox(0.1 * ep.full.topRows(3)));  // labels, whoever acted
+      EXPECT_EQ(ep.positions.cols(), ep.length());
+    }
+    if (beta == 0.0) EXPECT_EQ(by_expert, 0);
+    if (beta == 1.0) EXPECT_EQ(by_expert, 2500);
+    if (beta == 0.3) EXPECT_NEAR(by_expert / 2500.0, 0.3, 0.04);
+  }
+}
+
+TEST(Dagger, AggregationKeepsEverySample) {
+  auto policy = SmallPolicy();
+  ScaledState expert(3);
+  data::DemoSet a = CollectLabelled(Hopper(), *policy, expert, 0.0, 300, 1);
+  const data::DemoSet first = a;
+  const data::DemoSet b = CollectLabelled(Hopper(), *policy, expert, 0.0, 200, 2);
+  Aggregate(&a, b);
+  EXPECT_EQ(a.transitions(), 500);
+  for (size_t e = 0; e < first.episodes.size(); ++e)
+    EXPECT_EQ(a.episodes[e].actions, first.episodes[e].actions);
+  data::DemoSet other;
+  other.env.robot = "walker2d";
+  EXPECT_THROW(Aggregate(&a, other), InvalidArgument);
+}
+
+TEST(Dagger, RoundsSpendTheBudgetAndGrowTheDatasetByIt) {
+  ScaledState expert(3);
+  const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
+  DaggerOptions o;
+  o.queries = 31;
+  o.rounds = 3;
+  o.initial_iterations = 30;
+  o.round_iterations = 10;
+  const std::string dir = ::testing::TempDir() + "/copycat_dagger_" + std::to_string(::getpid());
+  std::vector<int64_t> sizes;
+  const auto rounds = RunDagger(demos, expert, o, dir, [&](const DaggerRound& r, const data::DemoSet& agg) {
+    sizes.push_back(agg.transitions());
+    EXPECT_EQ(agg.transitions(), demos.transitions() + r.total_queries);
+  });
+  ASSERT_EQ(rounds.size(), 4u);
+  EXPECT_EQ(rounds.back().total_queries, 31);
+  EXPECT_EQ(rounds[1].queries + rounds[2].queries + rounds[3].queries, 31);
+  EXPECT_EQ(sizes.back(), demos.transitions() + 31);
+  EXPECT_DOUBLE_EQ(rounds[1].beta, 1.0);
+  EXPECT_EQ(rounds[1].expert_steps, rounds[1].queries);  // beta 1: the expert drove round 1
+  EXPECT_TRUE(FileExists(dir + "/policy.ckpt") && FileExists(dir + "/round3.ckpt"));
+  auto final_policy = Policy::Load(dir + "/policy.ckpt");
+  EXPECT_EQ(final_policy->info().method, "bc_oh");
+}
+
+}  // namespace
+}  // namespace copycat::il

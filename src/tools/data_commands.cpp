@@ -5,9 +5,11 @@
 #include "cli_args.h"
 #include "commands.h"
 #include "copycat/common/check.h"
+#include "copycat/common/options.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
+#include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat_ros/demo_bag.h"
@@ -78,6 +80,49 @@ int RunRecord(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+
+class ExpertLabeller : public il::Labeller {
+ public:
+  explicit ExpertLabeller(rl::Expert& e) : e_(e) {}
+  void Label(const double* s, double* a) override { e_.Act(s, a); }
+
+ private:
+  rl::Expert& e_;
+};
+
+// `copycat train --method dagger`: il::RunDagger in-process; the aggregated data goes into
+// <out>.dagger/aggregated.bag after every round, the rounds' policies next to it.
+int TrainDagger(const Args& args, const data::DemoSet& demos) {
+  il::DaggerOptions o = LoadOptionsFile<il::DaggerOptions>(
+      args.Has("config") ? args.Get("config") : FindDataFile("config/online/dagger.yaml"), "dagger");
+  if (args.Has("queries")) o.queries = args.GetInt("queries");
+  if (args.Has("learner")) o.learner = args.Get("learner");
+  if (args.Has("iterations")) o.initial_iterations = args.GetInt("iterations");
+  if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  const std::string robot = demos.env.robot;
+  const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
+  auto expert = rl::Expert::Load(expert_path);
+  COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat train: expert '", expert_path, "' is for '",
+                    expert->robot(), "', the demonstrations for '", robot, "'");
+  ExpertLabeller labeller(*expert);
+  const std::string out = args.Get("out");
+  const std::string dir = out + ".dagger";
+  const auto rounds = il::RunDagger(demos, labeller, o, dir, [&](const il::DaggerRound& r, const data::DemoSet& agg) {
+    copycat_ros::WriteDemoBag(dir + "/aggregated.bag", agg);
+    std::cerr << Format("dagger: round %d (beta %.3f): %lld queries (%lld so far), %lld transitions -> %s\n",
+                        r.round, r.beta, static_cast<long long>(r.queries), static_cast<long long>(r.total_queries),
+                        static_cast<long long>(r.dataset_transitions), r.checkpoint.c_str());
+  });
+  il::Policy::Load(dir + "/policy.ckpt")->Save(out);
+  std::cout << Format("trained dagger (%s learner) on %s: %lld expert queries in %d rounds -> %s\n",
+                      o.learner.c_str(), robot.c_str(), static_cast<long long>(rounds.back().total_queries),
+                      o.rounds, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
 int RunTrain(const std::vector<std::string>& argv) {
   Args args("train",
             "Trains an offline imitation method from a demonstration bag. Reads\n"
@@ -85,13 +130,17 @@ int RunTrain(const std::vector<std::string>& argv) {
             "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
             "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
             "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
-            {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib",
+            {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib, dagger",
               true, "fca"},
              {"demos", "demonstration bag", true, ""},
-             {"config", "YAML with a `train:` section", true, ""},
+             {"config", "YAML with a `train:` section (dagger: a `dagger:` section)", true, ""},
              {"out", "policy checkpoint to write", true, "policy.ckpt"},
-             {"iterations", "override train.iterations (keep_from and decays scale with it)", true, ""},
-             {"seed", "override train.seed", true, ""}});
+             {"iterations", "override train.iterations (keep_from and decays scale with it); dagger: round 0's",
+              true, ""},
+             {"seed", "override train.seed", true, ""},
+             {"queries", "dagger: expert queries (labelled states), exactly", true, "config/online/dagger.yaml"},
+             {"learner", "dagger: the offline method it trains", true, "bc_oh"},
+             {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"}});
   args.Parse(argv);
   if (args.help()) {
     std::cout << args.Usage();
@@ -102,6 +151,7 @@ int RunTrain(const std::vector<std::string>& argv) {
   const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
   COPYCAT_CHECK_ARG(!demos.episodes.empty(), "copycat train: bag '", args.Get("demos"),
                     "' holds no finished episode");
+  if (method == "dagger") return TrainDagger(args, demos);
   il::TrainOptions o = il::ResolveTrainOptions(method, args.Get("config"), demos.env.robot,
                                                args.Has("iterations") ? args.GetInt("iterations") : 0);
   if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));

@@ -77,16 +77,23 @@ struct DaggerRound {
   int64_t queries = 0;        // labelled this round
   int64_t total_queries = 0;  // so far
   int64_t dataset_transitions = 0;
+  int64_t dataset_windows = 0;  // training samples (the offline windows + one per query)
   int64_t expert_steps = 0;  // of the mixture rollouts, steps the expert acted
   std::string checkpoint;    // the policy after this round's training
 };
 
-// Rolls out the beta-mixture of `expert` and `policy` for exactly `queries` steps (whole
-// episodes, the last one cut at the budget), labelling each visited state. Episodes are
-// seeded MixSeed(seed, e). The returned episodes hold the positions, the full states and the
-// expert labels as actions.
+// Rolls out the beta-mixture of `expert` and `policy` (whole episodes, seeded MixSeed(seed,
+// e), until at least `queries` states are visited) and labels exactly `queries` of the visited
+// states with the expert: every step the expert acted on (while the budget lasts), the rest
+// drawn uniformly from the other visited states. Each labelled state becomes one sample: a
+// short episode holding its observation window (edge-padded at an episode start) whose last
+// action is the label (earlier actions: what was executed), so it yields exactly one
+// training window.
 data::DemoSet CollectLabelled(const sim::EnvOptions& env, Policy& policy, Labeller& expert, double beta,
                               int64_t queries, uint64_t seed, int64_t* expert_steps = nullptr);
+
+// Training windows of a set for a history (data::MakeWindows' rule).
+int64_t CountWindows(const data::DemoSet& set, int history);
 
 // Appends `more` to `into` (same robot): every earlier sample is kept.
 void Aggregate(data::DemoSet* into, const data::DemoSet& more);

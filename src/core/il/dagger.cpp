@@ -43,6 +43,37 @@ int64_t QueriesOfRound(const DaggerOptions& o, int round) {
   return o.queries / o.rounds + (round <= o.queries % o.rounds ? 1 : 0);
 }
 
+namespace {
+
+// One step of a mixture rollout.
+struct Visited {
+  Eigen::VectorXd positions, full, executed;
+  Eigen::VectorXd label;  // empty unless queried
+  int episode = 0, t = 0;
+};
+
+// The labelled sample of step k: a short episode of the window's steps (edge-padded at the
+// episode start, as the policy sees it), actions = what was executed before, the label last.
+data::Episode Sample(const std::vector<Visited>& steps, size_t k, int history) {
+  const int len = std::max(history, 2);
+  data::Episode ep;
+  const Visited& v = steps[k];
+  ep.positions.resize(v.positions.size(), len);
+  ep.full.resize(v.full.size(), len);
+  ep.actions.resize(v.label.size(), len);
+  ep.rewards.setZero(len);
+  for (int j = 0; j < len; ++j) {
+    const int back = len - 1 - j;               // steps before k
+    const size_t src = k - static_cast<size_t>(std::min(back, v.t));  // clamp at the episode start
+    ep.positions.col(j) = steps[src].positions;
+    ep.full.col(j) = steps[src].full;
+    ep.actions.col(j) = j + 1 == len ? v.label : steps[src].executed;
+  }
+  return ep;
+}
+
+}  // namespace
+
 data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, Labeller& expert, double beta,
                               int64_t queries, uint64_t seed, int64_t* expert_steps) {
   const PolicyInfo& info = policy.info();
@@ -50,64 +81,80 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
   COPYCAT_CHECK_ARG(env.obs_dim(info.obs_mode) == info.obs_dim && env.action_dim() == info.act_dim,
                     "dagger: the policy (", info.obs_dim, " obs, ", info.act_dim, " act) does not fit ",
                     options.robot);
-  data::DemoSet set;
-  set.env = options;
-  set.seed = seed;
   const int np = info.obs_dim, nf = env.obs_dim(sim::ObsMode::kFull), nu = env.action_dim();
-  const int limit = env.timing().max_episode_steps;
   HistoryWindow window(info.history, info.obs_dim);
   Rng rng(MixSeed(seed, 77));
-  std::vector<double> obs(np), label(nu), act(nu);
-  int64_t collected = 0, by_expert = 0;
-  for (uint64_t e = 0; collected < queries; ++e) {
-    env.Reset(MixSeed(seed, e));
-    const int cap = static_cast<int>(std::min<int64_t>(limit, queries - collected));
-    data::Episode ep;
-    ep.positions.resize(np, cap);
-    ep.full.resize(nf, cap);
-    ep.actions.resize(nu, cap);
-    ep.rewards.resize(cap);
-    int t = 0;
-    for (; t < cap; ++t) {
+  auto label_of = [&](const Eigen::VectorXd& full) {
+    Eigen::VectorXd a(nu);
+    expert.Label(full.data(), a.data());
+    for (int i = 0; i < nu; ++i) {
+      COPYCAT_CHECK_ARG(std::isfinite(a[i]), "dagger: the expert labelled a state with a non-finite action[", i,
+                        "]");
+    }
+    return a;
+  };
+
+  // Whole episodes of the mixture until there are at least `queries` visited states. A step
+  // the expert acts on is a query (labelled on the spot) while the budget lasts.
+  std::vector<Visited> steps;
+  int64_t used = 0, by_expert = 0;
+  std::vector<double> obs(np), act(nu);
+  for (int e = 0; static_cast<int64_t>(steps.size()) < queries; ++e) {
+    env.Reset(MixSeed(seed, static_cast<uint64_t>(e)));
+    for (int t = 0;; ++t) {
+      Visited v;
+      v.episode = e;
+      v.t = t;
       env.Observe(info.obs_mode, obs.data());
+      v.positions = Eigen::Map<const Eigen::VectorXd>(obs.data(), np);
+      v.full.resize(nf);
+      env.Observe(sim::ObsMode::kFull, v.full.data());
       if (t == 0) {
         window.Reset(obs.data());
       } else {
         window.Push(obs.data());
       }
-      ep.positions.col(t) = Eigen::Map<const Eigen::VectorXd>(obs.data(), np);
-      env.Observe(sim::ObsMode::kFull, ep.full.col(t).data());
-      expert.Label(ep.full.col(t).data(), label.data());
-      for (int i = 0; i < nu; ++i) {
-        COPYCAT_CHECK_ARG(std::isfinite(label[i]), "dagger: the expert labelled episode ", e, " step ", t,
-                          " with a non-finite action[", i, "]");
-      }
-      ep.actions.col(t) = Eigen::Map<const Eigen::VectorXd>(label.data(), nu);
-      ++collected;
-      const bool expert_acts = beta >= 1 || (beta > 0 && rng.Uniform01() < beta);
+      const bool expert_acts = used < queries && (beta >= 1 || (beta > 0 && rng.Uniform01() < beta));
       if (expert_acts) {
-        act = label;
+        v.label = label_of(v.full);
+        ++used;
         ++by_expert;
+        v.executed = v.label;
       } else {
         const nn::Mat& a = policy.Act(window.window());
-        for (int i = 0; i < nu; ++i) act[i] = a(i, 0);
+        v.executed.resize(nu);
+        for (int i = 0; i < nu; ++i) v.executed[i] = a(i, 0);
       }
-      const sim::StepResult r = env.Step(act);
-      ep.rewards[t] = r.reward;
-      if (r.done()) {
-        ep.terminated = r.terminated;
-        ++t;
-        break;
-      }
+      for (int i = 0; i < nu; ++i) act[i] = v.executed[i];
+      steps.push_back(std::move(v));
+      if (env.Step(act).done()) break;
     }
-    ep.positions.conservativeResize(np, t);
-    ep.full.conservativeResize(nf, t);
-    ep.actions.conservativeResize(nu, t);
-    ep.rewards.conservativeResize(t);
-    set.episodes.push_back(std::move(ep));
+  }
+  // The rest of the budget: states drawn uniformly (without replacement) from the visited
+  // ones the expert has not labelled yet.
+  std::vector<size_t> free;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    if (steps[k].label.size() == 0) free.push_back(k);
+  }
+  for (int64_t n = 0; used < queries; ++n, ++used) {
+    const size_t j = static_cast<size_t>(n) + rng.Below(free.size() - static_cast<size_t>(n));
+    std::swap(free[static_cast<size_t>(n)], free[j]);
+    steps[free[static_cast<size_t>(n)]].label = label_of(steps[free[static_cast<size_t>(n)]].full);
+  }
+  data::DemoSet set;
+  set.env = options;
+  set.seed = seed;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    if (steps[k].label.size() > 0) set.episodes.push_back(Sample(steps, k, info.history));
   }
   if (expert_steps != nullptr) *expert_steps = by_expert;
   return set;
+}
+
+int64_t CountWindows(const data::DemoSet& set, int history) {
+  int64_t n = 0;
+  for (const auto& ep : set.episodes) n += std::max(0, ep.length() - std::max(history - 1, 1));
+  return n;
 }
 
 void Aggregate(data::DemoSet* into, const data::DemoSet& more) {
@@ -132,6 +179,7 @@ std::vector<DaggerRound> RunDagger(
   r0.checkpoint = dir + "/round0.ckpt";
   Train(demos, t0, r0.checkpoint);
   r0.dataset_transitions = demos.transitions();
+  r0.dataset_windows = CountWindows(demos, t0.history);
   rounds.push_back(r0);
   data::DemoSet aggregated = demos;
   if (on_round) on_round(r0, aggregated);
@@ -153,6 +201,7 @@ std::vector<DaggerRound> RunDagger(
     total += r.queries;
     r.total_queries = total;
     r.dataset_transitions = aggregated.transitions();
+    r.dataset_windows = CountWindows(aggregated, t0.history);
     TrainOptions t = ResolveTrainOptions(o.learner, "", robot, o.round_iterations);
     t.seed = MixSeed(o.seed, i);
     t.keep_from = t.iterations + 1;  // only the round's final checkpoint

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "copycat/common/paths.h"
+#include "copycat/experiment/experiment.h"
+#include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat/sim/env.h"
@@ -95,6 +97,8 @@ TEST(Options, EveryShippedConfigLoads) {
   EXPECT_GE(LoadAll<rl::TrpoOptions>("config/experts", "trpo"), 6);
   EXPECT_EQ(LoadAll<il::TrainOptions>("config/methods", "train"), 8);
   EXPECT_EQ(LoadAll<il::FcaOptions>("config/methods/robots", "model"), 6);
+  EXPECT_EQ(LoadAll<il::DaggerOptions>("config/online", "dagger"), 1);
+  EXPECT_GE(LoadAll<experiment::ExperimentOptions>("config/experiments", "experiment"), 1);
 }
 
 }  // namespace

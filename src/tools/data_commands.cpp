@@ -108,12 +108,14 @@ int TrainDagger(const Args& args, const data::DemoSet& demos) {
   ExpertLabeller labeller(*expert);
   const std::string out = args.Get("out");
   const std::string dir = out + ".dagger";
-  const auto rounds = il::RunDagger(demos, labeller, o, dir, [&](const il::DaggerRound& r, const data::DemoSet& agg) {
-    copycat_ros::WriteDemoBag(dir + "/aggregated.bag", agg);
-    std::cerr << Format("dagger: round %d (beta %.3f): %lld queries (%lld so far), %lld transitions -> %s\n",
-                        r.round, r.beta, static_cast<long long>(r.queries), static_cast<long long>(r.total_queries),
-                        static_cast<long long>(r.dataset_transitions), r.checkpoint.c_str());
-  });
+  const auto rounds =
+      il::RunDagger(demos, labeller, o, dir, [&](const il::DaggerRound& r, const data::DemoSet& agg) {
+        copycat_ros::WriteDemoBag(dir + "/aggregated.bag", agg);
+        std::cerr << Format(
+            "dagger: round %d (beta %.3f): %lld queries (%lld so far), %lld transitions -> %s\n", r.round,
+            r.beta, static_cast<long long>(r.queries), static_cast<long long>(r.total_queries),
+            static_cast<long long>(r.dataset_transitions), r.checkpoint.c_str());
+      });
   il::Policy::Load(dir + "/policy.ckpt")->Save(out);
   std::cout << Format("trained dagger (%s learner) on %s: %lld expert queries in %d rounds -> %s\n",
                       o.learner.c_str(), robot.c_str(), static_cast<long long>(rounds.back().total_queries),
@@ -124,23 +126,24 @@ int TrainDagger(const Args& args, const data::DemoSet& demos) {
 }  // namespace
 
 int RunTrain(const std::vector<std::string>& argv) {
-  Args args("train",
-            "Trains an offline imitation method from a demonstration bag. Reads\n"
-            "config/methods/<method>.yaml (section `train`) unless --config is given; the\n"
-            "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
-            "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
-            "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
-            {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib, dagger",
-              true, "fca"},
-             {"demos", "demonstration bag", true, ""},
-             {"config", "YAML with a `train:` section (dagger: a `dagger:` section)", true, ""},
-             {"out", "policy checkpoint to write", true, "policy.ckpt"},
-             {"iterations", "override train.iterations (keep_from and decays scale with it); dagger: round 0's",
-              true, ""},
-             {"seed", "override train.seed", true, ""},
-             {"queries", "dagger: expert queries (labelled states), exactly", true, "config/online/dagger.yaml"},
-             {"learner", "dagger: the offline method it trains", true, "bc_oh"},
-             {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"}});
+  Args args(
+      "train",
+      "Trains an offline imitation method from a demonstration bag. Reads\n"
+      "config/methods/<method>.yaml (section `train`) unless --config is given; the\n"
+      "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
+      "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
+      "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
+      {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib, dagger",
+        true, "fca"},
+       {"demos", "demonstration bag", true, ""},
+       {"config", "YAML with a `train:` section (dagger: a `dagger:` section)", true, ""},
+       {"out", "policy checkpoint to write", true, "policy.ckpt"},
+       {"iterations", "override train.iterations (keep_from and decays scale with it); dagger: round 0's",
+        true, ""},
+       {"seed", "override train.seed", true, ""},
+       {"queries", "dagger: expert queries (labelled states), exactly", true, "config/online/dagger.yaml"},
+       {"learner", "dagger: the offline method it trains", true, "bc_oh"},
+       {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"}});
   args.Parse(argv);
   if (args.help()) {
     std::cout << args.Usage();

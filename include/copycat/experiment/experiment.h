@@ -35,6 +35,7 @@ struct ExperimentOptions {
   bool probe = true;                 // adversary probe (needs >= 2 demonstration episodes)
   int probe_epochs = 100;
   int predictability_epochs = 300;
+  std::string dagger_config;  // for dagger_<queries> cells ("": config/online/dagger.yaml)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -51,6 +52,7 @@ struct ExperimentOptions {
     v("probe", self.probe);
     v("probe_epochs", self.probe_epochs);
     v("predictability_epochs", self.predictability_epochs);
+    v("dagger_config", self.dagger_config);
   }
   void Validate() const;
   int64_t TransitionsFor(const std::string& robot) const;

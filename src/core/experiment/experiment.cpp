@@ -12,12 +12,15 @@
 #include <thread>
 
 #include "copycat/common/check.h"
+#include "copycat/common/options.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
 #include "copycat/eval/probe.h"
+#include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
+#include "copycat/rl/trpo.h"
 
 namespace copycat::experiment {
 namespace {
@@ -139,6 +142,26 @@ ExpertReference EvaluateExpert(const ExperimentOptions& o, const std::string& ro
   return r;
 }
 
+// "dagger_<queries>": DAgger with that budget (config/online/dagger.yaml for the rest).
+bool IsDagger(const std::string& method, int64_t* queries) {
+  const std::string prefix = "dagger_";
+  if (method.compare(0, prefix.size(), prefix) != 0 || method.size() == prefix.size()) return false;
+  for (size_t i = prefix.size(); i < method.size(); ++i) {
+    if (method[i] < '0' || method[i] > '9') return false;
+  }
+  if (queries != nullptr) *queries = std::stoll(method.substr(prefix.size()));
+  return true;
+}
+
+class ExpertLabeller : public il::Labeller {
+ public:
+  explicit ExpertLabeller(const std::string& path) : e_(rl::Expert::Load(path)) {}
+  void Label(const double* s, double* a) override { e_->Act(s, a); }
+
+ private:
+  std::unique_ptr<rl::Expert> e_;
+};
+
 struct Cell {
   std::string robot, method;
   int64_t seed;
@@ -146,12 +169,32 @@ struct Cell {
 };
 
 CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSet& demos,
-                   const ExpertReference& expert) {
+                   const ExpertReference& expert, const std::string& expert_path) {
   const double start = Now();
-  il::TrainOptions t = il::ResolveTrainOptions(c.method, "", c.robot, o.iterations);
+  int64_t queries = 0;
+  const bool dagger = IsDagger(c.method, &queries);
+  il::TrainOptions t = il::ResolveTrainOptions(dagger ? "bc_oh" : c.method, "", c.robot, o.iterations);
   t.seed = static_cast<uint64_t>(c.seed);
   MakeDirs(c.dir);
-  const il::TrainResult tr = il::Train(demos, t, c.dir + "/policy.ckpt");
+  il::TrainResult tr;
+  if (dagger) {
+    il::DaggerOptions d = LoadOptionsFile<il::DaggerOptions>(
+        o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
+    d.queries = queries;
+    d.seed = t.seed;
+    d.initial_iterations = o.iterations;
+    t = il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations);
+    t.seed = d.seed;
+    ExpertLabeller labeller(expert_path);
+    il::RunDagger(demos, labeller, d, c.dir);
+    tr.kept = {c.dir + "/policy.ckpt"};
+    tr.final_test_bc = std::nan("");
+    const double seconds = Now() - start;
+    t.iterations = t.iterations + d.rounds * d.round_iterations;
+    tr.iterations_per_s = t.iterations / seconds;
+  } else {
+    tr = il::Train(demos, t, c.dir + "/policy.ckpt");
+  }
   CellResult r;
   r.robot = c.robot;
   r.method = c.method;
@@ -180,6 +223,7 @@ CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSe
     const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, t.test_fraction, t.seed, ro);
     r.probe_prev_from_embedding_and_action = p.prev_from_embedding_and_action;
     r.probe_prev_from_action = p.prev_from_action;
+    if (!std::isfinite(r.test_bc)) r.test_bc = p.test_bc;
   }
   r.cell_seconds = Now() - start;
   return r;
@@ -205,8 +249,9 @@ void ExperimentOptions::Validate() const {
                     transitions.size(), " entries; expected none or one per robot (", robots.size(), ")");
   for (int64_t t : transitions) COPYCAT_CHECK_ARG(t >= 1, "experiment.transitions: ", t, " is not >= 1");
   for (const auto& m : methods) {
+    if (IsDagger(m, nullptr)) continue;
     il::FcaOptions probe;
-    il::ApplyMethod(m, &probe);  // throws for an unknown method, naming the valid ones
+    il::ApplyMethod(m, &probe);  // throws for an unknown method, naming the valid ones (or dagger_<queries>)
   }
   COPYCAT_CHECK_ARG(iterations >= 0, "experiment.iterations is ", iterations, "; expected >= 0");
   COPYCAT_CHECK_ARG(episodes >= 1, "experiment.episodes is ", episodes, "; expected >= 1");
@@ -308,7 +353,7 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
     for (size_t i = next++; i < todo.size(); i = next++) {
       const Cell& c = todo[i];
       try {
-        const CellResult r = RunCell(o, c, demos.at(c.robot), experts.at(c.robot));
+        const CellResult r = RunCell(o, c, demos.at(c.robot), experts.at(c.robot), hooks.expert(c.robot));
         WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
         ++ran;
         log(Format(

@@ -339,20 +339,26 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
   }
   md += "### The paper's claims on these runs\n\n";
   {
-    Table t({"robot", "BC-OH more predictable than the expert", "fca above bc_oh (normalized return)"});
+    Table t({"robot", "BC-OH more predictable than the expert", "fca above bc_oh (normalized return)",
+             "dagger_1000 above bc_oh", "fca vs dagger_100"});
+    auto compare = [&](const std::string& r, const std::string& a, const std::string& b, const char* yes,
+                       const char* no) {
+      const Stat sa = g.Of(r, a, &CellResult::normalized_return),
+                 sb = g.Of(r, b, &CellResult::normalized_return);
+      if (sa.n == 0 || sb.n == 0) return std::string("-");
+      return Format("%s (%.3f vs %.3f)", sa.mean > sb.mean ? yes : no, sa.mean, sb.mean);
+    };
     for (const auto& r : g.robots()) {
       const ExpertReference* e = g.Expert(r);
       const Stat bp = g.Of(r, "bc_oh", &CellResult::action_predictability_mse);
-      const Stat bn = g.Of(r, "bc_oh", &CellResult::normalized_return);
-      const Stat fn = g.Of(r, "fca", &CellResult::normalized_return);
-      std::string c1 = "-", c2 = "-";
+      std::string c1 = "-";
       if (e && bp.n > 0 && std::isfinite(e->action_predictability_mse)) {
         c1 = Format("%s (%.2e vs %.2e)", bp.mean < e->action_predictability_mse ? "yes" : "no", bp.mean,
                     e->action_predictability_mse);
       }
-      if (bn.n > 0 && fn.n > 0)
-        c2 = Format("%s (%.3f vs %.3f)", fn.mean > bn.mean ? "yes" : "no", fn.mean, bn.mean);
-      t.AddRow({r, c1, c2});
+      t.AddRow({r, c1, compare(r, "fca", "bc_oh", "yes", "no"),
+                compare(r, "dagger_1000", "bc_oh", "yes", "no"),
+                compare(r, "fca", "dagger_100", "fca above", "fca below")});
     }
     md += t.ToMarkdown();
   }

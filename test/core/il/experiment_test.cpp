@@ -218,6 +218,19 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
 
   o.methods = {"bc_oh", "nope"};
   EXPECT_THROW(RunExperiment(o, out, hooks), InvalidArgument);
+
+  // A DAgger cell: the expert labels exactly its queries on top of the offline windows.
+  const std::string dagger_yaml = out + "/dagger.yaml";
+  std::ofstream(dagger_yaml) << "dagger: {learner: bc_oh, rounds: 2, round_iterations: 20}\n";
+  o.methods = {"dagger_7"};
+  o.seeds = {0};
+  o.dagger_config = dagger_yaml;
+  const ExperimentSummary d = RunExperiment(o, out, hooks);
+  EXPECT_EQ(d.ran, 1);
+  ASSERT_EQ(d.cells.size(), 1u);
+  EXPECT_EQ(d.cells[0].method, "dagger_7");
+  EXPECT_TRUE(std::isfinite(d.cells[0].return_mean));
+  EXPECT_TRUE(FileExists(out + "/hopper/dagger_7/seed0/round2.ckpt"));
 }
 
 }  // namespace

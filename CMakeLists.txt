@@ -46,8 +46,9 @@ pkg_check_modules(URDFDOM REQUIRED urdfdom)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 
-add_message_files(FILES Action.msg FullState.msg Observation.msg SimStatus.msg StepInfo.msg TrainProgress.msg)
-add_service_files(FILES LoadPolicy.srv Reset.srv)
+add_message_files(FILES Action.msg DaggerProgress.msg FullState.msg Observation.msg SimStatus.msg StepInfo.msg
+                  TrainProgress.msg)
+add_service_files(FILES LoadPolicy.srv QueryExpert.srv Reset.srv RunRound.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(

@@ -23,13 +23,16 @@
 
 #include "copycat/common/rng.h"
 #include "copycat/data/demonstrations.h"
+#include "copycat/il/dagger.h"
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat_imitation/Action.h"
 #include "copycat_imitation/LoadPolicy.h"
 #include "copycat_imitation/Observation.h"
+#include "copycat_imitation/QueryExpert.h"
 #include "copycat_imitation/Reset.h"
+#include "copycat_imitation/RunRound.h"
 #include "copycat_imitation/SimStatus.h"
 #include "copycat_imitation/StepInfo.h"
 #include "copycat_ros/demo_bag.h"
@@ -375,6 +378,71 @@ TEST(BadInput, RejectedWhileTheLoopKeepsRunning) {
   ASSERT_TRUE(ros::service::call("sim/pause", pause));
   ros::WallDuration(0.5).sleep();
   EXPECT_GT(steps(), paused_at + 50);
+}
+
+TEST(DaggerGraph, TwoRoundsSwapThePolicyAndGrowTheDataByTheQueries) {
+  // The round-0 inputs: expert demonstrations and a BC-OH policy briefly trained on them.
+  const std::string demos = "/tmp/copycat_rostest_dagger_demos.bag",
+                    round0 = "/tmp/copycat_rostest_dagger_round0.ckpt";
+  auto expert = copycat::rl::Expert::Load(copycat::rl::ShippedExpertPath("hopper"));
+  ExpertAdapter adapter(*expert);
+  copycat::sim::EnvOptions env;
+  env.robot = "hopper";
+  env.clip_actions = true;
+  const copycat::data::DemoSet set = copycat::data::Record(env, adapter, 1000, 1);
+  copycat_ros::WriteDemoBag(demos, set);
+  copycat::il::TrainOptions t = copycat::il::ResolveTrainOptions("bc_oh", "", "hopper", 200);
+  copycat::il::Train(set, t, round0);
+  const LoadPolicy::Response r0 = Load(round0);
+  ASSERT_EQ(r0.status, LoadPolicy::Response::OK) << r0.message;
+  Tap tap;
+
+  ASSERT_TRUE(ros::service::waitForService("dagger/run_round", ros::Duration(20)));
+  std::string last_checksum = r0.checksum;
+  int64_t windows = 0;
+  for (int round = 1; round <= 2; ++round) {
+    copycat_imitation::RunRound srv;
+    srv.request.queries = 30;
+    srv.request.timeout_s = 60;
+    ASSERT_TRUE(ros::service::call("dagger/run_round", srv));
+    ASSERT_TRUE(srv.response.ok) << srv.response.message;
+    EXPECT_EQ(srv.response.round, round);
+    EXPECT_EQ(srv.response.queries, 30);
+    EXPECT_EQ(srv.response.total_queries, 30 * round);
+    if (round == 1) {
+      EXPECT_EQ(srv.response.dataset_windows, (set.transitions() - 1) + 30);  // 1 episode: T-1 windows
+    } else {
+      EXPECT_EQ(srv.response.dataset_windows, windows + 30);
+    }
+    windows = srv.response.dataset_windows;
+    // The new policy is the one acting now.
+    ros::WallDuration(0.5).sleep();
+    std::lock_guard<std::mutex> l(tap.mutex);
+    ASSERT_FALSE(tap.actions.empty());
+    EXPECT_NE(tap.actions.back().source, last_checksum) << "round " << round << " did not swap the policy";
+    last_checksum = tap.actions.back().source;
+  }
+  // The aggregated data on disk holds every sample.
+  const copycat::data::DemoSet agg = copycat_ros::ReadDemoBag("/tmp/copycat_rostest_dagger/aggregated.bag");
+  EXPECT_EQ(copycat::il::CountWindows(agg, 2), windows);
+  // The batched query service counts against the same budget (100): 40 left.
+  copycat_imitation::QueryExpert q;
+  q.request.count = 41;
+  q.request.states.assign(41 * 11, 0.0);
+  ASSERT_TRUE(ros::service::call("dagger/query_expert", q));
+  EXPECT_EQ(q.response.status, q.response.BUDGET_EXHAUSTED) << q.response.message;
+  q.request.count = 40;
+  q.request.states.assign(40 * 11, 0.0);
+  ASSERT_TRUE(ros::service::call("dagger/query_expert", q));
+  EXPECT_EQ(q.response.status, q.response.OK) << q.response.message;
+  EXPECT_EQ(q.response.actions.size(), 40u * 3);
+  EXPECT_EQ(q.response.queries_left, 0);
+  // A round beyond the budget fails and leaves the policy in control.
+  copycat_imitation::RunRound over;
+  over.request.queries = 1;
+  ASSERT_TRUE(ros::service::call("dagger/run_round", over));
+  EXPECT_FALSE(over.response.ok);
+  EXPECT_EQ(over.response.round, 2);
 }
 
 }  // namespace

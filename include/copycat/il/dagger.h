@@ -78,8 +78,8 @@ struct DaggerRound {
   int64_t total_queries = 0;  // so far
   int64_t dataset_transitions = 0;
   int64_t dataset_windows = 0;  // training samples (the offline windows + one per query)
-  int64_t expert_steps = 0;  // of the mixture rollouts, steps the expert acted
-  std::string checkpoint;    // the policy after this round's training
+  int64_t expert_steps = 0;     // of the mixture rollouts, steps the expert acted
+  std::string checkpoint;       // the policy after this round's training
 };
 
 // Rolls out the beta-mixture of `expert` and `policy` (whole episodes, seeded MixSeed(seed,
@@ -91,6 +91,19 @@ struct DaggerRound {
 // training window.
 data::DemoSet CollectLabelled(const sim::EnvOptions& env, Policy& policy, Labeller& expert, double beta,
                               int64_t queries, uint64_t seed, int64_t* expert_steps = nullptr);
+
+// One visited state of a rollout: what the policy saw and did; `label` is set once the
+// expert has labelled it (a query).
+struct VisitedStep {
+  Eigen::VectorXd positions, full, executed, label;
+  int episode = 0, t = 0;  // consecutive steps of an episode are consecutive entries
+};
+
+// Labels states of `steps` until exactly `queries` are labelled (those already labelled
+// count), drawing the rest uniformly without replacement, and returns one sample per
+// labelled state (see CollectLabelled). Throws if there are fewer states than queries.
+data::DemoSet LabelVisited(std::vector<VisitedStep>* steps, int64_t queries, Labeller& expert, int history,
+                           const sim::EnvOptions& env, uint64_t seed);
 
 // Training windows of a set for a history (data::MakeWindows' rule).
 int64_t CountWindows(const data::DemoSet& set, int history);

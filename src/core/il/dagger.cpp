@@ -45,12 +45,17 @@ int64_t QueriesOfRound(const DaggerOptions& o, int round) {
 
 namespace {
 
-// One step of a mixture rollout.
-struct Visited {
-  Eigen::VectorXd positions, full, executed;
-  Eigen::VectorXd label;  // empty unless queried
-  int episode = 0, t = 0;
-};
+using Visited = VisitedStep;
+
+Eigen::VectorXd LabelOf(Labeller& expert, const Eigen::VectorXd& full, int nu) {
+  Eigen::VectorXd a(nu);
+  expert.Label(full.data(), a.data());
+  for (int i = 0; i < nu; ++i) {
+    COPYCAT_CHECK_ARG(std::isfinite(a[i]), "dagger: the expert labelled a state with a non-finite action[", i,
+                      "]");
+  }
+  return a;
+}
 
 // The labelled sample of step k: a short episode of the window's steps (edge-padded at the
 // episode start, as the policy sees it), actions = what was executed before, the label last.
@@ -63,7 +68,7 @@ data::Episode Sample(const std::vector<Visited>& steps, size_t k, int history) {
   ep.actions.resize(v.label.size(), len);
   ep.rewards.setZero(len);
   for (int j = 0; j < len; ++j) {
-    const int back = len - 1 - j;               // steps before k
+    const int back = len - 1 - j;                                     // steps before k
     const size_t src = k - static_cast<size_t>(std::min(back, v.t));  // clamp at the episode start
     ep.positions.col(j) = steps[src].positions;
     ep.full.col(j) = steps[src].full;
@@ -84,15 +89,7 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
   const int np = info.obs_dim, nf = env.obs_dim(sim::ObsMode::kFull), nu = env.action_dim();
   HistoryWindow window(info.history, info.obs_dim);
   Rng rng(MixSeed(seed, 77));
-  auto label_of = [&](const Eigen::VectorXd& full) {
-    Eigen::VectorXd a(nu);
-    expert.Label(full.data(), a.data());
-    for (int i = 0; i < nu; ++i) {
-      COPYCAT_CHECK_ARG(std::isfinite(a[i]), "dagger: the expert labelled a state with a non-finite action[", i,
-                        "]");
-    }
-    return a;
-  };
+  auto label_of = [&](const Eigen::VectorXd& full) { return LabelOf(expert, full, nu); };
 
   // Whole episodes of the mixture until there are at least `queries` visited states. A step
   // the expert acts on is a query (labelled on the spot) while the budget lasts.
@@ -130,24 +127,40 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
       if (env.Step(act).done()) break;
     }
   }
-  // The rest of the budget: states drawn uniformly (without replacement) from the visited
-  // ones the expert has not labelled yet.
+  data::DemoSet set = LabelVisited(&steps, queries, expert, info.history, options, seed);
+  if (expert_steps != nullptr) *expert_steps = by_expert;
+  return set;
+}
+
+data::DemoSet LabelVisited(std::vector<VisitedStep>* steps_in, int64_t queries, Labeller& expert, int history,
+                           const sim::EnvOptions& env, uint64_t seed) {
+  std::vector<VisitedStep>& steps = *steps_in;
+  COPYCAT_CHECK_ARG(static_cast<int64_t>(steps.size()) >= queries, "dagger: ", steps.size(),
+                    " visited states cannot give ", queries, " queries");
+  Rng rng(MixSeed(seed, 78));
+  int64_t used = 0;
   std::vector<size_t> free;
   for (size_t k = 0; k < steps.size(); ++k) {
-    if (steps[k].label.size() == 0) free.push_back(k);
+    if (steps[k].label.size() > 0) {
+      ++used;
+    } else {
+      free.push_back(k);
+    }
   }
-  for (int64_t n = 0; used < queries; ++n, ++used) {
-    const size_t j = static_cast<size_t>(n) + rng.Below(free.size() - static_cast<size_t>(n));
-    std::swap(free[static_cast<size_t>(n)], free[j]);
-    steps[free[static_cast<size_t>(n)]].label = label_of(steps[free[static_cast<size_t>(n)]].full);
+  COPYCAT_CHECK_ARG(used <= queries, "dagger: ", used, " states are labelled already, over the budget of ",
+                    queries);
+  for (size_t n = 0; used < queries; ++n, ++used) {
+    const size_t j = n + rng.Below(free.size() - n);
+    std::swap(free[n], free[j]);
+    VisitedStep& v = steps[free[n]];
+    v.label = LabelOf(expert, v.full, static_cast<int>(v.executed.size()));
   }
   data::DemoSet set;
-  set.env = options;
+  set.env = env;
   set.seed = seed;
   for (size_t k = 0; k < steps.size(); ++k) {
-    if (steps[k].label.size() > 0) set.episodes.push_back(Sample(steps, k, info.history));
+    if (steps[k].label.size() > 0) set.episodes.push_back(Sample(steps, k, history));
   }
-  if (expert_steps != nullptr) *expert_steps = by_expert;
   return set;
 }
 

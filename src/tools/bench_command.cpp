@@ -6,21 +6,25 @@
 #include "copycat/common/check.h"
 #include "env_bench.h"
 #include "nn_bench.h"
+#include "ros_bench.h"
 #include "trpo_bench.h"
 
 namespace copycat::cli {
 
 int RunBench(const std::vector<std::string>& argv) {
-  Args args("bench",
-            "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up),\n"
-            "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction),\n"
-            "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row).\n"
-            "Progress goes to stderr; tables and the final RESULT line to stdout.",
-            {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
-             {"no-torch", "nn: skip the PyTorch peer", false, ""},
-             {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
-             {"robots", "comma-separated robots (default: all)", true, ""},
-             {"seed", "random seed", true, "0"}});
+  Args args(
+      "bench",
+      "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up),\n"
+      "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction),\n"
+      "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row),\n"
+      "ros (lock-step sim + policy loop over topics vs in-process; policy_node latency).\n"
+      "Progress goes to stderr; tables and the final RESULT line to stdout.",
+      {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
+       {"no-torch", "nn: skip the PyTorch peer", false, ""},
+       {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
+       {"robots", "comma-separated robots (default: all)", true, ""},
+       {"seed", "random seed", true, "0"},
+       {"realtime-priority", "ros: SCHED_FIFO priority for the latency measurement (0: normal)", true, "0"}});
   args.Parse(argv);
   if (args.help() || args.positional().empty()) {
     std::cout << args.Usage();
@@ -46,7 +50,15 @@ int RunBench(const std::vector<std::string>& argv) {
     bench::TrpoBenchOptions o;
     return bench::RunTrpoBench(o, std::cout, std::cerr);
   }
-  throw InvalidArgument(StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo"));
+  if (name == "ros") {
+    bench::RosBenchOptions o;
+    if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
+    if (args.Has("realtime-priority"))
+      o.realtime_priority = static_cast<int>(args.GetInt("realtime-priority"));
+    return bench::RunRosBench(o, std::cout, std::cerr);
+  }
+  throw InvalidArgument(
+      StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo, ros"));
 }
 
 }  // namespace copycat::cli

@@ -7,6 +7,7 @@
 // answered the previous observation; if none arrived in time the tick is counted as missed
 // and the last action is held.
 #include <geometry_msgs/TransformStamped.h>
+#include <ros/callback_queue.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
@@ -78,8 +79,12 @@ class SimNode {
     joints_pub_ = nh.advertise<sensor_msgs::JointState>(topics::kJointStates, 10);
     status_pub_ = pnh_.advertise<copycat_imitation::SimStatus>("status", 10, /*latch=*/true);
     if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    action_sub_ =
-        nh.subscribe(topics::kAction, 100, &SimNode::OnAction, this, ros::TransportHints().tcpNoDelay());
+    // Actions have their own queue: in lock-step the stepping thread runs their callback
+    // itself (no thread hand-off per step); in real time a spinner thread does.
+    ros::NodeHandle action_nh;
+    action_nh.setCallbackQueue(&action_queue_);
+    action_sub_ = action_nh.subscribe(topics::kAction, 100, &SimNode::OnAction, this,
+                                      ros::TransportHints().tcpNoDelay());
     reset_srv_ = pnh_.advertiseService("reset", &SimNode::OnReset, this);
     pause_srv_ = pnh_.advertiseService("pause", &SimNode::OnPause, this);
     step_srv_ = pnh_.advertiseService("step", &SimNode::OnStep, this);
@@ -297,7 +302,9 @@ class SimNode {
     auto waited_since = std::chrono::steady_clock::now();
     while (ros::ok()) {
       if (!(have_action_ && MayStep())) {
-        cv_.wait_for(lock, std::chrono::milliseconds(50));
+        lock.unlock();
+        action_queue_.callAvailable(ros::WallDuration(have_action_ ? 0.005 : 0.05));  // OnAction runs here
+        lock.lock();
         const double waited =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - waited_since).count();
         if (!paused_ && !have_action_ && timeout_s_ > 0 && waited > timeout_s_) {
@@ -322,8 +329,10 @@ class SimNode {
   }
 
   void RunRealtime() {
-    ros::AsyncSpinner spinner(1);
+    ros::AsyncSpinner spinner(1);  // services
     spinner.start();
+    ros::AsyncSpinner action_spinner(1, &action_queue_);
+    action_spinner.start();
     const auto period = std::chrono::duration<double>(1.0 / rate_hz_);
     auto next = std::chrono::steady_clock::now() + period;
     while (ros::ok()) {
@@ -361,6 +370,7 @@ class SimNode {
   std::chrono::steady_clock::time_point last_status_{};
 
   ros::Publisher obs_pub_, full_pub_, info_pub_, joints_pub_, status_pub_, clock_pub_;
+  ros::CallbackQueue action_queue_;
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, pause_srv_, step_srv_;
   tf2_ros::TransformBroadcaster tf_;

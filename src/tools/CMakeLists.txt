@@ -13,6 +13,7 @@ add_executable(copycat
   ${PROJECT_SOURCE_DIR}/bench/env_bench.cpp
   ${PROJECT_SOURCE_DIR}/bench/nn_bench.cpp
   ${PROJECT_SOURCE_DIR}/bench/ros_bench.cpp
+  ${PROJECT_SOURCE_DIR}/bench/train_bench.cpp
   ${PROJECT_SOURCE_DIR}/bench/trpo_bench.cpp
 )
 target_include_directories(copycat PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench)

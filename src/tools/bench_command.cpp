@@ -7,6 +7,7 @@
 #include "env_bench.h"
 #include "nn_bench.h"
 #include "ros_bench.h"
+#include "train_bench.h"
 #include "trpo_bench.h"
 
 namespace copycat::cli {
@@ -50,6 +51,11 @@ int RunBench(const std::vector<std::string>& argv) {
     bench::TrpoBenchOptions o;
     return bench::RunTrpoBench(o, std::cout, std::cerr);
   }
+  if (name == "train") {
+    bench::TrainBenchOptions o;
+    if (args.Has("iterations")) o.iterations = args.GetInt("iterations");
+    return bench::RunTrainBench(o, std::cout, std::cerr);
+  }
   if (name == "ros") {
     bench::RosBenchOptions o;
     if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
@@ -58,7 +64,7 @@ int RunBench(const std::vector<std::string>& argv) {
     return bench::RunRosBench(o, std::cout, std::cerr);
   }
   throw InvalidArgument(
-      StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo, ros"));
+      StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo, ros, train"));
 }
 
 }  // namespace copycat::cli

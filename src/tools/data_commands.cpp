@@ -9,6 +9,7 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
+#include "copycat/experiment/experiment.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -204,11 +205,14 @@ int RunPipeline(const std::vector<std::string>& argv) {
   std::cerr << Format("pipeline: recorded %lld transitions in %zu episodes -> %s\n",
                       static_cast<long long>(demos.transitions()), demos.episodes.size(), bag.c_str());
 
+  // Evaluation episodes are seeded apart from the demonstrations (seed + 1000).
+  const uint64_t eval_seed = seed + 1000;
   const eval::Evaluation expert_eval =
-      eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, seed, 2);
-  Table table({"method", "return (paper protocol)", "normalized return", "test loss a_t", "train it/s"});
+      eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
+  Table table({"method", "return (paper protocol)", "normalized return", "action predictability MSE",
+               "test loss a_t", "train it/s"});
   table.AddRow({"expert (TRPO)", Format("%.1f ± %.1f", expert_eval.stats.mean, expert_eval.stats.std),
-                "1.000", "-", "-"});
+                "1.000", Format("%.2e", eval::ActionPredictability(expert_eval, 300, seed)), "-", "-"});
   std::stringstream methods(args.Get("methods"));
   for (std::string m; std::getline(methods, m, ',');) {
     il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, args.GetInt("iterations"));
@@ -216,10 +220,12 @@ int RunPipeline(const std::vector<std::string>& argv) {
     const std::string ckpt = out + "/" + m + ".ckpt";
     std::cerr << "pipeline: training " << m << " (" << o.iterations << " iterations) ..." << std::endl;
     const il::TrainResult r = il::Train(demos, o, ckpt);
-    const eval::Evaluation ev = eval::EvaluateCheckpoint(ckpt, sim::Protocol::kPaper, episodes, seed, 2);
-    table.AddRow({m, Format("%.1f ± %.1f", ev.stats.mean, ev.stats.std),
-                  Format("%.3f", ev.stats.mean / expert_eval.stats.mean), Format("%.4f", r.final_test_bc),
-                  Format("%.0f", r.iterations_per_s)});
+    const eval::AveragedEvaluation ev =
+        eval::EvaluateAveraged(r.kept, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
+    table.AddRow({m, Format("%.1f (mean of %zu checkpoints)", ev.mean_return, r.kept.size()),
+                  Format("%.3f", experiment::NormalizedReturn(ev.mean_return, expert_eval.stats.mean)),
+                  Format("%.2e", eval::ActionPredictability(ev.per_checkpoint.back(), 300, seed)),
+                  Format("%.4f", r.final_test_bc), Format("%.0f", r.iterations_per_s)});
   }
   std::cout << Format(
                    "## %s: %lld demonstration transitions, %lld iterations per method, %d evaluation "

@@ -15,7 +15,6 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
-#include "copycat/eval/predictability.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/trpo.h"
 
@@ -207,11 +206,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const std::string& robot = ev.robot;
   std::string extra_json, extra_cell = "-";
   if (args.Has("predictability")) {
-    std::vector<Eigen::MatrixXd> actions;
-    for (const auto& e : ev.episodes) actions.push_back(e.actions);
-    eval::PredictabilityOptions po;
-    po.seed = seed;
-    const double mse = eval::ActionPredictabilityMse(actions, po);
+    const double mse = eval::ActionPredictability(ev, 300, seed);
     extra_json = Format(", \"action_predictability_mse\": %.6f", mse);
     extra_cell = Format("%.5f", mse);
   }

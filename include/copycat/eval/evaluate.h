@@ -46,6 +46,10 @@ AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::
 // siblings of `final_path` in iteration order, then `final_path`. Throws if it is missing.
 std::vector<std::string> KeptCheckpoints(const std::string& final_path);
 
+// Action predictability (eval/predictability.h) of an evaluation's recorded actions (it
+// must have been run with record_actions); NaN with fewer than 2 episodes.
+double ActionPredictability(const Evaluation& ev, int epochs = 300, uint64_t seed = 0);
+
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);
 

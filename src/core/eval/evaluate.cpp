@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "copycat/common/check.h"
+#include "copycat/eval/predictability.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/trpo.h"
 
@@ -111,6 +112,20 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
       env, episodes, seed, threads, [&] { return MakeActor(path); }, record_actions);
   ev.stats = Summarize(ev.episodes);
   return ev;
+}
+
+double ActionPredictability(const Evaluation& ev, int epochs, uint64_t seed) {
+  if (ev.episodes.size() < 2) return std::nan("");
+  std::vector<Eigen::MatrixXd> actions;
+  for (const auto& e : ev.episodes) {
+    COPYCAT_CHECK_ARG(e.actions.cols() == e.length,
+                      "action predictability: the evaluation did not record actions");
+    actions.push_back(e.actions);
+  }
+  PredictabilityOptions po;
+  po.epochs = epochs;
+  po.seed = seed;
+  return ActionPredictabilityMse(actions, po);
 }
 
 AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,

@@ -114,20 +114,6 @@ T FromJson(const std::string& text, const std::string& what) {
   return r;
 }
 
-std::vector<Eigen::MatrixXd> Actions(const eval::Evaluation& ev) {
-  std::vector<Eigen::MatrixXd> out;
-  for (const auto& e : ev.episodes) out.push_back(e.actions);
-  return out;
-}
-
-double Predictability(const eval::Evaluation& ev, int epochs, uint64_t seed) {
-  if (ev.episodes.size() < 2) return std::nan("");
-  eval::PredictabilityOptions po;
-  po.epochs = epochs;
-  po.seed = seed;
-  return eval::ActionPredictabilityMse(Actions(ev), po);
-}
-
 ExpertReference EvaluateExpert(const ExperimentOptions& o, const std::string& robot,
                                const std::string& path) {
   const eval::Evaluation ev =
@@ -138,7 +124,7 @@ ExpertReference EvaluateExpert(const ExperimentOptions& o, const std::string& ro
   r.robot = robot;
   r.return_mean = ev.stats.mean;
   r.return_std = ev.stats.std;
-  r.action_predictability_mse = Predictability(ev, o.predictability_epochs, o.eval_seed);
+  r.action_predictability_mse = eval::ActionPredictability(ev, o.predictability_epochs, o.eval_seed);
   return r;
 }
 
@@ -211,8 +197,8 @@ CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSe
   r.return_mean = av.mean_return;
   r.return_std_checkpoints = av.std_over_checkpoints;
   r.normalized_return = NormalizedReturn(av.mean_return, expert.return_mean);
-  r.action_predictability_mse =
-      Predictability(av.per_checkpoint.back(), o.predictability_epochs, static_cast<uint64_t>(c.seed));
+  r.action_predictability_mse = eval::ActionPredictability(av.per_checkpoint.back(), o.predictability_epochs,
+                                                           static_cast<uint64_t>(c.seed));
 
   r.probe_prev_from_embedding_and_action = r.probe_prev_from_action = std::nan("");
   if (o.probe && demos.episodes.size() >= 2) {

@@ -11,7 +11,6 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
-#include "copycat/eval/predictability.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -42,12 +41,6 @@ copycat::data::DemoSet WaitForDemos(const std::string& path, double wait_s) {
       ros::WallDuration(0.5).sleep();
     }
   }
-}
-
-double Predictability(const copycat::eval::Evaluation& ev) {
-  std::vector<Eigen::MatrixXd> actions;
-  for (const auto& e : ev.episodes) actions.push_back(e.actions);
-  return actions.size() >= 2 ? copycat::eval::ActionPredictabilityMse(actions, {}) : std::nan("");
 }
 
 int Main() {
@@ -101,10 +94,10 @@ int Main() {
     const auto policy = copycat::eval::EvaluateAveraged(r.kept, Protocol::kPaper, episodes, 1000, 2, true);
     copycat::Table t({"policy", "return (paper protocol)", "normalized return", "action predictability MSE"});
     t.AddRow({"expert", Format("%.1f ± %.1f", expert.stats.mean, expert.stats.std), "1.000",
-              Format("%.2e", Predictability(expert))});
+              Format("%.2e", copycat::eval::ActionPredictability(expert))});
     t.AddRow({method, Format("%.1f (mean of %zu checkpoints)", policy.mean_return, r.kept.size()),
               Format("%.3f", copycat::experiment::NormalizedReturn(policy.mean_return, expert.stats.mean)),
-              Format("%.2e", Predictability(policy.per_checkpoint.back()))});
+              Format("%.2e", copycat::eval::ActionPredictability(policy.per_checkpoint.back()))});
     std_msgs::String s;
     s.data = t.ToMarkdown();
     result.publish(s);

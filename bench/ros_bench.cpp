@@ -38,8 +38,6 @@ std::string MakeBenchPolicy() {
   il::FcaOptions fo;
   il::ApplyMethod("bc_oh", &fo);
   il::Policy p(info, fo, 0);
-  p.normalizer().mean = nn::Mat::Zero(10, 1);
-  p.normalizer().std = nn::Mat::Ones(10, 1);
   const std::string path = "/tmp/copycat_bench_ros_policy_" + std::to_string(::getpid()) + ".ckpt";
   p.Save(path);
   return path;

@@ -17,18 +17,7 @@
 #include "demo_source.h"
 
 namespace copycat::cli {
-namespace {
-
-class ExpertPolicy : public data::FullStatePolicy {
- public:
-  explicit ExpertPolicy(rl::Expert& e) : e_(e) {}
-  void Act(const double* full_obs, double* action) override { e_.Act(full_obs, action); }
-
- private:
-  rl::Expert& e_;
-};
-
-}  // namespace
+namespace {}  // namespace
 
 std::string DefaultExpertPath(const std::string& robot) {
   return FindDataFile("experts/" + robot + "/expert.ckpt");
@@ -43,8 +32,7 @@ data::DemoSet RecordExpertDemos(const std::string& robot, const std::string& exp
   env.robot = robot;
   env.protocol = protocol;
   env.clip_actions = true;
-  ExpertPolicy policy(*expert);
-  data::DemoSet set = data::Record(env, policy, transitions, seed);
+  data::DemoSet set = data::Record(env, *expert, transitions, seed);
   set.expert_checksum = expert->checksum();
   set.expert_path = expert_path;
   return set;
@@ -83,15 +71,6 @@ int RunRecord(const std::vector<std::string>& argv) {
 
 namespace {
 
-class ExpertLabeller : public il::Labeller {
- public:
-  explicit ExpertLabeller(rl::Expert& e) : e_(e) {}
-  void Label(const double* s, double* a) override { e_.Act(s, a); }
-
- private:
-  rl::Expert& e_;
-};
-
 // `copycat train --method dagger`: il::RunDagger in-process; the aggregated data goes into
 // <out>.dagger/aggregated.bag after every round, the rounds' policies next to it.
 int TrainDagger(const Args& args, const data::DemoSet& demos) {
@@ -106,11 +85,10 @@ int TrainDagger(const Args& args, const data::DemoSet& demos) {
   auto expert = rl::Expert::Load(expert_path);
   COPYCAT_CHECK_ARG(expert->robot() == robot, "copycat train: expert '", expert_path, "' is for '",
                     expert->robot(), "', the demonstrations for '", robot, "'");
-  ExpertLabeller labeller(*expert);
   const std::string out = args.Get("out");
   const std::string dir = out + ".dagger";
   const auto rounds =
-      il::RunDagger(demos, labeller, o, dir, [&](const il::DaggerRound& r, const data::DemoSet& agg) {
+      il::RunDagger(demos, *expert, o, dir, [&](const il::DaggerRound& r, const data::DemoSet& agg) {
         copycat_ros::WriteDemoBag(dir + "/aggregated.bag", agg);
         std::cerr << Format(
             "dagger: round %d (beta %.3f): %lld queries (%lld so far), %lld transitions -> %s\n", r.round,

@@ -83,15 +83,6 @@ std::vector<RawMessage> ReadRaw(const std::string& path) {
   return out;
 }
 
-class ExpertAdapter : public copycat::data::FullStatePolicy {
- public:
-  explicit ExpertAdapter(copycat::rl::Expert& e) : e_(e) {}
-  void Act(const double* obs, double* a) override { e_.Act(obs, a); }
-
- private:
-  copycat::rl::Expert& e_;
-};
-
 // Observations and actions seen on the topics, by (episode, step).
 class Tap {
  public:
@@ -138,11 +129,10 @@ TEST(RecordGraph, BagEqualsInProcessRecordingMessageForMessage) {
 
   // The same recording in-process.
   auto expert = copycat::rl::Expert::Load(copycat::rl::ShippedExpertPath("hopper"));
-  ExpertAdapter policy(*expert);
   copycat::sim::EnvOptions env;
   env.robot = "hopper";
   env.clip_actions = true;
-  copycat::data::DemoSet set = copycat::data::Record(env, policy, transitions, seed);
+  copycat::data::DemoSet set = copycat::data::Record(env, *expert, transitions, seed);
   set.expert_checksum = expert->checksum();
   set.expert_path = copycat::rl::ShippedExpertPath("hopper");
   const std::string local = graph_bag + ".inprocess.bag";
@@ -226,8 +216,6 @@ std::string MakePolicy(const std::string& path, uint64_t seed, const std::string
   o.width = 64;
   o.embedding = 16;
   copycat::il::Policy p(info, o, seed);
-  p.normalizer().mean = copycat::nn::Mat::Zero(2 * obs, 1);
-  p.normalizer().std = copycat::nn::Mat::Ones(2 * obs, 1);
   p.Save(path);
   return path;
 }
@@ -385,11 +373,10 @@ TEST(DaggerGraph, TwoRoundsSwapThePolicyAndGrowTheDataByTheQueries) {
   const std::string demos = "/tmp/copycat_rostest_dagger_demos.bag",
                     round0 = "/tmp/copycat_rostest_dagger_round0.ckpt";
   auto expert = copycat::rl::Expert::Load(copycat::rl::ShippedExpertPath("hopper"));
-  ExpertAdapter adapter(*expert);
   copycat::sim::EnvOptions env;
   env.robot = "hopper";
   env.clip_actions = true;
-  const copycat::data::DemoSet set = copycat::data::Record(env, adapter, 1000, 1);
+  const copycat::data::DemoSet set = copycat::data::Record(env, *expert, 1000, 1);
   copycat_ros::WriteDemoBag(demos, set);
   copycat::il::TrainOptions t = copycat::il::ResolveTrainOptions("bc_oh", "", "hopper", 200);
   copycat::il::Train(set, t, round0);

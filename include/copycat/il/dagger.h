@@ -64,12 +64,9 @@ double Beta(const DaggerOptions& o, int round);
 // Queries of round i (1-based): the budget split evenly, the remainder to the first rounds.
 int64_t QueriesOfRound(const DaggerOptions& o, int round);
 
-// What a round needs from the outside: the expert's action for a full state.
-class Labeller {
- public:
-  virtual ~Labeller() = default;
-  virtual void Label(const double* full_state, double* action) = 0;
-};
+// The expert that labels states: anything that maps a full state to an action
+// (rl::Expert is one).
+using Labeller = data::FullStatePolicy;
 
 struct DaggerRound {
   int round = 0;

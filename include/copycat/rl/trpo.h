@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "copycat/data/demonstrations.h"
 #include "copycat/nn/adam.h"
 #include "copycat/rl/trpo_math.h"
 #include "copycat/sim/vec_env.h"
@@ -123,11 +124,12 @@ class Trpo {
   std::vector<double> episode_return_, episode_length_;  // running, per copy
 };
 
-// A trained expert loaded for acting (deterministic mean action on the full observation).
-class Expert {
+// A trained expert loaded for acting (deterministic mean action on the full observation):
+// what records demonstrations and labels DAgger's states.
+class Expert : public data::FullStatePolicy {
  public:
   static std::unique_ptr<Expert> Load(const std::string& path);
-  void Act(const double* full_obs, double* action) { policy_->ActDeterministic(full_obs, action); }
+  void Act(const double* full_obs, double* action) override { policy_->ActDeterministic(full_obs, action); }
   const std::string& robot() const { return robot_; }
   GaussianPolicy& policy() { return *policy_; }
   const std::string& checksum() const { return checksum_; }  // of the file, for bag metadata

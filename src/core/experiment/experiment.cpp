@@ -139,15 +139,6 @@ bool IsDagger(const std::string& method, int64_t* queries) {
   return true;
 }
 
-class ExpertLabeller : public il::Labeller {
- public:
-  explicit ExpertLabeller(const std::string& path) : e_(rl::Expert::Load(path)) {}
-  void Label(const double* s, double* a) override { e_->Act(s, a); }
-
- private:
-  std::unique_ptr<rl::Expert> e_;
-};
-
 struct Cell {
   std::string robot, method;
   int64_t seed;
@@ -171,8 +162,8 @@ CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSe
     d.initial_iterations = o.iterations;
     t = il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations);
     t.seed = d.seed;
-    ExpertLabeller labeller(expert_path);
-    il::RunDagger(demos, labeller, d, c.dir);
+    auto expert = rl::Expert::Load(expert_path);
+    il::RunDagger(demos, *expert, d, c.dir);
     tr.kept = {c.dir + "/policy.ckpt"};
     tr.final_test_bc = std::nan("");
     const double seconds = Now() - start;

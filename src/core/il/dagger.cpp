@@ -49,7 +49,7 @@ using Visited = VisitedStep;
 
 Eigen::VectorXd LabelOf(Labeller& expert, const Eigen::VectorXd& full, int nu) {
   Eigen::VectorXd a(nu);
-  expert.Label(full.data(), a.data());
+  expert.Act(full.data(), a.data());
   for (int i = 0; i < nu; ++i) {
     COPYCAT_CHECK_ARG(std::isfinite(a[i]), "dagger: the expert labelled a state with a non-finite action[", i,
                       "]");

@@ -37,15 +37,6 @@ namespace {
 using copycat::StrCat;
 namespace il = copycat::il;
 
-class ExpertLabeller : public il::Labeller {
- public:
-  explicit ExpertLabeller(copycat::rl::Expert& e) : e_(e) {}
-  void Label(const double* s, double* a) override { e_.Act(s, a); }
-
- private:
-  copycat::rl::Expert& e_;
-};
-
 // The messages of one step as they arrive.
 struct Seen {
   std::vector<double> positions, full, action;
@@ -257,10 +248,9 @@ class DaggerNode {
     }
 
     // Label, aggregate, save (atomically), retrain from the policy in control, swap.
-    ExpertLabeller labeller(*expert_);
     copycat::sim::EnvOptions env = aggregated_->env;
     const copycat::data::DemoSet labelled =
-        il::LabelVisited(&steps, q, labeller, history_, env, copycat::MixSeed(options_.seed, 6000 + round_));
+        il::LabelVisited(&steps, q, *expert_, history_, env, copycat::MixSeed(options_.seed, 6000 + round_));
     il::Aggregate(aggregated_.get(), labelled);
     used_ += q;
     const int round = round_ + 1;

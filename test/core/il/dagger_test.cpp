@@ -11,13 +11,12 @@ namespace copycat::il {
 namespace {
 
 // Labels a state with 0.1 x its first act_dim values (a made-up expert with a known answer).
-class ScaledState : public Labeller, public data::FullStatePolicy {
+class ScaledState : public data::FullStatePolicy {
  public:
   explicit ScaledState(int nu) : nu_(nu) {}
-  void Label(const double* s, double* a) override {
+  void Act(const double* s, double* a) override {
     for (int i = 0; i < nu_; ++i) a[i] = 0.1 * s[i];
   }
-  void Act(const double* s, double* a) override { Label(s, a); }
 
  private:
   int nu_;

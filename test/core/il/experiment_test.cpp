@@ -86,8 +86,6 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
   fo.width = 32;
   fo.embedding = 8;
   il::Policy policy(info, fo, 1);
-  policy.normalizer().mean = nn::Mat::Zero(10, 1);
-  policy.normalizer().std = nn::Mat::Ones(10, 1);
   eval::RegressorOptions ro;
   ro.epochs = 200;
   ro.batch = 64;

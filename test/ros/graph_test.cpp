@@ -258,9 +258,14 @@ TEST(HotSwap, RealtimeLoopSwapsAtATickWithoutMissingOrDuplicatingTicks) {
   // Late actions are a timing matter (a benchmark's business, not a test's): printed only.
   const uint64_t missed = s1.missed_ticks - s0.missed_ticks,
                  late = s1.duplicate_actions - s0.duplicate_actions;
-  std::printf("hot swap: %llu ticks, %llu missed, %llu late actions\n",
+  RecordProperty("ticks", std::to_string(steps));
+  RecordProperty("missed_ticks", std::to_string(missed));
+  RecordProperty("late_actions", std::to_string(late));
+  RecordProperty("sim_overruns", std::to_string(s1.overruns - s0.overruns));
+  std::printf("hot swap: %llu ticks, %llu missed, %llu late actions, %llu sim overruns\n",
               static_cast<unsigned long long>(steps), static_cast<unsigned long long>(missed),
-              static_cast<unsigned long long>(late));
+              static_cast<unsigned long long>(late),
+              static_cast<unsigned long long>(s1.overruns - s0.overruns));
   // Every observation in the window answered exactly once; A until the swap, then B only.
   std::map<std::pair<uint32_t, uint32_t>, int> answered;
   for (size_t i = act0; i < tap.actions.size(); ++i)

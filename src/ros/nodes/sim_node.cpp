@@ -333,12 +333,20 @@ class SimNode {
     spinner.start();
     ros::AsyncSpinner action_spinner(1, &action_queue_);
     action_spinner.start();
-    const auto period = std::chrono::duration<double>(1.0 / rate_hz_);
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / rate_hz_));
     auto next = std::chrono::steady_clock::now() + period;
     while (ros::ok()) {
       std::this_thread::sleep_until(next);
-      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      next += period;
       std::lock_guard<std::mutex> lock(mutex_);
+      // Woke a whole period late (this node was not scheduled): start the tick grid again
+      // from now instead of bursting through the missed ticks with no time for the policy.
+      const auto now = std::chrono::steady_clock::now();
+      if (now > next) {
+        ++status_.overruns;
+        next = now + period;
+      }
       if (!MayStep()) continue;
       if (!have_action_) ++status_.missed_ticks;
       const std::vector<double> a = have_action_ ? action_ : held_;

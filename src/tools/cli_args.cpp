@@ -1,5 +1,6 @@
 #include "cli_args.h"
 
+#include <iostream>
 #include <sstream>
 
 #include "copycat/common/check.h"
@@ -17,6 +18,12 @@ const Args::Spec& Args::Find(const std::string& name) const {
   for (const auto& s : specs_) known += (known.empty() ? "--" : ", --") + s.name;
   throw InvalidArgument(StrCat("copycat ", command_, ": unknown option '--", name,
                                "'; expected one of: ", known.empty() ? "(none)" : known, " (see --help)"));
+}
+
+bool Args::ParseOrPrintHelp(const std::vector<std::string>& argv) {
+  Parse(argv);
+  if (help_) std::cout << Usage();
+  return !help_;
 }
 
 void Args::Parse(const std::vector<std::string>& argv) {

@@ -22,6 +22,9 @@ class Args {
 
   // Throws copycat::InvalidArgument for an unknown option or a missing value.
   void Parse(const std::vector<std::string>& argv);
+  // Parse, and with --help print the usage to stdout: returns false when the command
+  // should stop there (exit 0).
+  bool ParseOrPrintHelp(const std::vector<std::string>& argv);
 
   bool help() const { return help_; }
   std::string Usage() const;

@@ -50,11 +50,7 @@ int RunRecord(const std::vector<std::string>& argv) {
              {"protocol", "gym or paper", true, "paper"},
              {"seed", "random seed", true, "0"},
              {"out", "bag to write", true, "demos.bag"}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("env"), "copycat record: --env is required");
   const std::string robot = args.Get("env");
   const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
@@ -123,11 +119,7 @@ int RunTrain(const std::vector<std::string>& argv) {
        {"queries", "dagger: expert queries (labelled states), exactly", true, "config/online/dagger.yaml"},
        {"learner", "dagger: the offline method it trains", true, "bc_oh"},
        {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
   const std::string method = args.Get("method");
   const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
@@ -164,11 +156,7 @@ int RunPipeline(const std::vector<std::string>& argv) {
              {"episodes", "evaluation episodes", true, "10"},
              {"seed", "random seed", true, "0"},
              {"out", "output directory", true, "runs/pipeline"}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   const std::string robot = args.Get("env"), out = args.Get("out");
   const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));

@@ -166,11 +166,7 @@ int RunEnvs(const std::vector<std::string>& argv) {
              {"frame-skip", "physics steps per control step (0 = the protocol's)", true, "0"},
              {"steps", "control steps (rollout, check)", true, "1000"},
              {"seed", "random seed", true, "0"}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.positional().empty(), "copycat envs: unexpected argument '",
                     args.positional().empty() ? "" : args.positional()[0], "'");
   const int steps = static_cast<int>(args.GetInt("steps"));

@@ -32,11 +32,7 @@ int RunExperiment(const std::vector<std::string>& argv) {
              {"iterations", "override experiment.iterations", true, ""},
              {"report", "run nothing: rebuild the results and plots from the finished cells", false, ""},
              {"no-plot", "skip scripts/plot_results.py", false, ""}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   const std::string config = args.Has("config") ? args.Get("config") : FindDataFile(args.Get("config"));
   experiment::ExperimentOptions o = LoadOptionsFile<experiment::ExperimentOptions>(config, "experiment");
   if (args.Has("jobs")) o.jobs = static_cast<int>(args.GetInt("jobs"));

@@ -78,11 +78,7 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
              {"init", "start from this expert's policy (fine-tuning)", true, ""},
              {"total-steps", "override trpo.total_env_steps", true, ""},
              {"seed", "override trpo.seed", true, ""}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config"),
                     "copycat train-expert: --env or --config is required");
   const std::string config =
@@ -188,11 +184,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
               "280k..300k); predictability is of the final one",
               false, ""},
              {"json", "print one JSON object instead of a table", false, ""}});
-  args.Parse(argv);
-  if (args.help()) {
-    std::cout << args.Usage();
-    return 0;
-  }
+  if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));

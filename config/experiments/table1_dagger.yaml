@@ -1,0 +1,17 @@
+# The DAgger rows of the paper's Table 1 alone (dagger_<queries>,
+# config/online/dagger.yaml) (keys: copycat::experiment::ExperimentOptions,
+# include/copycat/experiment/experiment.h). `iterations: 0` keeps each method's own schedule
+# (config/methods/*.yaml: the paper's 300k); docs/results.md says what was actually run.
+experiment:
+  robots: [hopper, walker2d, half_cheetah, reacher]
+  methods: [dagger_100, dagger_1000]
+  seeds: [0, 1, 2, 3, 4]
+  iterations: 0
+  demo_seed: 0
+  episodes: 10
+  expert_episodes: 50
+  eval_seed: 1000
+  jobs: 1
+  probe: true
+  probe_epochs: 100
+  predictability_epochs: 300

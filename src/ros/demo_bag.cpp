@@ -92,6 +92,15 @@ struct StepRecord {
   bool terminated = false, truncated = false;
 };
 
+template <typename M>
+void CheckDefinition(const std::string& path, const rosbag::ConnectionInfo& c) {
+  if (c.datatype != ros::message_traits::DataType<M>::value()) return;
+  COPYCAT_CHECK_ARG(c.md5sum == ros::message_traits::MD5Sum<M>::value(), "bag '", path, "': topic '", c.topic,
+                    "' holds ", c.datatype, " with definition md5 ", c.md5sum, "; this build reads md5 ",
+                    ros::message_traits::MD5Sum<M>::value(),
+                    " (recorded by another version of copycat_imitation: re-record it)");
+}
+
 }  // namespace
 
 copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report) {
@@ -112,6 +121,13 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   bool have_meta = false;
   try {
     rosbag::View view(bag);
+    // A message definition of another version cannot be read: say so, not "missing".
+    for (const rosbag::ConnectionInfo* c : view.getConnections()) {
+      CheckDefinition<copycat_imitation::Observation>(path, *c);
+      CheckDefinition<copycat_imitation::FullState>(path, *c);
+      CheckDefinition<copycat_imitation::Action>(path, *c);
+      CheckDefinition<copycat_imitation::StepInfo>(path, *c);
+    }
     for (const rosbag::MessageInstance& m : view) {
       ++r.messages;
       const std::string& topic = m.getTopic();

@@ -3,6 +3,7 @@
 #include "copycat_ros/demo_bag.h"
 
 #include <gtest/gtest.h>
+#include <topic_tools/shape_shifter.h>
 
 #include <cstdio>
 #include <fstream>
@@ -117,6 +118,26 @@ TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
   EXPECT_EQ(report.dropped_unfinished_episodes, 1);
   ASSERT_EQ(back.episodes.size(), 1u);
   EXPECT_EQ(back.episodes[0].actions, set.episodes[0].actions);
+  std::remove(path.c_str());
+}
+
+TEST(DemoBag, AnotherMessageVersionIsNamedNotCalledMissing) {
+  const DemoSet set = SmallSet(2);
+  const std::string path = Temp("old_action.bag");
+  WriteDemoBag(path, set);
+  {
+    // Append an `action` message of an older definition (another md5) to the same bag.
+    rosbag::Bag bag(path, rosbag::bagmode::Append);
+    topic_tools::ShapeShifter old;
+    old.morph("0123456789abcdef0123456789abcdef", "copycat_imitation/Action", "uint32 episode\n", "");
+    std::vector<uint8_t> bytes(4, 0);
+    ros::serialization::IStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
+    old.read(in);
+    bag.write("action", ros::Time(2, 0), old);
+  }
+  const std::string e = ErrorOf(path);
+  EXPECT_NE(e.find("copycat_imitation/Action with definition md5 0123456789abcdef"), std::string::npos) << e;
+  EXPECT_NE(e.find("re-record"), std::string::npos) << e;
   std::remove(path.c_str());
 }
 

@@ -33,6 +33,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_srvs
   tf2_msgs
   tf2_ros
+  topic_tools
 )
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -55,7 +56,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES copycat_core copycat_ros
   CATKIN_DEPENDS geometry_msgs message_runtime rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
-                 std_srvs tf2_msgs tf2_ros
+                 std_srvs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3
 )
 

@@ -108,6 +108,12 @@ int64_t CountWindows(const data::DemoSet& set, int history);
 // Appends `more` to `into` (same robot): every earlier sample is kept.
 void Aggregate(data::DemoSet* into, const data::DemoSet& more);
 
+// One round's retraining: `policy` (the one in control) trained further on `aggregated`
+// for options.round_iterations with its own method's config, all data (no held-out split:
+// every query is paid for), seeded MixSeed(seed, round); writes only the final `checkpoint`.
+void RetrainRound(const DaggerOptions& options, const data::DemoSet& aggregated, int round, Policy* policy,
+                  const std::string& checkpoint);
+
 // The whole loop; writes `<dir>/round<i>.ckpt` and `<dir>/policy.ckpt` (the final one).
 // `on_round` (optional) sees each round and the aggregated data (e.g. to save it).
 std::vector<DaggerRound> RunDagger(

@@ -308,7 +308,6 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
       MakeDirs(out + "/" + robot);
       WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
     }
-    summary.experts.push_back(experts[robot]);
   }
 
   // The grid, in order; finished cells are read back, the rest run on `jobs` threads.
@@ -351,9 +350,11 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
   summary.ran = ran;
   summary.failed = failed;
 
-  const ExperimentSummary collected = CollectExperiment(o, out);
-  summary.cells = collected.cells;
-  return summary;
+  ExperimentSummary collected = CollectExperiment(o, out);
+  collected.ran = summary.ran;
+  collected.skipped = summary.skipped;
+  collected.failed = summary.failed;
+  return collected;
 }
 
 }  // namespace copycat::experiment

@@ -45,8 +45,6 @@ int64_t QueriesOfRound(const DaggerOptions& o, int round) {
 
 namespace {
 
-using Visited = VisitedStep;
-
 Eigen::VectorXd LabelOf(Labeller& expert, const Eigen::VectorXd& full, int nu) {
   Eigen::VectorXd a(nu);
   expert.Act(full.data(), a.data());
@@ -59,10 +57,10 @@ Eigen::VectorXd LabelOf(Labeller& expert, const Eigen::VectorXd& full, int nu) {
 
 // The labelled sample of step k: a short episode of the window's steps (edge-padded at the
 // episode start, as the policy sees it), actions = what was executed before, the label last.
-data::Episode Sample(const std::vector<Visited>& steps, size_t k, int history) {
+data::Episode Sample(const std::vector<VisitedStep>& steps, size_t k, int history) {
   const int len = std::max(history, 2);
   data::Episode ep;
-  const Visited& v = steps[k];
+  const VisitedStep& v = steps[k];
   ep.positions.resize(v.positions.size(), len);
   ep.full.resize(v.full.size(), len);
   ep.actions.resize(v.label.size(), len);
@@ -93,13 +91,13 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
 
   // Whole episodes of the mixture until there are at least `queries` visited states. A step
   // the expert acts on is a query (labelled on the spot) while the budget lasts.
-  std::vector<Visited> steps;
+  std::vector<VisitedStep> steps;
   int64_t used = 0, by_expert = 0;
   std::vector<double> obs(np), act(nu);
   for (int e = 0; static_cast<int64_t>(steps.size()) < queries; ++e) {
     env.Reset(MixSeed(seed, static_cast<uint64_t>(e)));
     for (int t = 0;; ++t) {
-      Visited v;
+      VisitedStep v;
       v.episode = e;
       v.t = t;
       env.Observe(info.obs_mode, obs.data());
@@ -176,6 +174,15 @@ void Aggregate(data::DemoSet* into, const data::DemoSet& more) {
   for (const auto& ep : more.episodes) into->episodes.push_back(ep);
 }
 
+void RetrainRound(const DaggerOptions& o, const data::DemoSet& aggregated, int round, Policy* policy,
+                  const std::string& checkpoint) {
+  TrainOptions t = ResolveTrainOptions(policy->info().method, "", aggregated.env.robot, o.round_iterations);
+  t.seed = MixSeed(o.seed, static_cast<uint64_t>(round));
+  t.keep_from = t.iterations + 1;  // only the round's final checkpoint
+  t.test_fraction = 0;
+  Train(aggregated, t, checkpoint, nullptr, policy);
+}
+
 std::vector<DaggerRound> RunDagger(
     const data::DemoSet& demos, Labeller& expert, const DaggerOptions& o, const std::string& dir,
     const std::function<void(const DaggerRound&, const data::DemoSet&)>& on_round) {
@@ -215,12 +222,8 @@ std::vector<DaggerRound> RunDagger(
     r.total_queries = total;
     r.dataset_transitions = aggregated.transitions();
     r.dataset_windows = CountWindows(aggregated, t0.history);
-    TrainOptions t = ResolveTrainOptions(o.learner, "", robot, o.round_iterations);
-    t.seed = MixSeed(o.seed, i);
-    t.keep_from = t.iterations + 1;  // only the round's final checkpoint
-    t.test_fraction = 0;             // every query is paid for: train on all of them
     r.checkpoint = StrCat(dir, "/round", i, ".ckpt");
-    Train(aggregated, t, r.checkpoint, nullptr, policy.get());
+    RetrainRound(o, aggregated, i, policy.get(), r.checkpoint);
     rounds.push_back(r);
     if (on_round) on_round(r, aggregated);
   }

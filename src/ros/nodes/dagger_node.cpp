@@ -260,13 +260,8 @@ class DaggerNode {
                       " into place");
 
     auto policy = il::Policy::Load(current_);
-    il::TrainOptions t =
-        il::ResolveTrainOptions(policy->info().method, "", robot_, options_.round_iterations);
-    t.seed = copycat::MixSeed(options_.seed, round);
-    t.keep_from = t.iterations + 1;
-    t.test_fraction = 0;
     const std::string ckpt = StrCat(dir_, "/round", round, ".ckpt");
-    il::Train(*aggregated_, t, ckpt, nullptr, policy.get());
+    il::RetrainRound(options_, *aggregated_, round, policy.get(), ckpt);
     copycat_imitation::LoadPolicy swap;
     swap.request.path = ckpt;
     swap.request.timeout_s = 5.0;

@@ -18,7 +18,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -163,7 +162,6 @@ class SimNode {
     }
     action_ = msg->action;
     have_action_ = true;
-    cv_.notify_all();
   }
 
   bool OnReset(copycat_imitation::Reset::Request& req, copycat_imitation::Reset::Response& res) {
@@ -183,7 +181,6 @@ class SimNode {
     res.success = true;
     res.message = paused_ ? "paused" : "running";
     PublishStatus();
-    cv_.notify_all();
     return true;
   }
 
@@ -197,7 +194,6 @@ class SimNode {
     ++step_budget_;
     res.success = true;
     res.message = realtime_ ? "one step at the next tick" : "one step when the action for it arrives";
-    cv_.notify_all();
     return true;
   }
 
@@ -369,7 +365,6 @@ class SimNode {
   std::vector<int> joint_qpos_;
 
   std::mutex mutex_;
-  std::condition_variable cv_;
   bool paused_ = false, have_action_ = false;
   int step_budget_ = 0;
   uint32_t episode_ = 0, step_ = 0;

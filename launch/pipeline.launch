@@ -13,11 +13,13 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="publish_tf" value="false"/>
     <arg name="wait_for_subscribers" value="3"/>
+    <arg name="start_paused" value="true"/>
   </include>
   <node name="expert" pkg="copycat_imitation" type="expert_node" output="screen">
     <param name="robot" value="$(arg robot)"/>
   </node>
   <node name="recorder" pkg="copycat_imitation" type="demo_recorder" output="screen">
+    <param name="unpause_service" value="sim/pause"/>
     <param name="robot" value="$(arg robot)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="transitions" value="$(arg transitions)"/>

@@ -15,12 +15,14 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="publish_tf" value="false"/>
     <arg name="wait_for_subscribers" value="3"/>
+    <arg name="start_paused" value="true"/>
   </include>
   <node name="expert" pkg="copycat_imitation" type="expert_node" output="screen">
     <param name="robot" value="$(arg robot)"/>
     <param name="expert" value="$(arg expert)"/>
   </node>
   <node name="recorder" pkg="copycat_imitation" type="demo_recorder" output="screen" required="$(arg required)">
+    <param name="unpause_service" value="sim/pause"/>
     <param name="robot" value="$(arg robot)"/>
     <param name="protocol" value="$(arg protocol)"/>
     <param name="seed" value="$(arg seed)"/>

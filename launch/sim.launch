@@ -10,6 +10,7 @@
   <arg name="publish_tf" default="true" doc="broadcast the bodies' world poses on tf"/>
   <arg name="wait_for_subscribers" default="1" doc="start when observation+full_state have this many subscribers"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
+  <arg name="start_paused" default="false" doc="start paused: the first observation waits for ~pause false"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority of the node (0: normal scheduling)"/>
   <node name="sim" pkg="copycat_imitation" type="sim_node" output="screen">
     <param name="robot" value="$(arg robot)"/>
@@ -23,5 +24,6 @@
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <param name="max_episodes" value="$(arg max_episodes)"/>
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
+    <param name="start_paused" value="$(arg start_paused)"/>
   </node>
 </launch>

@@ -5,6 +5,7 @@
 // episodes, as `copycat record`); on SIGINT/SIGTERM it closes the bag with every finished
 // episode and exits.
 #include <ros/callback_queue.h>
+#include <std_srvs/SetBool.h>
 
 #include <csignal>
 #include <map>
@@ -49,6 +50,7 @@ class Recorder {
     set_.env.clip_actions = p.Get("clip_actions", true);
     set_.seed = static_cast<uint64_t>(p.Get("seed", 0));
     std::string expert = p.Get<std::string>("expert", "");
+    unpause_ = p.Get<std::string>("unpause_service", "");
     p.CheckNoUnknown();
     if (expert.empty()) expert = copycat::rl::ShippedExpertPath(set_.env.robot);
     set_.expert_path = expert;
@@ -90,6 +92,19 @@ class Recorder {
         ros::VoidConstPtr(), hints));
     ROS_INFO("demo_recorder: recording %s into %s (episodes %d, transitions %d; 0 = until stopped)",
              set_.env.robot.c_str(), out_.c_str(), max_episodes_, max_transitions_);
+  }
+
+  // With ~unpause_service (a sim started paused): once every topic has its publisher,
+  // unpause the sim, so that the recording starts at its first observation.
+  void UnpauseWhenConnected() {
+    if (unpause_.empty() || unpaused_) return;
+    for (const auto& s : subs_) {
+      if (s.getNumPublishers() == 0) return;
+    }
+    std_srvs::SetBool srv;
+    srv.request.data = false;
+    unpaused_ = ros::service::call(unpause_, srv) && srv.response.success;
+    if (unpaused_) ROS_INFO("demo_recorder: connected; %s called to start the run", unpause_.c_str());
   }
 
   bool done() const {
@@ -156,6 +171,8 @@ class Recorder {
   std::map<uint32_t, Partial> partial_;
   std::set<uint32_t> finished_;
   std::vector<ros::Subscriber> subs_;
+  std::string unpause_;
+  bool unpaused_ = false;
 };
 
 int Main() {
@@ -163,6 +180,7 @@ int Main() {
   std::signal(SIGTERM, OnSignal);
   Recorder rec;
   while (ros::ok() && !g_stop && !rec.done()) {
+    rec.UnpauseWhenConnected();
     ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.01));
   }
   rec.Close();

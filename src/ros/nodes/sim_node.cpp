@@ -102,9 +102,19 @@ class SimNode {
       }
       ros::WallDuration(0.05).sleep();
     }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      StartEpisode(copycat::MixSeed(seed_, 0));
+    // Started paused (~start_paused): the first observation waits for ~pause false, so a
+    // client that unpauses once all its connections are up hears the run from step 0.
+    ros::AsyncSpinner spinner(1);  // services
+    spinner.start();
+    while (ros::ok()) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!paused_) {
+          StartEpisode(copycat::MixSeed(seed_, 0));
+          break;
+        }
+      }
+      ros::WallDuration(0.01).sleep();
     }
     if (realtime_) {
       RunRealtime();
@@ -292,8 +302,6 @@ class SimNode {
   }
 
   void RunLockstep() {
-    ros::AsyncSpinner spinner(1);
-    spinner.start();
     std::unique_lock<std::mutex> lock(mutex_);
     auto waited_since = std::chrono::steady_clock::now();
     while (ros::ok()) {
@@ -325,8 +333,6 @@ class SimNode {
   }
 
   void RunRealtime() {
-    ros::AsyncSpinner spinner(1);  // services
-    spinner.start();
     ros::AsyncSpinner action_spinner(1, &action_queue_);
     action_spinner.start();
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(

@@ -25,6 +25,8 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   message_generation
+  nodelet
+  pluginlib
   rosbag
   roscpp
   rosgraph_msgs
@@ -55,7 +57,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES copycat_core copycat_ros
-  CATKIN_DEPENDS geometry_msgs message_runtime rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
+  CATKIN_DEPENDS geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3
 )
@@ -131,6 +133,7 @@ install(TARGETS copycat_core copycat_ros
 install(TARGETS copycat RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/copycat include/copycat_ros
   DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY config models launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

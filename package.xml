@@ -15,6 +15,8 @@
 
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>topic_tools</depend>
   <depend>std_msgs</depend>
@@ -36,4 +38,8 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rospy</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

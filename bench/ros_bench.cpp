@@ -1,15 +1,12 @@
 #include "ros_bench.h"
 
-#include <pthread.h>
 #include <ros/ros.h>
-#include <sched.h>
 #include <signal.h>
 #include <std_srvs/SetBool.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
 #include <mutex>
 #include <vector>
@@ -21,8 +18,6 @@
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
 #include "copycat/sim/env.h"
-#include "copycat_imitation/Action.h"
-#include "copycat_imitation/Observation.h"
 #include "copycat_imitation/SimStatus.h"
 
 namespace copycat::bench {
@@ -75,10 +70,54 @@ double InProcessStepsPerSecond(const std::string& policy_path, double seconds) {
   return steps / (NowSeconds() - start);
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+struct LoopResult {
+  std::string name;
+  bool realtime = false, in_process = false;
+  double steps_per_s = 0;
+  copycat_imitation::SimStatus status;  // at the end (counters since the loop started)
+  uint64_t missed = 0, overruns = 0;    // during the measured window
+};
+
+// Unpauses <ns>/sim, lets it warm up, measures for `seconds`, pauses it again.
+LoopResult MeasureLoop(ros::NodeHandle& nh, const std::string& ns, bool realtime, bool in_process,
+                       double seconds, std::ostream& log) {
+  LoopResult r;
+  r.name = ns;
+  r.realtime = realtime;
+  r.in_process = in_process;
+  std::mutex m;
+  std::vector<std::pair<double, copycat_imitation::SimStatus>> samples;
+  ros::Subscriber sub = nh.subscribe<copycat_imitation::SimStatus>(
+      ns + "/sim/status", 100, [&](const copycat_imitation::SimStatus::ConstPtr& s) {
+        std::lock_guard<std::mutex> l(m);
+        samples.emplace_back(NowSeconds(), *s);
+      });
+  auto latest = [&] {
+    std::lock_guard<std::mutex> l(m);
+    return samples.empty() ? std::make_pair(0.0, copycat_imitation::SimStatus()) : samples.back();
+  };
+  auto pause = [&](bool on) {
+    std_srvs::SetBool srv;
+    srv.request.data = on;
+    for (int i = 0; i < 100; ++i) {
+      if (ros::service::call(ns + "/sim/pause", srv)) return;
+      ros::WallDuration(0.1).sleep();
+    }
+    throw FailedPrecondition(StrCat("bench ros: ", ns, "/sim/pause does not answer"));
+  };
+  pause(false);
+  log << "bench ros: " << ns << " ..." << std::endl;
+  for (int i = 0; i < 300 && latest().second.steps_total < 1000; ++i) ros::WallDuration(0.1).sleep();
+  const auto first = latest();
+  ros::WallDuration(seconds).sleep();
+  const auto last = latest();
+  pause(true);
+  r.steps_per_s =
+      (last.second.steps_total - first.second.steps_total) / std::max(last.first - first.first, 1e-9);
+  r.missed = last.second.missed_ticks - first.second.missed_ticks;
+  r.overruns = last.second.overruns - first.second.overruns;
+  r.status = last.second;
+  return r;
 }
 
 }  // namespace
@@ -121,89 +160,40 @@ int RunRosBench(const RosBenchOptions& o, std::ostream& out, std::ostream& log) 
     stop_graph();
     throw FailedPrecondition(StrCat("bench ros: no ROS master after 20 s (see ", launch_log, ")"));
   }
-  if (o.realtime_priority > 0) {  // the measuring side too, before its ROS threads start
-    sched_param sp{};
-    sp.sched_priority = o.realtime_priority;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
-      log << "bench ros: SCHED_FIFO refused" << std::endl;
-  }
   ros::NodeHandle nh;
   ros::AsyncSpinner spinner(2);
   spinner.start();
-
-  // (1) Lock-step loop: steps_total of sim/status over time (no extra subscriber on the
-  // loop's own topics).
-  std::mutex status_mutex;
-  std::vector<std::pair<double, uint64_t>> samples;
-  ros::Subscriber status_sub = nh.subscribe<copycat_imitation::SimStatus>(
-      "sim/status", 100, [&](const copycat_imitation::SimStatus::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(status_mutex);
-        samples.emplace_back(NowSeconds(), m->steps_total);
-      });
-  auto latest = [&] {
-    std::lock_guard<std::mutex> l(status_mutex);
-    return samples.empty() ? std::make_pair(0.0, uint64_t{0}) : samples.back();
-  };
-  for (int i = 0; i < 300 && latest().second < 2000; ++i) ros::WallDuration(0.1).sleep();
-  const auto first = latest();
-  ros::WallDuration(o.seconds).sleep();
-  const auto last = latest();
-  const double graph = (last.second - first.second) / std::max(last.first - first.first, 1e-9);
-  status_sub.shutdown();
-
-  // (2) Latency of the second policy_node at 1 kHz, with the loop above paused (2 cores).
-  std_srvs::SetBool pause;
-  pause.request.data = true;
-  if (!ros::service::call("sim/pause", pause))
-    log << "bench ros: could not pause the lock-step loop" << std::endl;
-  std::mutex mutex;
-  std::vector<double> sent(static_cast<size_t>(o.seconds * 1000) + 10, 0), latency_us;
-  ros::Publisher pub = nh.advertise<copycat_imitation::Observation>("lat/observation", 100);
-  ros::Subscriber act_sub = nh.subscribe<copycat_imitation::Action>(
-      "lat/action", 1000,
-      [&](const copycat_imitation::Action::ConstPtr& m) {
-        const double now = NowSeconds();
-        std::lock_guard<std::mutex> l(mutex);
-        if (m->step < sent.size() && sent[m->step] > 0) latency_us.push_back((now - sent[m->step]) * 1e6);
-      },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-  for (int i = 0; i < 200 && (pub.getNumSubscribers() == 0 || act_sub.getNumPublishers() == 0); ++i) {
-    ros::WallDuration(0.05).sleep();
+  std::vector<LoopResult> loops;
+  try {
+    loops.push_back(MeasureLoop(nh, "tcp_lockstep", false, false, o.seconds, log));
+    loops.push_back(MeasureLoop(nh, "inproc_lockstep", false, true, o.seconds, log));
+    loops.push_back(MeasureLoop(nh, "tcp_realtime", true, false, o.seconds, log));
+    loops.push_back(MeasureLoop(nh, "inproc_realtime", true, true, o.seconds, log));
+  } catch (...) {
+    stop_graph();
+    std::remove(policy.c_str());
+    throw;
   }
-  ros::WallDuration(0.5).sleep();
-  copycat_imitation::Observation msg;
-  msg.positions.assign(5, 0.1);
-  const double start = NowSeconds();
-  for (uint32_t k = 0; k + 1 < sent.size(); ++k) {
-    const double due = start + k * 1e-3;
-    const double wait = due - NowSeconds();
-    if (wait > 0) ros::WallDuration(wait).sleep();
-    msg.step = k;
-    msg.positions[0] = 0.1 + 1e-4 * k;
-    {
-      std::lock_guard<std::mutex> l(mutex);
-      sent[k] = NowSeconds();
-    }
-    pub.publish(msg);
-  }
-  ros::WallDuration(0.5).sleep();
   stop_graph();
   std::remove(policy.c_str());
-  std::vector<double> lat;
-  {
-    std::lock_guard<std::mutex> l(mutex);
-    lat = latency_us;
-  }
-  const double p50 = Percentile(lat, 0.5), p99 = Percentile(lat, 0.99);
 
-  Table t({"measurement", "this project", "reference", "ratio"});
-  t.AddRow({"Hopper lock-step sim + policy loop (steps/s)", Format("%.0f over topics", graph),
-            Format("%.0f in-process", inproc), Format("%.3f", graph / inproc)});
-  t.AddRow({"policy_node observation -> action at 1 kHz (us)",
-            Format("p50 %.0f, p99 %.0f (%zu of %zu answered)", p50, p99, lat.size(), sent.size() - 1), "-",
-            "-"});
+  Table t({"loop", "processes", "steps/s", "reaction p50 / p99 / max (us)", "missed ticks", "sim overruns"});
+  for (const LoopResult& r : loops) {
+    const auto& s = r.status;
+    t.AddRow({r.realtime ? "real time 1 kHz" : "lock-step", r.in_process ? "1 (nodelets)" : "2 (TCP)",
+              Format("%.0f", r.steps_per_s),
+              Format("%.0f / %.0f / %.0f (%llu samples)", s.reaction_p50_us, s.reaction_p99_us,
+                     s.reaction_max_us, static_cast<unsigned long long>(s.reaction_samples)),
+              r.realtime ? Format("%llu", static_cast<unsigned long long>(r.missed)) : "-",
+              r.realtime ? Format("%llu", static_cast<unsigned long long>(r.overruns)) : "-"});
+  }
+  t.AddRow({"lock-step without ROS (sim::Env + il::Policy)", "1", Format("%.0f", inproc), "-", "-", "-"});
   out << t.ToMarkdown();
-  out << Format("RESULT lockstep_steps_per_s=%.0f policy_p99_us=%.0f\n", graph, p99);
+  out << Format("lock-step over TCP / without ROS: %.3f\n", loops[0].steps_per_s / inproc);
+  out << Format(
+      "RESULT lockstep_steps_per_s=%.0f policy_p99_us=%.0f policy_tcp_p99_us=%.0f missed_ticks=%llu\n",
+      loops[0].steps_per_s, loops[3].status.reaction_p99_us, loops[2].status.reaction_p99_us,
+      static_cast<unsigned long long>(loops[3].missed));
   return 0;
 }
 

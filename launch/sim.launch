@@ -8,22 +8,27 @@
   <arg name="seed" default="0" doc="episode e is seeded MixSeed(seed, e)"/>
   <arg name="action_timeout_s" default="1.0" doc="lockstep: report a missing action after this long"/>
   <arg name="publish_tf" default="true" doc="broadcast the bodies' world poses on tf"/>
+  <arg name="publish_joint_states" default="true" doc="publish sensor_msgs/JointState on joint_states"/>
   <arg name="wait_for_subscribers" default="1" doc="start when observation+full_state have this many subscribers"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
   <arg name="start_paused" default="false" doc="start paused: the first observation waits for ~pause false"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority of the node (0: normal scheduling)"/>
-  <node name="sim" pkg="copycat_imitation" type="sim_node" output="screen">
-    <param name="robot" value="$(arg robot)"/>
-    <param name="model" value="$(arg model)"/>
-    <param name="protocol" value="$(arg protocol)"/>
-    <param name="mode" value="$(arg mode)"/>
-    <param name="rate_hz" value="$(arg rate_hz)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="action_timeout_s" value="$(arg action_timeout_s)"/>
-    <param name="publish_tf" value="$(arg publish_tf)"/>
-    <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
-    <param name="max_episodes" value="$(arg max_episodes)"/>
-    <param name="realtime_priority" value="$(arg realtime_priority)"/>
-    <param name="start_paused" value="$(arg start_paused)"/>
-  </node>
+  <arg name="manager" default="" doc="nodelet manager to load the simulator into (empty: its own process, sim_node)"/>
+  <!-- One parameter set for both forms: the node's private namespace is sim/. -->
+  <param name="sim/robot" value="$(arg robot)"/>
+  <param name="sim/model" value="$(arg model)"/>
+  <param name="sim/protocol" value="$(arg protocol)"/>
+  <param name="sim/mode" value="$(arg mode)"/>
+  <param name="sim/rate_hz" value="$(arg rate_hz)"/>
+  <param name="sim/seed" value="$(arg seed)"/>
+  <param name="sim/action_timeout_s" value="$(arg action_timeout_s)"/>
+  <param name="sim/publish_tf" value="$(arg publish_tf)"/>
+  <param name="sim/publish_joint_states" value="$(arg publish_joint_states)"/>
+  <param name="sim/wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
+  <param name="sim/max_episodes" value="$(arg max_episodes)"/>
+  <param name="sim/realtime_priority" value="$(arg realtime_priority)"/>
+  <param name="sim/start_paused" value="$(arg start_paused)"/>
+  <node if="$(eval manager == '')" name="sim" pkg="copycat_imitation" type="sim_node" output="screen"/>
+  <node unless="$(eval manager == '')" name="sim" pkg="nodelet" type="nodelet" output="screen"
+        args="load copycat_imitation/SimNodelet $(arg manager)"/>
 </launch>

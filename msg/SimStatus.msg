@@ -11,3 +11,8 @@ uint64 duplicate_actions  # actions for a step that already had one (ignored)
 uint64 rejected_actions   # wrong length, non-finite values, stale step (ignored)
 uint64 action_timeouts    # lockstep: waits that exceeded ~action_timeout_s
 string last_error
+# Reaction time: observation k published -> its action arrived, since start (1 us bins).
+uint64 reaction_samples
+float64 reaction_p50_us
+float64 reaction_p99_us
+float64 reaction_max_us

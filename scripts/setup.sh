@@ -11,7 +11,7 @@ source "$here/env.sh"
 packages=(
   build-essential cmake git
   ros-base-dev ros-message-generation ros-message-runtime catkin catkin-lint
-  libroscpp-dev librosbag-dev libtf2-ros-dev libtf2-msgs-dev liburdfdom-dev
+  libroscpp-dev libnodeletlib-dev libnodeletlib-tools libnodelet-dev pluginlib-dev librosbag-dev libtf2-ros-dev libtf2-msgs-dev liburdfdom-dev
   libsensor-msgs-dev libgeometry-msgs-dev libstd-srvs-dev libros-rosgraph-msgs-dev
   librostest-dev python3-rostest python3-rospy python3-rosbag python3-roslaunch
   python3-rosunit python3-std-srvs python3-rosgraph-msgs python3-genmsg python3-gencpp

@@ -30,10 +30,14 @@ class NodeParams {
   std::set<std::string> known_;
 };
 
+// SCHED_FIFO at `priority` for the calling thread (and the threads it starts later) if
+// priority > 0; a warning naming `who` if the system refuses.
+void SetRealtimePriority(int priority, const char* who);
+
 // ros::init; then, if the private parameter ~realtime_priority is > 0, SCHED_FIFO at that
 // priority for the process's threads (set before any ROS thread starts, so they inherit it;
-// a warning if the system refuses); then the node body; an exception becomes a ROS_FATAL naming the node and exit
-// code 1. `init_options`: ros::init_options flags (e.g. NoSigintHandler).
+// a warning if the system refuses); then the node body; an exception becomes a ROS_FATAL naming the node and
+// exit code 1. `init_options`: ros::init_options flags (e.g. NoSigintHandler).
 int RunNode(const char* name, int argc, char** argv, int (*body)(), uint32_t init_options = 0);
 
 }  // namespace copycat_ros

@@ -6,10 +6,18 @@ add_library(copycat_ros
   conversions.cpp
   demo_bag.cpp
   node_params.cpp
+  policy_node.cpp
+  sim_node.cpp
 )
 target_include_directories(copycat_ros PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(copycat_ros PUBLIC copycat_core ${catkin_LIBRARIES})
+target_include_directories(copycat_ros SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
+target_link_libraries(copycat_ros PUBLIC copycat_core ${catkin_LIBRARIES} PRIVATE ${URDFDOM_LIBRARIES})
 add_dependencies(copycat_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+# sim_node and policy_node as nodelets (nodelet_plugins.xml).
+add_library(copycat_nodelets nodelets.cpp)
+target_link_libraries(copycat_nodelets copycat_ros ${catkin_LIBRARIES})
+install(TARGETS copycat_nodelets LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(ros_glue_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
@@ -21,7 +29,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(graph_tests ${PROJECT_SOURCE_DIR}/test/ros/record_graph.test
                     ${PROJECT_SOURCE_DIR}/test/ros/graph_test.cpp)
   target_link_libraries(graph_tests copycat_ros ${catkin_LIBRARIES})
-  add_dependencies(graph_tests sim_node expert_node policy_node demo_recorder dagger_node)
+  add_dependencies(graph_tests sim_node expert_node policy_node demo_recorder dagger_node copycat_nodelets)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/hot_swap.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)

@@ -27,20 +27,23 @@ void NodeParams::CheckNoUnknown() const {
   }
 }
 
+void SetRealtimePriority(int priority, const char* who) {
+  if (priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = priority;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (err != 0) {
+    ROS_WARN("%s: ~realtime_priority %d refused (%s); running with normal scheduling", who, priority,
+             std::strerror(err));
+  }
+}
+
 int RunNode(const char* name, int argc, char** argv, int (*body)(), uint32_t init_options) {
   ros::init(argc, argv, name, init_options);
   try {
     int priority = 0;
     ros::param::get("~realtime_priority", priority);
-    if (priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = priority;
-      const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-      if (err != 0) {
-        ROS_WARN("%s: ~realtime_priority %d refused (%s); running with normal scheduling",
-                 ros::this_node::getName().c_str(), priority, std::strerror(err));
-      }
-    }
+    SetRealtimePriority(priority, ros::this_node::getName().c_str());
     return body();
   } catch (const std::exception& e) {
     ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), e.what());

@@ -18,14 +18,14 @@ int RunBench(const std::vector<std::string>& argv) {
       "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up),\n"
       "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction),\n"
       "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row),\n"
-      "ros (lock-step sim + policy loop over topics vs in-process; policy_node latency).\n"
+      "ros (the control loop: lock-step and 1 kHz real time, two processes and one; reaction times).\n"
       "Progress goes to stderr; tables and the final RESULT line to stdout.",
       {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
        {"no-torch", "nn: skip the PyTorch peer", false, ""},
        {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
        {"robots", "comma-separated robots (default: all)", true, ""},
        {"seed", "random seed", true, "0"},
-       {"realtime-priority", "ros: SCHED_FIFO priority for the latency measurement (0: normal)", true, "0"}});
+       {"realtime-priority", "ros: SCHED_FIFO priority of the sims and policies (0: normal)", true, "0"}});
   args.Parse(argv);
   if (args.help() || args.positional().empty()) {
     std::cout << args.Usage();

@@ -255,17 +255,17 @@ TEST(HotSwap, RealtimeLoopSwapsAtATickWithoutMissingOrDuplicatingTicks) {
   const copycat_imitation::SimStatus& s1 = tap.status;
   const uint64_t steps = s1.steps_total - s0.steps_total;
   EXPECT_GT(steps, 4000u);  // >= 10 s at 500 Hz (less what the status period hides)
-  // Late actions are a timing matter (a benchmark's business, not a test's): printed only.
+  // In one process (hot_swap.test loads sim and policy as nodelets) every action is latched
+  // before its tick: none missed, none late, whatever the machine's load.
   const uint64_t missed = s1.missed_ticks - s0.missed_ticks,
                  late = s1.duplicate_actions - s0.duplicate_actions;
   RecordProperty("ticks", std::to_string(steps));
-  RecordProperty("missed_ticks", std::to_string(missed));
-  RecordProperty("late_actions", std::to_string(late));
   RecordProperty("sim_overruns", std::to_string(s1.overruns - s0.overruns));
-  std::printf("hot swap: %llu ticks, %llu missed, %llu late actions, %llu sim overruns\n",
-              static_cast<unsigned long long>(steps), static_cast<unsigned long long>(missed),
-              static_cast<unsigned long long>(late),
-              static_cast<unsigned long long>(s1.overruns - s0.overruns));
+  RecordProperty("reaction_p99_us", std::to_string(s1.reaction_p99_us));
+  EXPECT_EQ(missed, 0u);
+  EXPECT_EQ(late, 0u);
+  EXPECT_EQ(s1.rejected_actions, s0.rejected_actions) << s1.last_error;
+  EXPECT_GE(s1.reaction_samples, s0.reaction_samples + steps);
   // Every observation in the window answered exactly once; A until the swap, then B only.
   std::map<std::pair<uint32_t, uint32_t>, int> answered;
   for (size_t i = act0; i < tap.actions.size(); ++i)

@@ -1,0 +1,505 @@
+// sim_node: one robot (core sim::Env) served over topics. See docs/ros.md for the interface.
+//
+// Lock-step (default): observation k is published, the node waits for the action answering
+// step k of this episode, steps, publishes step_info and observation k+1. A wait longer
+// than ~action_timeout_s is reported (ROS_WARN, ~status) and the wait goes on: never a
+// silent hang, never a made-up action. Real-time: steps at ~rate_hz with the action that
+// answered the previous observation; if none arrived in time the tick is counted as missed
+// and the last action is held.
+//
+// Arriving actions are only latched (an inbox with its own small lock, filled in whatever
+// thread delivers them: roscpp's network thread, or, in one process, the policy acting
+// inside our own observation publish); the stepping thread checks them under the node's
+// lock. The time from publishing observation k to the arrival of its action is the loop's
+// reaction time, reported on ~status as percentiles.
+#include <geometry_msgs/TransformStamped.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "copycat/common/check.h"
+#include "copycat/common/options.h"
+#include "copycat/common/rng.h"
+#include "copycat/sim/env.h"
+#include "copycat/sim/urdf_export.h"
+#include "copycat_imitation/Reset.h"
+#include "copycat_imitation/SimStatus.h"
+#include "copycat_ros/conversions.h"
+#include "copycat_ros/inline_queue.h"
+#include "copycat_ros/node_params.h"
+#include "copycat_ros/nodes.h"
+#include "copycat_ros/topics.h"
+
+namespace copycat_ros {
+namespace {
+
+using copycat::InvalidArgument;
+using copycat::StrCat;
+namespace sim = copycat::sim;
+
+// Reaction times in 1 us bins up to 20 ms (and one bin above): percentiles since start.
+class LatencyHistogram {
+ public:
+  void Add(double us) {
+    const size_t bin = us <= 0 ? 0 : std::min(bins_.size() - 1, static_cast<size_t>(us));
+    ++bins_[bin];
+    ++count_;
+    max_us_ = std::max(max_us_, us);
+  }
+  double Percentile(double q) const {
+    if (count_ == 0) return 0;
+    const uint64_t rank = static_cast<uint64_t>(std::ceil(q * count_));
+    uint64_t seen = 0;
+    for (size_t b = 0; b < bins_.size(); ++b) {
+      seen += bins_[b];
+      if (seen >= rank) return b + 1.0;  // upper edge of the bin
+    }
+    return max_us_;
+  }
+  uint64_t count() const { return count_; }
+  double max_us() const { return max_us_; }
+
+ private:
+  std::vector<uint64_t> bins_ = std::vector<uint64_t>(20001, 0);
+  uint64_t count_ = 0;
+  double max_us_ = 0;
+};
+
+struct Arrival {  // an action as it arrived
+  copycat_imitation::Action::ConstPtr msg;
+  std::chrono::steady_clock::time_point at;
+};
+
+class SimNodeImpl : public SimNode {
+ public:
+  SimNodeImpl(const ros::NodeHandle& nh_in, const ros::NodeHandle& pnh) : pnh_(pnh) {
+    NodeParams p(pnh_);
+    sim::EnvOptions o;
+    o.robot = p.Get<std::string>("robot", "hopper");
+    o.model_path = p.Get<std::string>("model", "");
+    o.protocol = copycat::EnumFromString<sim::Protocol>(p.Get<std::string>("protocol", "paper"), "~protocol");
+    o.clip_actions = p.Get("clip_actions", true);
+    const std::string mode = p.Get<std::string>("mode", "lockstep");
+    COPYCAT_CHECK_ARG(mode == "lockstep" || mode == "realtime", "~mode is '", mode,
+                      "'; expected lockstep or realtime");
+    realtime_ = mode == "realtime";
+    rate_hz_ = p.Get("rate_hz", 500.0);
+    COPYCAT_CHECK_ARG(rate_hz_ > 0, "~rate_hz is ", rate_hz_, "; expected > 0");
+    timeout_s_ = p.Get("action_timeout_s", 1.0);
+    seed_ = static_cast<uint64_t>(p.Get("seed", 0));
+    publish_tf_ = p.Get("publish_tf", true);
+    publish_joint_states_ = p.Get("publish_joint_states", true);
+    publish_clock_ = p.Get("publish_clock", false);
+    paused_ = p.Get("start_paused", false);
+    max_episodes_ = p.Get("max_episodes", 0);
+    status_period_s_ = p.Get("status_period_s", 0.1);
+    wait_for_subscribers_ = p.Get("wait_for_subscribers", 1);
+    p.CheckNoUnknown();
+
+    env_ = std::make_unique<sim::Env>(o);
+    nu_ = env_->action_dim();
+    action_.assign(nu_, 0.0);
+    held_.assign(nu_, 0.0);
+    JointsFromUrdf(o.robot);
+
+    ros::NodeHandle nh = nh_in;
+    obs_pub_ = nh.advertise<copycat_imitation::Observation>(topics::kObservation, 100);
+    full_pub_ = nh.advertise<copycat_imitation::FullState>(topics::kFullState, 100);
+    info_pub_ = nh.advertise<copycat_imitation::StepInfo>(topics::kStepInfo, 100);
+    joints_pub_ = nh.advertise<sensor_msgs::JointState>(topics::kJointStates, 10);
+    status_pub_ = pnh_.advertise<copycat_imitation::SimStatus>("status", 10, /*latch=*/true);
+    if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    // Actions are latched where they arrive (see the top of this file).
+    ros::NodeHandle action_nh = nh;
+    action_nh.setCallbackQueue(&inline_queue_);
+    action_sub_ = action_nh.subscribe(topics::kAction, 100, &SimNodeImpl::OnAction, this,
+                                      ros::TransportHints().tcpNoDelay());
+    reset_srv_ = pnh_.advertiseService("reset", &SimNodeImpl::OnReset, this);
+    pause_srv_ = pnh_.advertiseService("pause", &SimNodeImpl::OnPause, this);
+    step_srv_ = pnh_.advertiseService("step", &SimNodeImpl::OnStep, this);
+    mode_ = mode;
+  }
+
+  void Stop() override {
+    stop_ = true;
+    inbox_cv_.notify_all();
+  }
+
+  void Run(bool standalone) override {
+    // Start only when the graph is there: the first observation must not go unheard.
+    for (int n = 0; Running(); ++n) {
+      const int subs = static_cast<int>(obs_pub_.getNumSubscribers() + full_pub_.getNumSubscribers());
+      if (subs >= wait_for_subscribers_ && (realtime_ || action_sub_.getNumPublishers() > 0)) break;
+      if (n % 20 == 19) {
+        ROS_WARN(
+            "sim_node: waiting for %d observation/full_state subscriber(s) (have %d) and an action publisher",
+            wait_for_subscribers_, subs);
+      }
+      ros::WallDuration(0.05).sleep();
+    }
+    // Started paused (~start_paused): the first observation waits for ~pause false, so a
+    // client that unpauses once all its connections are up hears the run from step 0.
+    std::unique_ptr<ros::AsyncSpinner> spinner;  // services (a nodelet's manager spins them)
+    if (standalone) {
+      spinner = std::make_unique<ros::AsyncSpinner>(1);
+      spinner->start();
+    }
+    while (Running()) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!paused_) {
+          StartEpisode(copycat::MixSeed(seed_, 0));
+          break;
+        }
+      }
+      ros::WallDuration(0.01).sleep();
+    }
+    if (realtime_) {
+      RunRealtime();
+    } else {
+      RunLockstep();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    PublishStatus();
+    if (standalone) ros::shutdown();
+  }
+
+ private:
+  void JointsFromUrdf(const std::string& robot) {
+    const mjModel* m = env_->model();
+    const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(sim::ExportUrdf(*m, robot));
+    COPYCAT_CHECK_ARG(urdf != nullptr, "the URDF generated for '", robot, "' does not parse");
+    std::vector<std::pair<int, std::string>> joints;
+    for (const auto& j : urdf->joints_) {
+      if (j.second->type == urdf::Joint::FIXED || j.second->type == urdf::Joint::FLOATING) continue;
+      const int id = mj_name2id(m, mjOBJ_JOINT, j.first.c_str());
+      COPYCAT_CHECK_ARG(id >= 0, "URDF joint '", j.first, "' is not a joint of the MuJoCo model");
+      joints.emplace_back(id, j.first);
+    }
+    std::sort(joints.begin(), joints.end());
+    for (const auto& j : joints) {
+      joint_names_.push_back(j.second);
+      joint_qpos_.push_back(m->jnt_qposadr[j.first]);
+    }
+  }
+
+  // --- callbacks --------------------------------------------------------------------
+  // Any thread, possibly inside our own PublishObservation (mutex_ held): the inbox only.
+  void OnAction(const copycat_imitation::Action::ConstPtr& msg) {
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      inbox_.push_back({msg, std::chrono::steady_clock::now()});
+    }
+    inbox_cv_.notify_one();
+  }
+
+  bool Running() const { return ros::ok() && !stop_; }
+
+  // Service callbacks take mutex_ through this, and the lock-step loop lets them in between
+  // steps: in one process its next action is there at once, so it would re-take the lock
+  // forever (std::mutex is not fair).
+  std::unique_lock<std::mutex> ServiceLock() {
+    ++services_waiting_;
+    std::unique_lock<std::mutex> lock(mutex_);
+    --services_waiting_;
+    return lock;
+  }
+  void LetServicesIn(std::unique_lock<std::mutex>& lock) {
+    if (services_waiting_ == 0) return;
+    lock.unlock();
+    while (services_waiting_ > 0) std::this_thread::yield();
+    lock.lock();
+  }
+
+  // Stepping thread, under mutex_: checks the latched actions in arrival order.
+  void TakeInbox() {
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      taken_.swap(inbox_);
+    }
+    for (const Arrival& a : taken_) ProcessAction(a);
+    taken_.clear();
+  }
+
+  void ProcessAction(const Arrival& arrival) {
+    const copycat_imitation::Action::ConstPtr& msg = arrival.msg;
+    if (static_cast<int>(msg->action.size()) != nu_) {
+      Reject(StrCat("action for episode ", msg->episode, " step ", msg->step, " has ", msg->action.size(),
+                    " values; ", env_->spec().name, " expects ", nu_));
+      return;
+    }
+    for (size_t i = 0; i < msg->action.size(); ++i) {
+      if (!std::isfinite(msg->action[i])) {
+        Reject(StrCat("action for episode ", msg->episode, " step ", msg->step,
+                      " has a non-finite value at [", i, "]"));
+        return;
+      }
+    }
+    if (msg->episode != episode_ || msg->step != step_) {
+      if (msg->episode == episode_ && msg->step + 1 == step_) {
+        ++status_.duplicate_actions;  // answered a step already taken
+      } else {
+        Reject(StrCat("action answers episode ", msg->episode, " step ", msg->step,
+                      "; the current one is episode ", episode_, " step ", step_));
+      }
+      return;
+    }
+    if (have_action_) {
+      ++status_.duplicate_actions;
+      return;
+    }
+    action_ = msg->action;
+    have_action_ = true;
+    latency_.Add(std::chrono::duration<double, std::micro>(arrival.at - observed_at_).count());
+  }
+
+  bool OnReset(copycat_imitation::Reset::Request& req, copycat_imitation::Reset::Response& res) {
+    auto lock = ServiceLock();
+    ++episode_;
+    StartEpisode(req.use_seed ? req.seed : copycat::MixSeed(seed_, episode_));
+    res.ok = true;
+    res.episode = episode_;
+    res.message = StrCat("episode ", episode_, " started", paused_ ? " (paused)" : "");
+    return true;
+  }
+
+  bool OnPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    {
+      auto lock = ServiceLock();
+      paused_ = req.data;
+      step_budget_ = 0;
+      res.success = true;
+      res.message = paused_ ? "paused" : "running";
+      PublishStatus();
+    }
+    inbox_cv_.notify_all();
+    return true;
+  }
+
+  bool OnStep(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    auto lock = ServiceLock();
+    if (!paused_) {
+      res.success = false;
+      res.message = "~step works while paused only (call ~pause true first)";
+      return true;
+    }
+    ++step_budget_;
+    res.success = true;
+    res.message = realtime_ ? "one step at the next tick" : "one step when the action for it arrives";
+    inbox_cv_.notify_all();
+    return true;
+  }
+
+  // --- stepping (main thread, under mutex_) ----------------------------------------------
+  void Reject(const std::string& why) {
+    ++status_.rejected_actions;
+    status_.last_error = why;
+    ROS_WARN_THROTTLE(1.0, "sim_node: rejected %s", why.c_str());
+    PublishStatus();
+  }
+
+  bool MayStep() const { return !paused_ || step_budget_ > 0; }
+
+  void StartEpisode(uint64_t seed) {
+    env_->Reset(seed);
+    step_ = 0;
+    have_action_ = false;
+    PublishObservation();
+  }
+
+  // Steps with `a`; returns false when the node should stop (~max_episodes).
+  bool StepWith(const std::vector<double>& a) {
+    if (paused_ && step_budget_ > 0) --step_budget_;
+    const sim::StepResult r = env_->Step(a);
+    ++status_.steps_total;
+    have_action_ = false;
+    held_ = a;
+    const ros::Time stamp = SimTime();
+    info_pub_.publish(StepInfoMsg(episode_, step_ + 1, r.reward, r.terminated, r.truncated, stamp));
+    if (r.done()) {
+      if (max_episodes_ > 0 && static_cast<int>(episode_) + 1 >= max_episodes_) return false;
+      ++episode_;
+      StartEpisode(copycat::MixSeed(seed_, episode_));
+    } else {
+      ++step_;
+      PublishObservation();
+    }
+    if (paused_) PublishStatus();  // single steps: report each one
+    return true;
+  }
+
+  ros::Time SimTime() const {
+    return ros::Time(static_cast<double>(status_.steps_total) * env_->timing().dt_s + 1e-9);
+  }
+
+  void PublishObservation() {
+    const ros::Time stamp = SimTime();
+    if (publish_clock_) {
+      rosgraph_msgs::Clock c;
+      c.clock = stamp;
+      clock_pub_.publish(c);
+    }
+    full_pub_.publish(FullStateMsg(episode_, step_, env_->Observe(sim::ObsMode::kFull), stamp));
+    if (publish_joint_states_) {
+      sensor_msgs::JointState js;
+      js.header.stamp = stamp;
+      js.name = joint_names_;
+      for (int adr : joint_qpos_) js.position.push_back(env_->data()->qpos[adr]);
+      joints_pub_.publish(js);
+    }
+    if (publish_tf_) PublishTf(stamp);
+    observed_at_ = std::chrono::steady_clock::now();
+    // Published as a shared pointer: a subscriber in this process (a policy nodelet) gets it
+    // inside this call; roscpp delivers a message published by value only from its network
+    // thread, even in-process.
+    obs_pub_.publish(boost::make_shared<copycat_imitation::Observation>(
+        ObservationMsg(episode_, step_, env_->Observe(sim::ObsMode::kPositions), stamp)));
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_status_).count() >= status_period_s_) PublishStatus();
+  }
+
+  void PublishTf(const ros::Time& stamp) {
+    const mjModel* m = env_->model();
+    const mjData* d = env_->data();
+    std::vector<geometry_msgs::TransformStamped> tfs;
+    for (int b = 1; b < m->nbody; ++b) {
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = stamp;
+      t.header.frame_id = "world";
+      t.child_frame_id = sim::BodyFrameName(*m, b);
+      t.transform.translation.x = d->xpos[3 * b];
+      t.transform.translation.y = d->xpos[3 * b + 1];
+      t.transform.translation.z = d->xpos[3 * b + 2];
+      t.transform.rotation.w = d->xquat[4 * b];
+      t.transform.rotation.x = d->xquat[4 * b + 1];
+      t.transform.rotation.y = d->xquat[4 * b + 2];
+      t.transform.rotation.z = d->xquat[4 * b + 3];
+      tfs.push_back(t);
+    }
+    tf_.sendTransform(tfs);
+  }
+
+  void PublishStatus() {
+    status_.header.stamp = SimTime();
+    status_.mode = mode_;
+    status_.paused = paused_;
+    status_.episode = episode_;
+    status_.step = step_;
+    status_.reaction_samples = latency_.count();
+    status_.reaction_p50_us = latency_.Percentile(0.5);
+    status_.reaction_p99_us = latency_.Percentile(0.99);
+    status_.reaction_max_us = latency_.max_us();
+    status_pub_.publish(status_);
+    last_status_ = std::chrono::steady_clock::now();
+  }
+
+  void RunLockstep() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    auto waited_since = std::chrono::steady_clock::now();
+    while (Running()) {
+      TakeInbox();
+      if (have_action_ && MayStep()) {
+        const std::vector<double> a = action_;
+        if (!StepWith(a)) break;
+        waited_since = std::chrono::steady_clock::now();
+        LetServicesIn(lock);
+        continue;
+      }
+      lock.unlock();
+      {
+        std::unique_lock<std::mutex> inbox(inbox_mutex_);
+        inbox_cv_.wait_for(inbox, std::chrono::milliseconds(have_action_ ? 5 : 50),
+                           [&] { return !inbox_.empty() || stop_; });
+      }
+      lock.lock();
+      const double waited =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - waited_since).count();
+      if (!paused_ && !have_action_ && timeout_s_ > 0 && waited > timeout_s_) {
+        ++status_.action_timeouts;
+        status_.last_error = StrCat("no action for episode ", episode_, " step ", step_, " after ",
+                                    timeout_s_, " s (still waiting on '", action_sub_.getTopic(), "')");
+        ROS_WARN("sim_node: %s", status_.last_error.c_str());
+        PublishObservation();  // again, in case it went unheard (actions are matched by step)
+        PublishStatus();
+        waited_since = std::chrono::steady_clock::now();
+      }
+      if (paused_) waited_since = std::chrono::steady_clock::now();
+    }
+  }
+
+  void RunRealtime() {
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / rate_hz_));
+    auto next = std::chrono::steady_clock::now() + period;
+    while (Running()) {
+      std::this_thread::sleep_until(next);
+      next += period;
+      std::lock_guard<std::mutex> lock(mutex_);
+      // Woke a whole period late (this node was not scheduled): start the tick grid again
+      // from now instead of bursting through the missed ticks with no time for the policy.
+      const auto now = std::chrono::steady_clock::now();
+      if (now > next) {
+        ++status_.overruns;
+        next = now + period;
+      }
+      TakeInbox();
+      if (!MayStep()) continue;
+      if (!have_action_) ++status_.missed_ticks;
+      const std::vector<double> a = have_action_ ? action_ : held_;
+      if (!StepWith(a)) break;
+    }
+  }
+
+  ros::NodeHandle pnh_;
+  std::unique_ptr<sim::Env> env_;
+  int nu_ = 0;
+  bool realtime_ = false, publish_tf_ = true, publish_joint_states_ = true, publish_clock_ = false;
+  double rate_hz_ = 500, timeout_s_ = 1, status_period_s_ = 0.1;
+  uint64_t seed_ = 0;
+  int max_episodes_ = 0, wait_for_subscribers_ = 1;
+  std::string mode_;
+  std::vector<std::string> joint_names_;
+  std::vector<int> joint_qpos_;
+
+  std::mutex mutex_;
+  bool paused_ = false, have_action_ = false;
+  int step_budget_ = 0;
+  uint32_t episode_ = 0, step_ = 0;
+  std::vector<double> action_, held_;
+  copycat_imitation::SimStatus status_;
+  std::chrono::steady_clock::time_point last_status_{};
+
+  ros::Publisher obs_pub_, full_pub_, info_pub_, joints_pub_, status_pub_, clock_pub_;
+  std::mutex inbox_mutex_;  // after mutex_ when both are taken
+  std::condition_variable inbox_cv_;
+  std::vector<Arrival> inbox_, taken_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> services_waiting_{0};
+  std::chrono::steady_clock::time_point observed_at_{};
+  LatencyHistogram latency_;
+
+  InlineCallbackQueue inline_queue_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer reset_srv_, pause_srv_, step_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+};
+
+}  // namespace
+
+std::unique_ptr<SimNode> SimNode::Create(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) {
+  return std::make_unique<SimNodeImpl>(nh, pnh);
+}
+
+}  // namespace copycat_ros

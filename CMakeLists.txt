@@ -89,6 +89,7 @@ add_library(copycat_core
   src/core/nn/adam.cpp
   src/core/nn/bottleneck.cpp
   src/core/nn/checkpoint.cpp
+  src/core/nn/gemm.cpp
   src/core/nn/layers.cpp
   src/core/nn/loss.cpp
   src/core/nn/mlp.cpp
@@ -111,6 +112,10 @@ target_include_directories(copycat_core PUBLIC include)
 target_link_libraries(copycat_core PUBLIC copycat::mujoco Eigen3::Eigen yaml-cpp Threads::Threads ZLIB::ZLIB)
 # The fused Adam loop vectorises only when sqrt need not set errno.
 set_source_files_properties(src/core/nn/adam.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# Box-Muller on glibc's vector logf/sinf/cosf (libmvec), which GCC calls only under
+# -ffast-math; compile-only, so the flush-to-zero start-up code is not linked in.
+set_source_files_properties(src/core/nn/random.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
+target_link_libraries(copycat_core PRIVATE mvec)
 # Eigen's GEMM packs blocks on the stack below this size; above it, it would allocate on
 # the heap inside every product of the 300-wide layers. 1 MiB keeps training steps
 # allocation-free (tested). PUBLIC: every translation unit must agree.
@@ -161,7 +166,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
   target_link_libraries(rl_tests copycat_core)
 
-  catkin_add_gtest(nn_tests test/gtest_main.cpp test/core/nn/nn_test.cpp)
+  catkin_add_gtest(nn_tests test/gtest_main.cpp test/core/nn/nn_test.cpp test/core/nn/gemm_test.cpp)
   target_link_libraries(nn_tests copycat_core)
 
   # Replaces the global operator new: its own binary.
@@ -171,9 +176,9 @@ if(CATKIN_ENABLE_TESTING)
   # Gradient checks against a float64 build of the nn sources (nothing else linked in).
   add_library(copycat_nn_f64 STATIC EXCLUDE_FROM_ALL
     src/core/common/paths.cpp src/core/il/fca.cpp src/core/nn/adam.cpp src/core/nn/bottleneck.cpp src/core/nn/checkpoint.cpp
-    src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/random.cpp)
+    src/core/nn/gemm.cpp src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/random.cpp)
   target_include_directories(copycat_nn_f64 PUBLIC include)
-  target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB)
+  target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB mvec)
   target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
   catkin_add_gtest(nn_gradcheck_tests test/gtest_main.cpp test/core/nn/gradcheck_test.cpp)
   target_link_libraries(nn_gradcheck_tests copycat_nn_f64)

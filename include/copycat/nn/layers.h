@@ -13,6 +13,7 @@
 
 #include "copycat/common/options.h"
 #include "copycat/common/rng.h"
+#include "copycat/nn/gemm.h"
 #include "copycat/nn/types.h"
 
 namespace copycat::nn {
@@ -110,6 +111,7 @@ class Linear : public Layer {
 
  private:
   Mat w_, b_, dw_, db_;
+  TransAScratch scratch_;
 };
 
 // ReLU, LeakyReLU(slope) and Tanh.

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "copycat/common/check.h"
+#include "copycat/nn/gemm.h"
 
 namespace copycat::nn {
 
@@ -45,21 +46,17 @@ Linear::Linear(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim
 
 const Mat& Linear::Forward(const Mat& x, Mode) {
   x_ = &x;
-  EnsureShape(y_, spec_.out, x.cols());
-  y_.noalias() = w_ * x;
+  MatMul(w_, x, &y_);
   if (spec_.bias) y_.colwise() += b_.col(0);
   return y_;
 }
 
 const Mat& Linear::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
   if (need_param_grads) {
-    dw_.noalias() = dy * x_->transpose();
+    MatMulTransB(dy, *x_, &dw_);
     if (spec_.bias) db_.noalias() = dy.rowwise().sum();
   }
-  if (need_input_grad) {
-    EnsureShape(dx_, in_dim_, dy.cols());
-    dx_.noalias() = w_.transpose() * dy;
-  }
+  if (need_input_grad) MatMulTransA(w_, dy, &dx_, &scratch_);
   return dx_;
 }
 

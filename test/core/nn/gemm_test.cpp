@@ -1,0 +1,120 @@
+// The Linear layer's products (nn/gemm.h) against a float64 Eigen reference, over shapes
+// that hit every block size, masked row tail and column tail of the own kernel.
+#include "copycat/nn/gemm.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "copycat/nn/random.h"
+
+namespace copycat::nn {
+namespace {
+
+using MatD = Eigen::MatrixXd;
+
+Mat RandomMat(Eigen::Index r, Eigen::Index c, unsigned seed) {
+  std::srand(seed);
+  return Mat::Random(r, c);
+}
+
+// |got - want| <= tol * (1 + |want|) everywhere, tol scaled with the inner size.
+void ExpectNear(const Mat& got, const MatD& want, Eigen::Index inner, const std::string& what) {
+  ASSERT_EQ(got.rows(), want.rows()) << what;
+  ASSERT_EQ(got.cols(), want.cols()) << what;
+  const double tol = 2e-7 * (static_cast<double>(inner) + 4);
+  for (Eigen::Index j = 0; j < want.cols(); ++j) {
+    for (Eigen::Index i = 0; i < want.rows(); ++i) {
+      ASSERT_NEAR(got(i, j), want(i, j), tol * (1 + std::abs(want(i, j))))
+          << what << " at (" << i << ", " << j << ")";
+    }
+  }
+}
+
+void CheckShape(int m, int n, int k) {
+  const std::string shape =
+      std::to_string(m) + "x" + std::to_string(n) + " (inner " + std::to_string(k) + ")";
+  const Mat a = RandomMat(m, k, 1), b = RandomMat(k, n, 2), bt = RandomMat(n, k, 3), c0 = RandomMat(m, n, 4);
+  const MatD ad = a.cast<double>(), bd = b.cast<double>(), btd = bt.cast<double>(), c0d = c0.cast<double>();
+
+  Mat c(1, 1);  // wrong shape on purpose: resized
+  MatMul(a, b, &c);
+  ExpectNear(c, ad * bd, k, "A B " + shape);
+  c = c0;
+  MatMul(a, b, &c, /*accumulate=*/true);
+  ExpectNear(c, c0d + ad * bd, k, "C + A B " + shape);
+
+  MatMulTransB(a, bt, &c);
+  ExpectNear(c, ad * btd.transpose(), k, "A B^T " + shape);
+  c = c0;
+  MatMulTransB(a, bt, &c, /*accumulate=*/true);
+  ExpectNear(c, c0d + ad * btd.transpose(), k, "C + A B^T " + shape);
+
+  // A^T B with A k x m: C is m x n.
+  const Mat at = RandomMat(k, m, 5);
+  TransAScratch scratch;
+  MatMulTransA(at, b, &c, &scratch);
+  ExpectNear(c, at.cast<double>().transpose() * bd, k, "A^T B " + shape);
+  MatMulTransA(at, b, &c, &scratch);  // again with the scratch sized: same result
+  ExpectNear(c, at.cast<double>().transpose() * bd, k, "A^T B (reused scratch) " + shape);
+}
+
+TEST(Gemm, EveryShapeMatchesTheReference) {
+  for (int m : {1, 3, 15, 16, 17, 31, 47, 48, 49, 64, 100, 128, 300}) {
+    for (int n : {1, 5, 7, 8, 9, 13, 64, 65}) {
+      for (int k : {1, 7, 8, 10, 103, 300}) {
+        CheckShape(m, n, k);
+        if (HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
+TEST(Gemm, ThePapersShapesTakeTheOwnKernelWithAvx512) {
+#if defined(__AVX512F__)
+  EXPECT_TRUE(UsesOwnKernel(300, 64, 300));  // E forward, batch 64
+  EXPECT_TRUE(UsesOwnKernel(300, 300, 64));  // E weight gradient
+  EXPECT_TRUE(UsesOwnKernel(64, 300, 300));  // E input gradient (transposed)
+#endif
+  EXPECT_FALSE(UsesOwnKernel(3, 64, 300));   // a 3-action output layer: Eigen
+  EXPECT_FALSE(UsesOwnKernel(300, 1, 300));  // batch-1 inference: Eigen's matrix-vector product
+}
+
+TEST(Gemm, IsDeterministic) {
+  const Mat a = RandomMat(300, 300, 7), b = RandomMat(300, 64, 8);
+  Mat c1, c2;
+  MatMul(a, b, &c1);
+  MatMul(a, b, &c2);
+  EXPECT_EQ(0, std::memcmp(c1.data(), c2.data(), sizeof(Scalar) * c1.size()));
+}
+
+// FillNormal (nn/random.h): the moments and tails of a standard normal, deterministic per
+// seed, every element written for odd sizes too.
+TEST(FillNormal, IsAStandardNormal) {
+  Rng rng(11);
+  Mat x(1001, 999);  // odd size: the last pair is half used
+  x.setConstant(std::nanf(""));
+  FillNormal(rng, &x);
+  const double n = static_cast<double>(x.size());
+  double sum = 0, sq = 0, quad = 0, beyond2 = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double v = x.data()[i];
+    ASSERT_TRUE(std::isfinite(v)) << i;
+    sum += v;
+    sq += v * v;
+    quad += v * v * v * v;
+    beyond2 += std::abs(v) > 2 ? 1 : 0;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.005);
+  EXPECT_NEAR(sq / n, 1.0, 0.005);
+  EXPECT_NEAR(quad / n, 3.0, 0.03);
+  EXPECT_NEAR(beyond2 / n, 0.0455, 0.001);  // P(|z| > 2)
+  Rng again(11);
+  Mat y(1001, 999);
+  FillNormal(again, &y);
+  EXPECT_EQ(0, std::memcmp(x.data(), y.data(), sizeof(Scalar) * x.size()));
+}
+
+}  // namespace
+}  // namespace copycat::nn

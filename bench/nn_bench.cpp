@@ -1,7 +1,10 @@
 #include "nn_bench.h"
 
+#include <immintrin.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -9,6 +12,7 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/il/fca.h"
+#include "copycat/nn/gemm.h"
 
 namespace copycat::bench {
 namespace {
@@ -123,6 +127,58 @@ double GemmRate() {
   return best;
 }
 
+// The core's arithmetic peak: independent FMA chains held in registers (no memory).
+double FmaPeak() {
+#if defined(__AVX512F__)
+  using V = __m512;
+  constexpr int kLanes = 16;
+  auto fma = [](V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); };
+  const V one = _mm512_set1_ps(1.0f), b = _mm512_set1_ps(0.9999999f), c = _mm512_set1_ps(1e-8f);
+#elif defined(__FMA__)
+  using V = __m256;
+  constexpr int kLanes = 8;
+  auto fma = [](V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); };
+  const V one = _mm256_set1_ps(1.0f), b = _mm256_set1_ps(0.9999999f), c = _mm256_set1_ps(1e-8f);
+#else
+  return 0;
+#endif
+#if defined(__AVX512F__) || defined(__FMA__)
+  V a0 = one, a1 = one, a2 = one, a3 = one, a4 = one, a5 = one, a6 = one, a7 = one, a8 = one, a9 = one,
+    a10 = one, a11 = one;
+  constexpr long kIters = 50000000;
+  const double t0 = NowSeconds();
+  for (long k = 0; k < kIters; ++k) {
+    a0 = fma(a0, b, c), a1 = fma(a1, b, c), a2 = fma(a2, b, c), a3 = fma(a3, b, c);
+    a4 = fma(a4, b, c), a5 = fma(a5, b, c), a6 = fma(a6, b, c), a7 = fma(a7, b, c);
+    a8 = fma(a8, b, c), a9 = fma(a9, b, c), a10 = fma(a10, b, c), a11 = fma(a11, b, c);
+    __asm__ volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5));
+  }
+  const double s = NowSeconds() - t0;
+  volatile float sink = 0;
+  float lanes[kLanes];
+  std::memcpy(lanes, &a0, sizeof(lanes));
+  sink = sink + lanes[0];
+  for (V v : {a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11}) {
+    std::memcpy(lanes, &v, sizeof(lanes));
+    sink = sink + lanes[0];
+  }
+  return 12.0 * 2 * kLanes * kIters / s / 1e9;
+#endif
+}
+
+// The Linear layer's forward product on E's 300-wide shape (nn::MatMul: the own kernel).
+double LayerGemmRate() {
+  Mat w = Mat::Random(300, 300), x = Mat::Random(300, kBatch), y;
+  nn::MatMul(w, x, &y);
+  int n = 0;
+  const double t0 = NowSeconds();
+  while (NowSeconds() - t0 < 0.5) {
+    for (int i = 0; i < 50; ++i) nn::MatMul(w, x, &y);
+    n += 50;
+  }
+  return 2.0 * 300 * 300 * kBatch * n / (NowSeconds() - t0) / 1e9;
+}
+
 // One PyTorch peer run; returns the number after `key` in its JSON line (0 on failure).
 double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, double seconds,
                 const std::string& key, std::string* json) {
@@ -156,6 +212,7 @@ struct TorchConfig {
 int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   log << "bench nn: GEMM rate ..." << std::endl;
   const double gemm = GemmRate();
+  const double peak = FmaPeak(), layer_gemm = LayerGemmRate();
   const double fca_flops = IterationFlops(FcaConfig(), kObs * kHistory, kAct, kBatch);
   const double bc_flops = IterationFlops(BcConfig(), kObs * kHistory, kAct, kBatch);
 
@@ -202,30 +259,35 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   out << "## Neural-network core vs PyTorch (Hopper sizes: in 10, act 3, batch 64, width 300)\n\n";
   if (o.torch) out << "PyTorch configurations tried (one run each):\n\n" << torch_table.ToMarkdown() << "\n";
   Table t({"iteration", "ours it/s (1 thread)", "PyTorch it/s (best config)", "speed-up", "ours GFLOP/s",
-           "fraction of GEMM rate", "GEMM MFLOP/iter"});
+           "fraction of GEMM rate", "fraction of FMA peak", "GEMM MFLOP/iter"});
   t.AddRow(
       {"FCA (D step + E/F step, bottleneck)", Format("%.0f [%.0f..%.0f]", fca, Min(ours_fca), Max(ours_fca)),
        o.torch
            ? Format("%.1f [%.1f..%.1f] (%s)", tf, Min(peer_fca), Max(peer_fca), best_fca.Describe().c_str())
            : "-",
        o.torch ? Format("%.2f", fca / tf) : "-", Format("%.1f", fca_gflops),
-       Format("%.2f", fca_gflops / gemm), Format("%.1f", fca_flops / 1e6)});
-  t.AddRow({"BC-OH (E/F step)", Format("%.0f [%.0f..%.0f]", bc, Min(ours_bc), Max(ours_bc)),
-            o.torch
-                ? Format("%.1f [%.1f..%.1f] (%s)", tb, Min(peer_bc), Max(peer_bc), best_bc.Describe().c_str())
-                : "-",
-            o.torch ? Format("%.2f", bc / tb) : "-", Format("%.1f", bc_gflops),
-            Format("%.2f", bc_gflops / gemm), Format("%.1f", bc_flops / 1e6)});
+       Format("%.2f", fca_gflops / gemm), Format("%.2f", fca_gflops / peak),
+       Format("%.1f", fca_flops / 1e6)});
+  t.AddRow(
+      {"BC-OH (E/F step)", Format("%.0f [%.0f..%.0f]", bc, Min(ours_bc), Max(ours_bc)),
+       o.torch ? Format("%.1f [%.1f..%.1f] (%s)", tb, Min(peer_bc), Max(peer_bc), best_bc.Describe().c_str())
+               : "-",
+       o.torch ? Format("%.2f", bc / tb) : "-", Format("%.1f", bc_gflops), Format("%.2f", bc_gflops / gemm),
+       Format("%.2f", bc_gflops / peak), Format("%.1f", bc_flops / 1e6)});
   out << t.ToMarkdown() << "\n";
-  out << Format("Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s\n\n", gemm);
+  out << Format(
+      "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The layer product nn::MatMul on "
+      "300x300 x 300x64: %.1f GFLOP/s. FMA peak (register-only chains): %.1f GFLOP/s.\n\n",
+      gemm, layer_gemm, peak);
   out << Format("Policy inference at batch 1 (E eval + F): ours p50 %.1f us, p99 %.1f us", p50, p99);
   if (o.torch)
     out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99,
                   best_infer.Describe().c_str());
   out << "\n\n";
   out << Format(
-      "RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f\n",
-      o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99);
+      "RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f peak_fraction=%.2f "
+      "infer_p99_us=%.1f\n",
+      o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, fca_gflops / peak, p99);
   return 0;
 }
 

@@ -161,7 +161,12 @@ TEST(RecordGraph, LockStepTopicsAreContiguousAndAnsweredOnce) {
     EXPECT_TRUE((e1 == e0 && s1 == s0 + 1) || (e1 == e0 + 1 && s1 == 0))
         << e0 << ":" << s0 << " -> " << e1 << ":" << s1;
   }
-  for (size_t i = 0; i + 1 < tap.observations.size(); ++i) EXPECT_EQ(answered[tap.observations[i]], 1) << i;
+  // Answered once each, from the first observation the tap heard answered (its two
+  // subscriptions connect one after the other).
+  size_t i0 = 0;
+  while (i0 < tap.observations.size() && answered.count(tap.observations[i0]) == 0) ++i0;
+  ASSERT_LT(i0 + 100, tap.observations.size());
+  for (size_t i = i0; i + 1 < tap.observations.size(); ++i) EXPECT_EQ(answered[tap.observations[i]], 1) << i;
 }
 
 TEST(RecordGraph, RecorderStoppedBySigintKeepsItsFinishedEpisodes) {

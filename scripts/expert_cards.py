@@ -15,14 +15,19 @@ BASELINES_1M = {"hopper": 1912.9, "walker2d": 2342.6, "half_cheetah": 1289.7, "r
 NOTES = {
     "hopper": "The gym-trained stage alone reached 1753.5 ± 1.6 (paper, 50 episodes) at 2M steps and "
               "1758.3 ± 2.9 (20 episodes) at 3M; the paper-protocol fine-tune lifted it over the row.",
-    "walker2d": "The gym-trained stage gave 2070.2 ± 21.3 under the paper protocol (50 episodes); the two "
-                "fine-tune stages lifted it to the value above, 93% of the row. Not reached with the compute "
-                "here; next: longer gym training or a larger policy.",
+    "walker2d": "Tried: 4M gym-protocol steps gave 2070.2 ± 21.3 under the paper protocol; two paper-protocol "
+                "fine-tunes of that (8M + 6M steps) 2256.6 ± 152.5. Shipped now: 12M gym-protocol steps alone, "
+                "2275.8 ± 28.6 (94% of the row), the steadiest of all. A paper-protocol fine-tune of it "
+                "(config/experts/walker2d_paper_finetune.yaml, 8M steps, experts/walker2d_finetune/) gave "
+                "2300.6 ± 320.8 over 50 episodes: a higher mean but one fall (min 700.5), so it is not shipped. "
+                "The row is not reached with the compute here.",
     "reacher": "Trained on gym's 50-step episodes, the expert oscillates in the paper protocol's 1000-step "
                "episodes (large spread). A paper-protocol fine-tune (config/experts/reacher_paper_finetune.yaml, "
                "2M steps, experts/reacher_finetune/) gave -15.8 ± 11.0 (50 episodes), and training from scratch "
                "under the paper protocol (config/experts/reacher_paper.yaml, 4M steps, experts/reacher_paper/) "
-               "-14.2 ± 11.8 with a worst episode of -75.7: neither reaches -10, so the gym-trained expert "
+               "-14.2 ± 11.8 with a worst episode of -75.7, and for 20M steps "
+               "(config/experts/reacher_paper_long.yaml, experts/reacher_paper_long/) -15.8 ± 22.3: most episodes "
+               "end near -3, a few oscillate (worst -97.1). None reaches -10, so the gym-trained expert "
                "(best under gym's protocol) stays shipped.",
     "humanoid": "3M steps only (compute budget of this session). TRPO is weak on Humanoid (Tianshou reports "
                 "810 at 1M steps); the paper's 4963 needs a much stronger expert.",
@@ -32,9 +37,6 @@ ORDER = ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]
 STAGES = {
     "hopper": [("hopper", "config/experts/hopper.yaml"),
                ("hopper_finetune", "config/experts/hopper_paper_finetune.yaml")],
-    "walker2d": [("walker2d", "config/experts/walker2d.yaml"),
-                 ("walker2d_finetune", "config/experts/walker2d_paper_finetune.yaml"),
-                 ("walker2d_finetune2", "config/experts/walker2d_paper_finetune2.yaml")],
 }
 
 

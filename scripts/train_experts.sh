@@ -19,7 +19,6 @@ cd "$COPYCAT_ROOT"
 stages() {
   case "$1" in
     hopper) echo "hopper:hopper hopper_finetune:hopper_paper_finetune" ;;
-    walker2d) echo "walker2d:walker2d walker2d_finetune:walker2d_paper_finetune walker2d_finetune2:walker2d_paper_finetune2" ;;
     *) echo "$1:$1" ;;
   esac
 }

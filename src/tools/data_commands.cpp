@@ -8,7 +8,6 @@
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
-#include "copycat/eval/evaluate.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
@@ -173,12 +172,8 @@ int RunPipeline(const std::vector<std::string>& argv) {
 
   // Evaluation episodes are seeded apart from the demonstrations (seed + 1000).
   const uint64_t eval_seed = seed + 1000;
-  const eval::Evaluation expert_eval =
-      eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
-  Table table({"method", "return (paper protocol)", "normalized return", "action predictability MSE",
-               "test loss a_t", "train it/s"});
-  table.AddRow({"expert (TRPO)", Format("%.1f ± %.1f", expert_eval.stats.mean, expert_eval.stats.std),
-                "1.000", Format("%.2e", eval::ActionPredictability(expert_eval, 300, seed)), "-", "-"});
+  experiment::ExpertComparison table(expert_path, episodes, eval_seed, /*predictability_seed=*/seed,
+                                     {"test loss a_t", "train it/s"});
   std::stringstream methods(args.Get("methods"));
   for (std::string m; std::getline(methods, m, ',');) {
     il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, args.GetInt("iterations"));
@@ -186,12 +181,7 @@ int RunPipeline(const std::vector<std::string>& argv) {
     const std::string ckpt = out + "/" + m + ".ckpt";
     std::cerr << "pipeline: training " << m << " (" << o.iterations << " iterations) ..." << std::endl;
     const il::TrainResult r = il::Train(demos, o, ckpt);
-    const eval::AveragedEvaluation ev =
-        eval::EvaluateAveraged(r.kept, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
-    table.AddRow({m, Format("%.1f (mean of %zu checkpoints)", ev.mean_return, r.kept.size()),
-                  Format("%.3f", experiment::NormalizedReturn(ev.mean_return, expert_eval.stats.mean)),
-                  Format("%.2e", eval::ActionPredictability(ev.per_checkpoint.back(), 300, seed)),
-                  Format("%.4f", r.final_test_bc), Format("%.0f", r.iterations_per_s)});
+    table.AddPolicy(m, r.kept, {Format("%.4f", r.final_test_bc), Format("%.0f", r.iterations_per_s)});
   }
   std::cout << Format(
                    "## %s: %lld demonstration transitions, %lld iterations per method, %d evaluation "

@@ -63,6 +63,28 @@ struct ExperimentOptions {
 // expert and a worse policy scores lower, as it does everywhere else.
 double NormalizedReturn(double policy_return, double expert_return);
 
+// The expert-vs-policies table `copycat pipeline` and trainer_node print: the expert's
+// return over `episodes` paper-protocol episodes (seeds MixSeed(eval_seed, e)), then per
+// trained policy the checkpoint-averaged return, normalized return and action
+// predictability (probe seeded with predictability_seed), plus any extra columns.
+class ExpertComparison {
+ public:
+  ExpertComparison(const std::string& expert_path, int episodes, uint64_t eval_seed,
+                   uint64_t predictability_seed, std::vector<std::string> extra_columns = {});
+  // `kept`: the trainer's kept checkpoints (il::TrainResult::kept), averaged as the paper.
+  void AddPolicy(const std::string& name, const std::vector<std::string>& kept,
+                 const std::vector<std::string>& extra = {});
+  std::string ToMarkdown() const;
+
+ private:
+  int episodes_;
+  uint64_t eval_seed_, predictability_seed_;
+  double expert_mean_ = 0;
+  size_t extra_ = 0;
+  std::vector<std::vector<std::string>> rows_;
+  std::vector<std::string> header_;
+};
+
 // The demonstration sizes of DESIGN §5 (the paper's appendix).
 int64_t DefaultTransitions(const std::string& robot);
 

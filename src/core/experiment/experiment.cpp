@@ -213,6 +213,42 @@ double NormalizedReturn(double policy_return, double expert_return) {
   return policy_return / expert_return;
 }
 
+ExpertComparison::ExpertComparison(const std::string& expert_path, int episodes, uint64_t eval_seed,
+                                   uint64_t predictability_seed, std::vector<std::string> extra_columns)
+    : episodes_(episodes), eval_seed_(eval_seed), predictability_seed_(predictability_seed) {
+  const eval::Evaluation expert =
+      eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
+  expert_mean_ = expert.stats.mean;
+  extra_ = extra_columns.size();
+  header_ = {"policy", "return (paper protocol)", "normalized return", "action predictability MSE"};
+  for (auto& c : extra_columns) header_.push_back(std::move(c));
+  std::vector<std::string> row = {
+      "expert (TRPO)", Format("%.1f ± %.1f", expert.stats.mean, expert.stats.std), "1.000",
+      Format("%.2e", eval::ActionPredictability(expert, 300, predictability_seed))};
+  row.resize(header_.size(), "-");
+  rows_.push_back(std::move(row));
+}
+
+void ExpertComparison::AddPolicy(const std::string& name, const std::vector<std::string>& kept,
+                                 const std::vector<std::string>& extra) {
+  COPYCAT_CHECK_ARG(extra.size() == extra_, "comparison row '", name, "' has ", extra.size(),
+                    " extra cells; the table has ", extra_);
+  const eval::AveragedEvaluation ev =
+      eval::EvaluateAveraged(kept, sim::Protocol::kPaper, episodes_, eval_seed_, 2, true);
+  std::vector<std::string> row = {
+      name, Format("%.1f (mean of %zu checkpoints)", ev.mean_return, kept.size()),
+      Format("%.3f", NormalizedReturn(ev.mean_return, expert_mean_)),
+      Format("%.2e", eval::ActionPredictability(ev.per_checkpoint.back(), 300, predictability_seed_))};
+  row.insert(row.end(), extra.begin(), extra.end());
+  rows_.push_back(std::move(row));
+}
+
+std::string ExpertComparison::ToMarkdown() const {
+  Table t(header_);
+  for (const auto& r : rows_) t.AddRow(r);
+  return t.ToMarkdown();
+}
+
 int64_t DefaultTransitions(const std::string& robot) {
   if (robot == "hopper" || robot == "walker2d") return 20000;
   if (robot == "humanoid") return 200000;

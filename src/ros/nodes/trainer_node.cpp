@@ -9,8 +9,6 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
-#include "copycat/common/table.h"
-#include "copycat/eval/evaluate.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -20,8 +18,6 @@
 
 namespace copycat_ros {
 namespace {
-
-using copycat::Format;
 
 // Waits (up to wait_s) until the bag is complete and readable: the recorder writes its
 // metadata when it closes the bag.
@@ -88,18 +84,11 @@ int Main() {
            out.c_str());
 
   if (episodes > 0) {
-    using copycat::sim::Protocol;
-    const auto expert = copycat::eval::EvaluateCheckpoint(copycat::rl::ShippedExpertPath(demos.env.robot),
-                                                          Protocol::kPaper, episodes, 1000, 2, true);
-    const auto policy = copycat::eval::EvaluateAveraged(r.kept, Protocol::kPaper, episodes, 1000, 2, true);
-    copycat::Table t({"policy", "return (paper protocol)", "normalized return", "action predictability MSE"});
-    t.AddRow({"expert", Format("%.1f ± %.1f", expert.stats.mean, expert.stats.std), "1.000",
-              Format("%.2e", copycat::eval::ActionPredictability(expert))});
-    t.AddRow({method, Format("%.1f (mean of %zu checkpoints)", policy.mean_return, r.kept.size()),
-              Format("%.3f", copycat::experiment::NormalizedReturn(policy.mean_return, expert.stats.mean)),
-              Format("%.2e", copycat::eval::ActionPredictability(policy.per_checkpoint.back()))});
+    copycat::experiment::ExpertComparison cmp(copycat::rl::ShippedExpertPath(demos.env.robot), episodes,
+                                              /*eval_seed=*/1000, /*predictability_seed=*/0);
+    cmp.AddPolicy(method, r.kept);
     std_msgs::String s;
-    s.data = t.ToMarkdown();
+    s.data = cmp.ToMarkdown();
     result.publish(s);
     ROS_INFO("trainer_node: evaluation (%d episodes, seed 1000)\n%s", episodes, s.data.c_str());
     ros::WallDuration(0.5).sleep();  // let latched subscribers receive it

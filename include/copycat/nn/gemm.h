@@ -14,10 +14,10 @@
 
 namespace copycat::nn {
 
-// *c = a * b, or *c += a * b with accumulate. *c is resized to (a.rows(), b.cols()).
-void MatMul(const Mat& a, const Mat& b, Mat* c, bool accumulate = false);
-// *c = a * b^T (or +=). *c is resized to (a.rows(), b.rows()).
-void MatMulTransB(const Mat& a, const Mat& b, Mat* c, bool accumulate = false);
+// *c = a * b; *c is resized to (a.rows(), b.cols()).
+void MatMul(const Mat& a, const Mat& b, Mat* c);
+// *c = a * b^T; *c is resized to (a.rows(), b.rows()).
+void MatMulTransB(const Mat& a, const Mat& b, Mat* c);
 // *c = a^T * b. *c is resized to (a.cols(), b.cols()); `scratch` holds transposed copies
 // (sized on first use: no allocation once shapes are steady).
 struct TransAScratch {

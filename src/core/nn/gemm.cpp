@@ -16,10 +16,10 @@ namespace copycat::nn {
 #if COPYCAT_OWN_GEMM
 namespace {
 
-// C(0:16*MV, 0:NR) (+)= A(0:16*MV, 0:K) * B(0:K, 0:NR), where B(k, j) = b[k * bsk + j * bsj]
+// C(0:16*MV, 0:NR) = A(0:16*MV, 0:K) * B(0:K, 0:NR), where B(k, j) = b[k * bsk + j * bsj]
 // (bsk = 1, bsj = ldb: B as stored; bsk = ldb, bsj = 1: B transposed). The last of the MV
 // row vectors is masked by `last` (rows beyond M are neither read nor written).
-template <int MV, int NR, bool kAccumulate>
+template <int MV, int NR>
 __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
                                      Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc,
                                      __mmask16 last) {
@@ -50,9 +50,7 @@ __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Inde
 #pragma GCC unroll 4
     for (int v = 0; v < MV; ++v) {
       const __mmask16 m = v == MV - 1 ? last : static_cast<__mmask16>(0xFFFF);
-      __m512 r = acc[v][j];
-      if (kAccumulate) r = _mm512_add_ps(r, _mm512_maskz_loadu_ps(m, cj + 16 * v));
-      _mm512_mask_storeu_ps(cj + 16 * v, m, r);
+      _mm512_mask_storeu_ps(cj + 16 * v, m, acc[v][j]);
     }
   }
 }
@@ -60,23 +58,22 @@ __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Inde
 using BlockFn = void (*)(Eigen::Index, const float*, Eigen::Index, const float*, Eigen::Index, Eigen::Index,
                          float*, Eigen::Index, __mmask16);
 
-template <int MV, bool kAccumulate, int... NR>
+template <int MV, int... NR>
 constexpr auto Blocks(std::integer_sequence<int, NR...>) {
-  return std::array<BlockFn, sizeof...(NR)>{&Block<MV, NR + 1, kAccumulate>...};
+  return std::array<BlockFn, sizeof...(NR)>{&Block<MV, NR + 1>...};
 }
 
 // A table of blocks for MV row vectors and 1..kMaxNr columns.
-template <int MV, int kMaxNr, bool kAccumulate>
+template <int MV, int kMaxNr>
 const std::array<BlockFn, kMaxNr>& BlockTable() {
-  static constexpr auto table = Blocks<MV, kAccumulate>(std::make_integer_sequence<int, kMaxNr>{});
+  static constexpr auto table = Blocks<MV>(std::make_integer_sequence<int, kMaxNr>{});
   return table;
 }
 
-template <bool kAccumulate>
 void Gemm(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
           Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
   if (M % 64 == 0) {  // e.g. a batch of 64 as rows: 64 x 6 blocks
-    const auto& blocks = BlockTable<4, 6, kAccumulate>();
+    const auto& blocks = BlockTable<4, 6>();
     for (Eigen::Index j0 = 0; j0 < N; j0 += 6) {
       const Eigen::Index nr = std::min<Eigen::Index>(6, N - j0);
       for (Eigen::Index i0 = 0; i0 < M; i0 += 64) {
@@ -85,9 +82,9 @@ void Gemm(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen:
     }
     return;
   }
-  const auto& blocks3 = BlockTable<3, 8, kAccumulate>();
-  const auto& blocks2 = BlockTable<2, 8, kAccumulate>();
-  const auto& blocks1 = BlockTable<1, 8, kAccumulate>();
+  const auto& blocks3 = BlockTable<3, 8>();
+  const auto& blocks2 = BlockTable<2, 8>();
+  const auto& blocks1 = BlockTable<1, 8>();
   for (Eigen::Index j0 = 0; j0 < N; j0 += 8) {
     const Eigen::Index nr = std::min<Eigen::Index>(8, N - j0);
     for (Eigen::Index i0 = 0; i0 < M; i0 += 48) {
@@ -100,47 +97,28 @@ void Gemm(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen:
   }
 }
 
-void Run(bool accumulate, Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda,
-         const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
-  if (accumulate) {
-    Gemm<true>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
-  } else {
-    Gemm<false>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
-  }
-}
-
 }  // namespace
 
 bool UsesOwnKernel(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
   return rows >= 16 && cols >= 8 && inner >= 8;
 }
 
-void MatMul(const Mat& a, const Mat& b, Mat* c, bool accumulate) {
-  if (!accumulate) EnsureShape(*c, a.rows(), b.cols());
+void MatMul(const Mat& a, const Mat& b, Mat* c) {
+  EnsureShape(*c, a.rows(), b.cols());
   if (!UsesOwnKernel(a.rows(), b.cols(), a.cols())) {
-    if (accumulate) {
-      c->noalias() += a * b;
-    } else {
-      c->noalias() = a * b;
-    }
+    c->noalias() = a * b;
     return;
   }
-  Run(accumulate, a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(),
-      c->rows());
+  Gemm(a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), c->rows());
 }
 
-void MatMulTransB(const Mat& a, const Mat& b, Mat* c, bool accumulate) {
-  if (!accumulate) EnsureShape(*c, a.rows(), b.rows());
+void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
+  EnsureShape(*c, a.rows(), b.rows());
   if (!UsesOwnKernel(a.rows(), b.rows(), a.cols())) {
-    if (accumulate) {
-      c->noalias() += a * b.transpose();
-    } else {
-      c->noalias() = a * b.transpose();
-    }
+    c->noalias() = a * b.transpose();
     return;
   }
-  Run(accumulate, a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(),
-      c->rows());
+  Gemm(a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(), c->rows());
 }
 
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
@@ -153,8 +131,8 @@ void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
   EnsureShape(scratch->bt, b.cols(), b.rows());
   EnsureShape(scratch->ct, b.cols(), a.cols());
   scratch->bt = b.transpose();
-  Run(false, b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(),
-      scratch->ct.data(), scratch->ct.rows());
+  Gemm(b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(),
+       scratch->ct.data(), scratch->ct.rows());
   *c = scratch->ct.transpose();
 }
 
@@ -162,22 +140,14 @@ void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
 
 bool UsesOwnKernel(Eigen::Index, Eigen::Index, Eigen::Index) { return false; }
 
-void MatMul(const Mat& a, const Mat& b, Mat* c, bool accumulate) {
-  if (accumulate) {
-    c->noalias() += a * b;
-  } else {
-    EnsureShape(*c, a.rows(), b.cols());
-    c->noalias() = a * b;
-  }
+void MatMul(const Mat& a, const Mat& b, Mat* c) {
+  EnsureShape(*c, a.rows(), b.cols());
+  c->noalias() = a * b;
 }
 
-void MatMulTransB(const Mat& a, const Mat& b, Mat* c, bool accumulate) {
-  if (accumulate) {
-    c->noalias() += a * b.transpose();
-  } else {
-    EnsureShape(*c, a.rows(), b.rows());
-    c->noalias() = a * b.transpose();
-  }
+void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
+  EnsureShape(*c, a.rows(), b.rows());
+  c->noalias() = a * b.transpose();
 }
 
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch*) {

@@ -35,21 +35,15 @@ void ExpectNear(const Mat& got, const MatD& want, Eigen::Index inner, const std:
 void CheckShape(int m, int n, int k) {
   const std::string shape =
       std::to_string(m) + "x" + std::to_string(n) + " (inner " + std::to_string(k) + ")";
-  const Mat a = RandomMat(m, k, 1), b = RandomMat(k, n, 2), bt = RandomMat(n, k, 3), c0 = RandomMat(m, n, 4);
-  const MatD ad = a.cast<double>(), bd = b.cast<double>(), btd = bt.cast<double>(), c0d = c0.cast<double>();
+  const Mat a = RandomMat(m, k, 1), b = RandomMat(k, n, 2), bt = RandomMat(n, k, 3);
+  const MatD ad = a.cast<double>(), bd = b.cast<double>(), btd = bt.cast<double>();
 
   Mat c(1, 1);  // wrong shape on purpose: resized
   MatMul(a, b, &c);
   ExpectNear(c, ad * bd, k, "A B " + shape);
-  c = c0;
-  MatMul(a, b, &c, /*accumulate=*/true);
-  ExpectNear(c, c0d + ad * bd, k, "C + A B " + shape);
 
   MatMulTransB(a, bt, &c);
   ExpectNear(c, ad * btd.transpose(), k, "A B^T " + shape);
-  c = c0;
-  MatMulTransB(a, bt, &c, /*accumulate=*/true);
-  ExpectNear(c, c0d + ad * btd.transpose(), k, "C + A B^T " + shape);
 
   // A^T B with A k x m: C is m x n.
   const Mat at = RandomMat(k, m, 5);

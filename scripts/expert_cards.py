@@ -29,11 +29,11 @@ NOTES = {
                "(config/experts/reacher_paper_long.yaml, experts/reacher_paper_long/) -15.8 ± 22.3: most episodes "
                "end near -3, a few oscillate (worst -97.1). None reaches -10, so the gym-trained expert "
                "(best under gym's protocol) stays shipped.",
-    "humanoid": "Trained for 3M steps first (paper protocol 1475.6 ± 433.0), then resumed to 12M: every "
-                "paper-protocol episode now survives its 2,500 steps, but at 3047.7 the return is 61% of the "
-                "paper's 4963 (the rest is forward speed). Not reached with the compute here; the curve was "
-                "still rising at 12M (training batch 5,600-6,100), so a longer run is the next step "
-                "(`copycat train-expert --env humanoid --resume --total-steps N`).",
+    "humanoid": "Trained for 3M steps first (paper protocol 1475.6 ± 433.0), resumed to 12M (3047.7 ± 31.2: "
+                "every paper-protocol episode survives its 2,500 steps), then to 16M: 3179.6 ± 254.6 with one "
+                "fall in 50 (min 1556.3), shipped for the higher mean; 64% of the paper's 4963, the rest is "
+                "forward speed. Not reached with the compute here; the curve is still rising, so the next step "
+                "is a longer resumed run (`copycat train-expert --env humanoid --resume --total-steps N`).",
 }
 ORDER = ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]
 # Training stages behind each shipped expert (experts/<robot>/expert.ckpt): directory and config.

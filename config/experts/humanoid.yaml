@@ -7,7 +7,7 @@ trpo:
   num_envs: 16
   threads: 2
   steps_per_iteration: 4096
-  total_env_steps: 12000000
+  total_env_steps: 16000000
   gamma: 0.99
   lambda: 0.98
   max_kl: 0.02

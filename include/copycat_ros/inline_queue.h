@@ -11,14 +11,18 @@
 
 #include <ros/callback_queue_interface.h>
 
+#include <thread>
+
 namespace copycat_ros {
 
 class InlineCallbackQueue : public ros::CallbackQueueInterface {
  public:
   void addCallback(const ros::CallbackInterfacePtr& callback, uint64_t /*owner_id*/) override {
-    // A subscription's queue entry is always ready; TryAgain only comes from entries that
-    // wait on something else (none are queued here).
-    if (callback->ready()) callback->call();
+    // TryAgain: another thread is inside this subscription's callback right now (two
+    // publishers delivering at once); wait for it rather than leave the message queued
+    // until the next delivery. The same thread re-entering is not refused (recursive lock).
+    while (callback->ready() && callback->call() == ros::CallbackInterface::TryAgain)
+      std::this_thread::yield();
   }
   void removeByID(uint64_t /*owner_id*/) override {}
 };

@@ -21,14 +21,14 @@ NOTES = {
                 "(config/experts/walker2d_paper_finetune.yaml, 8M steps, experts/walker2d_finetune/) gave "
                 "2300.6 ± 320.8 over 50 episodes: a higher mean but one fall (min 700.5), so it is not shipped. "
                 "The row is not reached with the compute here.",
-    "reacher": "Trained on gym's 50-step episodes, the expert oscillates in the paper protocol's 1000-step "
-               "episodes (large spread). A paper-protocol fine-tune (config/experts/reacher_paper_finetune.yaml, "
-               "2M steps, experts/reacher_finetune/) gave -15.8 ± 11.0 (50 episodes), and training from scratch "
-               "under the paper protocol (config/experts/reacher_paper.yaml, 4M steps, experts/reacher_paper/) "
-               "-14.2 ± 11.8 with a worst episode of -75.7, and for 20M steps "
-               "(config/experts/reacher_paper_long.yaml, experts/reacher_paper_long/) -15.8 ± 22.3: most episodes "
-               "end near -3, a few oscillate (worst -97.1). None reaches -10, so the gym-trained expert "
-               "(best under gym's protocol) stays shipped.",
+    "reacher": "Trained at gym's frame skip in 500-step episodes (the paper protocol's 1000 physics steps; "
+               "`env.max_episode_steps: 500` in the config). Tried before, all short of the row: gym's 50-step "
+               "episodes (1M steps) -15.7 ± 10.8, a paper-protocol fine-tune of that (2M) -15.8 ± 11.0, training "
+               "under the paper protocol from scratch for 4M steps -14.2 ± 11.8 and for 20M -15.8 ± 22.3. Rolling "
+               "those out showed why: trained to reach within 50 steps, the expert settles 1-10 cm from the "
+               "target (or folded at the elbow limit) with a zero action and stays there for the rest of the "
+               "1000 steps; from scratch at frame skip 1 some episodes also flail at the elbow limit. In "
+               "500-step episodes holding the target pays, and the settled distance is 1-2 mm.",
     "humanoid": "Trained for 3M steps first (paper protocol 1475.6 ± 433.0), resumed to 12M (3047.7 ± 31.2: "
                 "every paper-protocol episode survives its 2,500 steps), then to 16M: 3179.6 ± 254.6 with one "
                 "fall in 50 (min 1556.3), shipped for the higher mean; 64% of the paper's 4963, the rest is "

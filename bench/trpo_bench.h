@@ -7,9 +7,8 @@
 namespace copycat::bench {
 
 struct TrpoBenchOptions {
-  double max_minutes = 20;  // training budget
-  int eval_every = 10;      // iterations between paper-protocol evaluations
-  int eval_episodes = 5;
+  double max_minutes = 15;    // wall-time budget (the goal), checks included
+  int confirm_episodes = 50;  // a snapshot counts once its mean over this many episodes is at the row
 };
 
 // Ends with `RESULT trpo_env_steps_per_s=<x> hopper_minutes_to_paper_row=<y>` (y = -1 if

@@ -49,10 +49,7 @@ std::string Eta(double seconds) {
 
 namespace {
 
-// Model selection: a short deterministic paper-protocol check (5 episodes, seed 999).
-double PaperReturn(rl::Trpo& trpo) {
-  return eval::EvaluatePolicy(trpo.policy(), trpo.options().env.robot, sim::Protocol::kPaper, 5, 999).mean;
-}
+double PaperReturn(rl::Trpo& trpo) { return eval::SelectionReturn(trpo.policy(), trpo.options().env.robot); }
 
 double ReadBest(const std::string& path) {
   std::ifstream in(path);
@@ -128,7 +125,7 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
     if (s.iteration % trpo->options().checkpoint_every == 0) {
       trpo->SaveCheckpoint(state);
       trpo->SaveExpert(last);
-      // Keep the best snapshot by a short paper-protocol evaluation (5 episodes, seed 999).
+      // Keep the best snapshot by the short paper-protocol check.
       const double score = PaperReturn(*trpo);
       if (score > best) {
         best = score;

@@ -31,6 +31,10 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
 ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
                            int episodes, uint64_t seed);
 
+// The short check expert training keeps its best snapshot by (`copycat train-expert`,
+// `copycat bench trpo`): the deterministic paper-protocol return over 5 episodes, seed 999.
+double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot);
+
 // The paper's final reward: the mean over the last checkpoints of a training run of each one's
 // mean return (episodes seeded alike for each). `per_checkpoint` keeps every evaluation.
 struct AveragedEvaluation {

@@ -83,6 +83,10 @@ ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot,
       RunEpisodes(env, episodes, seed, 1, [&] { return std::make_unique<PolicyRefActor>(policy); }));
 }
 
+double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
+  return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 5, 999).mean;
+}
+
 std::unique_ptr<Actor> MakeActor(const std::string& path) {
   const nn::Checkpoint c = nn::Checkpoint::Load(path);
   if (c.kind == "expert/trpo") return std::make_unique<ExpertActor>(path);

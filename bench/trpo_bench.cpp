@@ -80,18 +80,18 @@ int RunTrpoBench(const TrpoBenchOptions& o, std::ostream& out, std::ostream& log
       << "Stage 1: config/experts/hopper.yaml (gym protocol); stage 2:\n"
       << "config/experts/hopper_paper_finetune.yaml from stage 1's policy. At every checkpoint\n"
       << "the 5-episode paper-protocol check train-expert selects by; a check at the row is\n"
-      << Format("confirmed over %d episodes (seed 0, as the expert cards). Wall time includes the checks.\n\n",
-                o.confirm_episodes)
+      << Format(
+             "confirmed over %d episodes (seed 0, as the expert cards). Wall time includes the checks.\n\n",
+             o.confirm_episodes)
       << curve.ToMarkdown() << "\n"
       << Format("Reference: OpenAI Baselines trpo_mpi, Hopper-v2 at 1M steps: %.0f (gym protocol).\n",
                 kBaselinesHopper1M)
       << Format("Paper RL-expert row (paper protocol): %.0f; %s (%lld env steps, %.2f min of training).\n\n",
                 kPaperHopperRow,
-                minutes_to_row < 0
-                    ? Format("not reached within %.0f min", o.max_minutes).c_str()
-                    : Format("reached after %.2f min of wall time: %.1f over %d episodes", minutes_to_row,
-                             confirmed, o.confirm_episodes)
-                          .c_str(),
+                minutes_to_row < 0 ? Format("not reached within %.0f min", o.max_minutes).c_str()
+                                   : Format("reached after %.2f min of wall time: %.1f over %d episodes",
+                                            minutes_to_row, confirmed, o.confirm_episodes)
+                                         .c_str(),
                 static_cast<long long>(steps), train_s / 60)
       << Format("RESULT trpo_env_steps_per_s=%.0f hopper_minutes_to_paper_row=%.2f\n", sps, minutes_to_row);
   return 0;

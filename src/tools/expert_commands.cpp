@@ -12,6 +12,7 @@
 #include "cli_args.h"
 #include "commands.h"
 #include "copycat/common/check.h"
+#include "copycat/common/json.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
@@ -193,12 +194,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
       static_cast<int>(args.GetInt("threads")), args.Has("predictability"));
   const eval::Evaluation& ev = averaged.per_checkpoint.back();
   const std::string& robot = ev.robot;
-  std::string extra_json, extra_cell = "-";
-  if (args.Has("predictability")) {
-    const double mse = eval::ActionPredictability(ev, 300, seed);
-    extra_json = Format(", \"action_predictability_mse\": %.6f", mse);
-    extra_cell = Format("%.5f", mse);
-  }
+  const double predictability =
+      args.Has("predictability") ? eval::ActionPredictability(ev, 300, seed) : std::nan("");
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");
@@ -207,24 +204,25 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   if (paths.size() > 1) {
     s.mean = averaged.mean_return;
     s.std = averaged.std_over_checkpoints;
-    s.min = s.max = std::nan("");
+    s.min = s.max = s.mean_forward_speed = std::nan("");
   }
   if (args.Has("json")) {
-    std::cout << Format(
-        "{\"policy\": \"%s\", \"robot\": \"%s\", \"protocol\": \"%s\", \"episodes\": %d, "
-        "\"checkpoints\": %zu, "
-        "\"seed\": %llu, \"mean_return\": %.4f, \"std_return\": %.4f, \"min_return\": %.4f, "
-        "\"max_return\": %.4f, \"mean_length\": %.1f%s}\n",
-        path.c_str(), robot.c_str(), args.Get("protocol").c_str(), episodes, paths.size(),
-        static_cast<unsigned long long>(seed), s.mean, s.std, s.min, s.max, s.mean_length,
-        extra_json.c_str());
+    JsonObject j;
+    j.Add("policy", path).Add("robot", robot).Add("protocol", args.Get("protocol")).Add("episodes", episodes);
+    j.Add("checkpoints", static_cast<int64_t>(paths.size())).Add("seed", static_cast<int64_t>(seed));
+    j.Add("mean_return", s.mean).Add("std_return", s.std).Add("min_return", s.min).Add("max_return", s.max);
+    j.Add("mean_length", s.mean_length).Add("mean_forward_speed", s.mean_forward_speed);
+    if (args.Has("predictability")) j.Add("action_predictability_mse", predictability);
+    std::cout << j.Finish() << "\n";
   } else {
     Table t({"policy", "robot", "protocol", "episodes", "checkpoints",
              paths.size() > 1 ? "return mean ± std over checkpoints" : "return mean ± std", "min..max",
-             "mean length", "action predictability MSE"});
+             "mean length", "forward speed (m/s)", "action predictability MSE"});
     t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes), std::to_string(paths.size()),
               Format("%.1f ± %.1f", s.mean, s.std), Format("%.1f..%.1f", s.min, s.max),
-              Format("%.0f", s.mean_length), extra_cell});
+              Format("%.0f", s.mean_length),
+              std::isnan(s.mean_forward_speed) ? "-" : Format("%.3f", s.mean_forward_speed),
+              std::isnan(predictability) ? "-" : Format("%.5f", predictability)});
     std::cout << t.ToMarkdown();
   }
   return 0;

@@ -1,7 +1,9 @@
 // The `copycat` executable end to end: exit codes, stdout/stderr separation, messages.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -103,6 +105,16 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_EQ(r.out.rfind("{\"policy\"", 0), 0u) << r.out;
   EXPECT_NE(r.out.find("\"robot\": \"hopper\""), std::string::npos);
   EXPECT_NE(r.out.find("\"action_predictability_mse\": "), std::string::npos) << r.out;
+  // Valid JSON (yaml-cpp reads JSON): a locomotion robot reports a finite forward speed.
+  const YAML::Node j = YAML::Load(r.out);
+  EXPECT_EQ(j["episodes"].as<int>(), 2);
+  EXPECT_TRUE(std::isfinite(j["mean_forward_speed"].as<double>())) << r.out;
+  EXPECT_TRUE(std::isfinite(j["action_predictability_mse"].as<double>())) << r.out;
+  // Reacher does not travel: null, not a bare nan.
+  r = Copycat("evaluate --policy " + std::string(COPYCAT_SOURCE_DIR) +
+              "/experts/reacher/expert.ckpt --episodes 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(YAML::Load(r.out)["mean_forward_speed"].IsNull()) << r.out;
   // Bad inputs: an unknown method, a missing bag, an expert for another robot.
   r = Copycat("train --method gail --demos " + dir + "/d.bag");
   EXPECT_NE(r.err.find("config/methods/gail.yaml"), std::string::npos) << r.err;

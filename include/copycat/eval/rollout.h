@@ -24,6 +24,7 @@ struct EpisodeResult {
   double episode_return = 0;
   int length = 0;
   bool terminated = false;
+  double forward_speed = 0;  // m/s along the robot's forward axis over the episode (NaN: Reacher)
   Eigen::MatrixXd actions;  // act_dim x length: what the actor output, when recorded
 };
 
@@ -33,6 +34,7 @@ std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes,
 
 struct ReturnStats {
   double mean = 0, std = 0, min = 0, max = 0, mean_length = 0;
+  double mean_forward_speed = 0;  // over episodes; NaN for Reacher
 };
 ReturnStats Summarize(const std::vector<EpisodeResult>& results);
 

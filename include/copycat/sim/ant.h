@@ -23,6 +23,7 @@ class AntTask : public Task {
   AntTask();
   void Bind(const mjModel& m) override;
   void ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const override;
+  double ForwardPosition(const mjModel& m, const mjData& d) const override;
   double BeforeStep(const mjModel& m, const mjData& d, const double* action) const override;
   double Reward(const mjModel& m, const mjData& d, const double* action, double before,
                 double dt) const override;

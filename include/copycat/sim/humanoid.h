@@ -24,6 +24,7 @@ class HumanoidTask : public Task {
  public:
   HumanoidTask();
   void ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const override;
+  double ForwardPosition(const mjModel& m, const mjData& d) const override;
   double BeforeStep(const mjModel& m, const mjData& d, const double* action) const override;
   double Reward(const mjModel& m, const mjData& d, const double* action, double before,
                 double dt) const override;

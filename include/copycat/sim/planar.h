@@ -28,6 +28,7 @@ class PlanarTask : public Task {
   PlanarTask(RobotSpec spec, PlanarParams params) : Task(std::move(spec)), params_(params) {}
 
   void ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const override;
+  double ForwardPosition(const mjModel& m, const mjData& d) const override;
   double BeforeStep(const mjModel& m, const mjData& d, const double* action) const override;
   double Reward(const mjModel& m, const mjData& d, const double* action, double before,
                 double dt) const override;

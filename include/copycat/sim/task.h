@@ -48,6 +48,10 @@ class Task {
   virtual double Reward(const mjModel& m, const mjData& d, const double* action, double before,
                         double dt) const = 0;
 
+  // Where the robot is along its forward axis: what the forward reward differentiates (for
+  // reporting speed). NaN for a robot that does not travel (Reacher).
+  virtual double ForwardPosition(const mjModel& m, const mjData& d) const;
+
   // False ends the episode (gym's `done = not healthy`).
   virtual bool Healthy(const mjModel& m, const mjData& d) const = 0;
 

@@ -19,6 +19,7 @@ std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episo
     for (int e = begin; e < end; ++e) {
       env.Reset(MixSeed(seed, static_cast<uint64_t>(e)));
       actor->BeginEpisode(env);
+      const double start_x = env.task().ForwardPosition(*env.model(), *env.data());
       EpisodeResult& r = results[e];
       if (record_actions) r.actions.resize(env.action_dim(), env.timing().max_episode_steps);
       for (;;) {
@@ -30,6 +31,8 @@ std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episo
         ++r.length;
         if (s.done()) {
           r.terminated = s.terminated;
+          r.forward_speed = (env.task().ForwardPosition(*env.model(), *env.data()) - start_x) /
+                            (r.length * env.timing().dt_s);
           if (record_actions) r.actions.conservativeResize(Eigen::NoChange, r.length);
           break;
         }
@@ -46,11 +49,13 @@ ReturnStats Summarize(const std::vector<EpisodeResult>& results) {
   for (const auto& r : results) {
     s.mean += r.episode_return;
     s.mean_length += r.length;
+    s.mean_forward_speed += r.forward_speed;
     s.min = std::min(s.min, r.episode_return);
     s.max = std::max(s.max, r.episode_return);
   }
   s.mean /= results.size();
   s.mean_length /= results.size();
+  s.mean_forward_speed /= results.size();
   for (const auto& r : results) s.std += (r.episode_return - s.mean) * (r.episode_return - s.mean);
   s.std = std::sqrt(s.std / results.size());
   return s;

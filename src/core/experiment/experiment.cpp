@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "copycat/common/check.h"
+#include "copycat/common/json.h"
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
@@ -36,36 +37,6 @@ std::string ReadFile(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
-
-// Flat JSON objects through the records' field lists.
-class JsonWriter {
- public:
-  void operator()(const char* key, const std::string& v) {
-    Key(key);
-    out_ += '"';
-    for (char c : v) {
-      if (c == '"' || c == '\\') out_ += '\\';
-      out_ += c;
-    }
-    out_ += '"';
-  }
-  void operator()(const char* key, const int64_t& v) {
-    Key(key);
-    out_ += std::to_string(v);
-  }
-  void operator()(const char* key, const double& v) {
-    Key(key);
-    out_ += std::isfinite(v) ? Format("%.10g", v) : "null";
-  }
-  std::string Finish() { return out_ + "}"; }
-
- private:
-  void Key(const char* key) {
-    out_ += out_.empty() ? "{" : ", ";
-    out_ += StrCat("\"", key, "\": ");
-  }
-  std::string out_;
-};
 
 class JsonReader {
  public:
@@ -101,7 +72,7 @@ class JsonReader {
 
 template <typename T>
 std::string Json(const T& r) {
-  JsonWriter w;
+  JsonObject w;
   T::Fields(r, w);
   return w.Finish();
 }

@@ -39,8 +39,10 @@ void AntTask::ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const {
   for (int i = 0; i < m.nv; ++i) d.qvel[i] += 0.1 * rng.Normal();
 }
 
-double AntTask::BeforeStep(const mjModel&, const mjData& d, const double*) const {
-  return d.xpos[3 * torso_];
+double AntTask::ForwardPosition(const mjModel&, const mjData& d) const { return d.xpos[3 * torso_]; }
+
+double AntTask::BeforeStep(const mjModel& m, const mjData& d, const double*) const {
+  return ForwardPosition(m, d);
 }
 
 double AntTask::Reward(const mjModel& m, const mjData& d, const double* action, double before,

@@ -42,8 +42,10 @@ void HumanoidTask::ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const 
   for (int i = 0; i < m.nv; ++i) d.qvel[i] += rng.Uniform(-0.01, 0.01);
 }
 
+double HumanoidTask::ForwardPosition(const mjModel& m, const mjData& d) const { return CenterOfMassX(m, d); }
+
 double HumanoidTask::BeforeStep(const mjModel& m, const mjData& d, const double*) const {
-  return CenterOfMassX(m, d);
+  return ForwardPosition(m, d);
 }
 
 double HumanoidTask::Reward(const mjModel& m, const mjData& d, const double*, double before,

@@ -30,7 +30,11 @@ void PlanarTask::ApplyResetNoise(const mjModel& m, mjData& d, Rng& rng) const {
   }
 }
 
-double PlanarTask::BeforeStep(const mjModel&, const mjData& d, const double*) const { return d.qpos[0]; }
+double PlanarTask::ForwardPosition(const mjModel&, const mjData& d) const { return d.qpos[0]; }
+
+double PlanarTask::BeforeStep(const mjModel& m, const mjData& d, const double*) const {
+  return ForwardPosition(m, d);
+}
 
 double PlanarTask::Reward(const mjModel& m, const mjData& d, const double* action, double before,
                           double dt) const {

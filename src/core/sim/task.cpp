@@ -17,6 +17,8 @@ void Task::Bind(const mjModel& m) {
                     " nv=", spec_.nv, " nu=", spec_.nu);
 }
 
+double Task::ForwardPosition(const mjModel&, const mjData&) const { return std::nan(""); }
+
 int Task::BodyId(const mjModel& m, const char* name) const {
   const int id = mj_name2id(&m, mjOBJ_BODY, name);
   COPYCAT_CHECK_ARG(id >= 0, spec_.name, ": model has no body named '", name, "'");

@@ -47,6 +47,7 @@ struct Expected {
   double reward = 0;
   bool terminated = false;
   std::vector<double> obs;
+  double forward_position = std::nan("");  // what the forward reward differentiates
 };
 
 Expected Compute(const std::string& robot, const mjModel& m, const mjData& d, const Snapshot& before,
@@ -57,6 +58,7 @@ Expected Compute(const std::string& robot, const mjModel& m, const mjData& d, co
   if (robot == "hopper" || robot == "walker2d" || robot == "half_cheetah") {
     const bool cheetah = robot == "half_cheetah";
     const double fwd = (qp[0] - before.qpos[0]) / dt;
+    e.forward_position = qp[0];
     e.reward = cheetah ? fwd - 0.1 * Sq(a) : fwd + 1.0 - 1e-3 * Sq(a);
     for (int i = 1; i < m.nq; ++i) e.obs.push_back(qp[i]);
     for (int i = 0; i < m.nv; ++i) e.obs.push_back(cheetah ? qv[i] : Clip(qv[i], -10, 10));
@@ -73,6 +75,7 @@ Expected Compute(const std::string& robot, const mjModel& m, const mjData& d, co
     double contact = 0;
     for (int i = 0; i < 6 * m.nbody; ++i) contact += std::pow(Clip(d.cfrc_ext[i], -1, 1), 2);
     e.reward = (d.xpos[3 * torso] - before.xpos[3 * torso]) / dt + 1.0 - 0.5 * Sq(a) - 5e-4 * contact;
+    e.forward_position = d.xpos[3 * torso];
     bool finite = true;
     for (int i = 0; i < m.nq; ++i) finite = finite && std::isfinite(qp[i]);
     for (int i = 0; i < m.nv; ++i) finite = finite && std::isfinite(qv[i]);
@@ -87,6 +90,7 @@ Expected Compute(const std::string& robot, const mjModel& m, const mjData& d, co
     e.reward = 1.25 * (ComX(m, d.xipos) - ComX(m, before.xipos.data())) / dt + 5.0 - 0.1 * ctrl -
                std::min(5e-7 * contact, 10.0);
     e.terminated = !(qp[2] > 1.0 && qp[2] < 2.0);
+    e.forward_position = ComX(m, d.xipos);
     for (int i = 2; i < m.nq; ++i) e.obs.push_back(qp[i]);
     for (int i = 0; i < m.nv; ++i) e.obs.push_back(qv[i]);
     for (int i = 0; i < 10 * m.nbody; ++i) e.obs.push_back(d.cinert[i]);
@@ -136,6 +140,12 @@ TEST_P(GymSemanticsTest, RewardTerminationAndObservationMatchTheSpec) {
       const Expected e = Compute(robot, m, *env.data(), before, a, m.opt.timestep * skip);
       ASSERT_NEAR(r.reward, e.reward * scale, 1e-9 * (1 + std::fabs(e.reward))) << robot << " step " << t;
       ASSERT_EQ(r.terminated, e.terminated) << robot << " step " << t;
+      const double forward = env.task().ForwardPosition(m, *env.data());
+      if (std::isnan(e.forward_position)) {
+        ASSERT_TRUE(std::isnan(forward)) << robot;
+      } else {
+        ASSERT_NEAR(forward, e.forward_position, 1e-12) << robot << " step " << t;
+      }
       terminations += r.terminated;
       const std::vector<double> full = env.Observe(ObsMode::kFull);
       ASSERT_EQ(full.size(), e.obs.size());

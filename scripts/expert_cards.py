@@ -13,8 +13,11 @@ PAPER_ROW = {"ant": 2348, "hopper": 1780, "humanoid": 4963, "reacher": -10, "wal
              "half_cheetah": 1336}
 BASELINES_1M = {"hopper": 1912.9, "walker2d": 2342.6, "half_cheetah": 1289.7, "reacher": -4.82}
 NOTES = {
-    "hopper": "The gym-trained stage alone reached 1753.5 ± 1.6 (paper, 50 episodes) at 2M steps and "
-              "1758.3 ± 2.9 (20 episodes) at 3M; the paper-protocol fine-tune lifted it over the row.",
+    "hopper": "Trained under the paper protocol from scratch. Tried before: a gym-protocol expert (3M steps; "
+              "paper protocol 1753.5 ± 1.6 at 2M steps, 1758.3 ± 2.9 at 3M) fine-tuned under the paper protocol "
+              "for 6M steps, which reached 1785.5 ± 43.9 once (best snapshot) and plateaued at 1740-1770 when "
+              "`copycat bench trpo` timed it again. Trained at frame skip 1 from the start, the 5-episode check "
+              "passed the row after about 10M steps.",
     "walker2d": "Tried: 4M gym-protocol steps gave 2070.2 ± 21.3 under the paper protocol; two paper-protocol "
                 "fine-tunes of that (8M + 6M steps) 2256.6 ± 152.5. Shipped now: 12M gym-protocol steps alone, "
                 "2275.8 ± 28.6 (94% of the row), the steadiest of all. A paper-protocol fine-tune of it "
@@ -46,8 +49,6 @@ NOTES = {
 ORDER = ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]
 # Training stages behind each shipped expert (experts/<robot>/expert.ckpt): directory and config.
 STAGES = {
-    "hopper": [("hopper", "config/experts/hopper.yaml"),
-               ("hopper_finetune", "config/experts/hopper_paper_finetune.yaml")],
 }
 
 

@@ -18,7 +18,6 @@ cd "$COPYCAT_ROOT"
 
 stages() {
   case "$1" in
-    hopper) echo "hopper:hopper hopper_finetune:hopper_paper_finetune" ;;
     *) echo "$1:$1" ;;
   esac
 }

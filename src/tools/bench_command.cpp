@@ -17,7 +17,8 @@ int RunBench(const std::vector<std::string>& argv) {
       "bench",
       "Runs a benchmark. Names: envs (wrapper vs raw mj_step, vectorised speed-up),\n"
       "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction),\n"
-      "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row),\n"
+      "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row; gym-protocol curves vs\n"
+      "Baselines),\n"
       "ros (the control loop: lock-step and 1 kHz real time, two processes and one; reaction times).\n"
       "Progress goes to stderr; tables and the final RESULT line to stdout.",
       {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
@@ -25,6 +26,8 @@ int RunBench(const std::vector<std::string>& argv) {
        {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
        {"robots", "comma-separated robots (default: all)", true, ""},
        {"seed", "random seed", true, "0"},
+       {"gym-steps", "trpo: env steps of each gym-protocol curve (0: skip them)", true, "1000000"},
+       {"minutes", "trpo: wall-time budget for the Hopper recipe", true, "15"},
        {"realtime-priority", "ros: SCHED_FIFO priority of the sims and policies (0: normal)", true, "0"}});
   args.Parse(argv);
   if (args.help() || args.positional().empty()) {
@@ -49,6 +52,8 @@ int RunBench(const std::vector<std::string>& argv) {
   }
   if (name == "trpo") {
     bench::TrpoBenchOptions o;
+    if (args.Has("gym-steps")) o.gym_curve_steps = args.GetInt("gym-steps");
+    if (args.Has("minutes")) o.max_minutes = args.GetDouble("minutes");
     return bench::RunTrpoBench(o, std::cout, std::cerr);
   }
   if (name == "train") {

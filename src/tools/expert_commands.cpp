@@ -66,7 +66,8 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
             "Trains a TRPO expert on the full state of a robot. Reads config/experts/<robot>.yaml\n"
             "(or --config), writes <out>/state.ckpt every checkpoint_every iterations,\n"
             "<out>/last.ckpt (latest policy), <out>/expert.ckpt (the snapshot with the best\n"
-            "5-episode paper-protocol return, checked at every checkpoint), <out>/curve.csv and\n"
+            "5-episode paper-protocol return, checked at every checkpoint; at the end, the final\n"
+            "policy instead if it does better over 20 episodes), <out>/curve.csv and\n"
             "<out>/curve.png (matplotlib).\n"
             "--resume continues from <out>/state.ckpt bit for bit.",
             {{"env", "robot name", true, ""},
@@ -150,8 +151,21 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   if (tty) std::cerr << "\n";
   trpo->SaveCheckpoint(state);
   trpo->SaveExpert(last);
-  if (PaperReturn(*trpo) > best || !FileExists(out + "/expert.ckpt")) {
-    trpo->SaveExpert(out + "/expert.ckpt");
+  // The final choice between the best-checked snapshot and the final policy, on more episodes.
+  const std::string expert = out + "/expert.ckpt";
+  const std::string& robot = trpo->options().env.robot;
+  if (!FileExists(expert)) {
+    trpo->SaveExpert(expert);
+  } else {
+    const double snapshot = eval::FinalSelectionReturn(rl::Expert::Load(expert)->policy(), robot);
+    const double final_policy = eval::FinalSelectionReturn(trpo->policy(), robot);
+    const bool replace = final_policy > snapshot;
+    if (replace) {
+      trpo->SaveExpert(expert);
+      std::ofstream(best_file, std::ios::trunc) << Format("%.17g\n", PaperReturn(*trpo));
+    }
+    std::cerr << Format("train-expert: 20-episode check: best snapshot %.1f, final policy %.1f; %s kept\n",
+                        snapshot, final_policy, replace ? "the final policy" : "the snapshot");
   }
   const std::string plot = DataRoot() + "/scripts/plot_curve.py";
   if (FileExists(plot)) {

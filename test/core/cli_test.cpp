@@ -5,8 +5,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -123,6 +126,55 @@ TEST(Cli, RecordTrainEvaluateChain) {
   r = Copycat("record --env walker2d --expert " + expert + " --out " + dir + "/w.bag");
   EXPECT_NE(r.err.find("is for 'hopper'"), std::string::npos) << r.err;
   EXPECT_EQ(r.code, 1);
+}
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(Cli, TrainExpertCheckpointsSelectsAndResumes) {
+  const std::string dir = ::testing::TempDir() + "/cli_train_expert";
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/tiny.yaml") << "trpo:\n"
+                                       "  env: {robot: reacher, protocol: gym}\n"
+                                       "  policy: {hidden: [8]}\n"
+                                       "  value_hidden: [8]\n"
+                                       "  num_envs: 2\n"
+                                       "  threads: 1\n"
+                                       "  steps_per_iteration: 200\n"
+                                       "  total_env_steps: 600\n"
+                                       "  checkpoint_every: 1\n";
+  const std::string out = dir + "/run";
+  CliRun r = Copycat("train-expert --config " + dir + "/tiny.yaml --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("trained reacher: 3 iterations, 600 env steps"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("20-episode check: best snapshot"), std::string::npos) << r.err;
+  for (const char* f : {"state.ckpt", "last.ckpt", "expert.ckpt", "best_paper_return.txt"}) {
+    EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << f;
+  }
+  std::vector<std::string> curve = Lines(out + "/curve.csv");
+  ASSERT_EQ(curve.size(), 4u);  // header + 3 iterations
+  EXPECT_EQ(curve[0].rfind("iteration,env_steps,", 0), 0u);
+  EXPECT_EQ(curve[3].rfind("3,600,", 0), 0u) << curve[3];
+  // The expert it wrote is a reacher expert that evaluate takes.
+  r = Copycat("evaluate --policy " + out + "/expert.ckpt --episodes 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"robot\": \"reacher\""), std::string::npos);
+  // --resume continues where the state left off: the curve goes on, nothing repeated.
+  r = Copycat("train-expert --config " + dir + "/tiny.yaml --out " + out + " --resume --total-steps 1000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("resumed " + out + "/state.ckpt at iteration 3"), std::string::npos) << r.err;
+  curve = Lines(out + "/curve.csv");
+  ASSERT_EQ(curve.size(), 6u);
+  EXPECT_EQ(curve[4].rfind("4,800,", 0), 0u) << curve[4];
+  EXPECT_EQ(curve[5].rfind("5,1000,", 0), 0u) << curve[5];
+  // A config for another robot than --env names is refused, naming both.
+  r = Copycat("train-expert --env hopper --config " + dir + "/tiny.yaml --out " + out);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is for robot 'reacher', not 'hopper'"), std::string::npos) << r.err;
 }
 
 }  // namespace

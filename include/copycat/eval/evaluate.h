@@ -34,6 +34,9 @@ ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot,
 // The short check expert training keeps its best snapshot by (`copycat train-expert`,
 // `copycat bench trpo`): the deterministic paper-protocol return over 5 episodes, seed 999.
 double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot);
+// The longer check that decides at the end of a run between that snapshot and the final
+// policy (5 episodes can miss a fall in 1 of 50): 20 episodes, seed 998.
+double FinalSelectionReturn(rl::GaussianPolicy& policy, const std::string& robot);
 
 // The paper's final reward: the mean over the last checkpoints of a training run of each one's
 // mean return (episodes seeded alike for each). `per_checkpoint` keeps every evaluation.

@@ -87,6 +87,10 @@ double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
   return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 5, 999).mean;
 }
 
+double FinalSelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
+  return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 20, 998).mean;
+}
+
 std::unique_ptr<Actor> MakeActor(const std::string& path) {
   const nn::Checkpoint c = nn::Checkpoint::Load(path);
   if (c.kind == "expert/trpo") return std::make_unique<ExpertActor>(path);

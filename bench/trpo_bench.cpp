@@ -33,9 +33,10 @@ std::string GymCurves(const TrpoBenchOptions& o, std::ostream& log) {
   header.push_back("Baselines trpo_mpi 1M");
   header.push_back("steps/s");
   Table t(header);
+  const rl::TrpoOptions setting =
+      LoadOptionsFile<rl::TrpoOptions>(FindDataFile("config/bench/trpo_gym_1m.yaml"), "trpo");
   for (const Published& p : kBaselines) {
-    rl::TrpoOptions options =
-        LoadOptionsFile<rl::TrpoOptions>(FindDataFile("config/bench/trpo_gym_1m.yaml"), "trpo");
+    rl::TrpoOptions options = setting;
     options.env.robot = p.robot;
     options.total_env_steps = o.gym_curve_steps;
     rl::Trpo trpo(options);

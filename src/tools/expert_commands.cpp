@@ -93,7 +93,8 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   const std::string out = args.Has("out") ? args.Get("out") : "experts/" + options.env.robot;
   MakeDirs(out);
   const std::string state = out + "/state.ckpt", curve = out + "/curve.csv";
-  const std::string last = out + "/last.ckpt", best_file = out + "/best_paper_return.txt";
+  const std::string last = out + "/last.ckpt", expert = out + "/expert.ckpt";
+  const std::string best_file = out + "/best_paper_return.txt";
   double best = ReadBest(best_file);
 
   std::unique_ptr<rl::Trpo> trpo;
@@ -111,6 +112,12 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
     std::ofstream(curve, std::ios::trunc)
         << "iteration,env_steps,wall_s,episodes,mean_return,mean_length,kl,entropy,value_loss,accepted\n";
   }
+  // expert.ckpt and the check score it was kept for.
+  auto keep_as_expert = [&](double score) {
+    best = score;
+    trpo->SaveExpert(expert);
+    std::ofstream(best_file, std::ios::trunc) << Format("%.17g\n", best);
+  };
   const int64_t total = args.Has("total-steps") ? options.total_env_steps : trpo->options().total_env_steps;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const double start = WallSeconds();
@@ -129,11 +136,7 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
       trpo->SaveExpert(last);
       // Keep the best snapshot by the short paper-protocol check.
       const double score = PaperReturn(*trpo);
-      if (score > best) {
-        best = score;
-        trpo->SaveExpert(out + "/expert.ckpt");
-        std::ofstream(best_file, std::ios::trunc) << Format("%.17g\n", best);
-      }
+      if (score > best) keep_as_expert(score);
     }
     const double rate = (trpo->env_steps() - start_steps) / std::max(wall, 1e-9);
     const std::string line =
@@ -152,18 +155,14 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   trpo->SaveCheckpoint(state);
   trpo->SaveExpert(last);
   // The final choice between the best-checked snapshot and the final policy, on more episodes.
-  const std::string expert = out + "/expert.ckpt";
   const std::string& robot = trpo->options().env.robot;
   if (!FileExists(expert)) {
-    trpo->SaveExpert(expert);
+    keep_as_expert(PaperReturn(*trpo));
   } else {
     const double snapshot = eval::FinalSelectionReturn(rl::Expert::Load(expert)->policy(), robot);
     const double final_policy = eval::FinalSelectionReturn(trpo->policy(), robot);
     const bool replace = final_policy > snapshot;
-    if (replace) {
-      trpo->SaveExpert(expert);
-      std::ofstream(best_file, std::ios::trunc) << Format("%.17g\n", PaperReturn(*trpo));
-    }
+    if (replace) keep_as_expert(PaperReturn(*trpo));
     std::cerr << Format("train-expert: 20-episode check: best snapshot %.1f, final policy %.1f; %s kept\n",
                         snapshot, final_policy, replace ? "the final policy" : "the snapshot");
   }
@@ -172,9 +171,9 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
     const std::string cmd = "/usr/bin/python3 " + plot + " " + curve + " " + out + "/curve.png 1>&2";
     if (std::system(cmd.c_str()) != 0) std::cerr << "train-expert: plotting failed (curve.csv is intact)\n";
   }
-  std::cout << Format("trained %s: %lld iterations, %lld env steps, %.0f s; expert at %s/expert.ckpt\n",
-                      trpo->options().env.robot.c_str(), static_cast<long long>(trpo->iteration()),
-                      static_cast<long long>(trpo->env_steps()), WallSeconds() - start, out.c_str());
+  std::cout << Format("trained %s: %lld iterations, %lld env steps, %.0f s; expert at %s\n", robot.c_str(),
+                      static_cast<long long>(trpo->iteration()), static_cast<long long>(trpo->env_steps()),
+                      WallSeconds() - start, expert.c_str());
   return 0;
 }
 

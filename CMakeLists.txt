@@ -96,6 +96,7 @@ add_library(copycat_core
   src/core/nn/mlp.cpp
   src/core/nn/random.cpp
   src/core/rl/gaussian_policy.cpp
+  src/core/rl/import_expert.cpp
   src/core/rl/running_stat.cpp
   src/core/rl/trpo.cpp
   src/core/rl/trpo_math.cpp

@@ -11,6 +11,7 @@ int RunEnvs(const std::vector<std::string>& args);
 int RunBench(const std::vector<std::string>& args);
 int RunTrainExpert(const std::vector<std::string>& args);
 int RunEvaluate(const std::vector<std::string>& args);
+int RunImportExpert(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
 int RunPipeline(const std::vector<std::string>& args);

@@ -19,6 +19,8 @@ const Command kCommands[] = {
      &copycat::cli::RunEnvs},
     {"train-expert", "train a TRPO expert on the full state (checkpoints, --resume)",
      &copycat::cli::RunTrainExpert},
+    {"import-expert", "turn an expert trained elsewhere (CS294 weights as YAML) into an expert checkpoint",
+     &copycat::cli::RunImportExpert},
     {"record", "record expert demonstrations into a bag", &copycat::cli::RunRecord},
     {"train", "train an offline imitation method from a demonstration bag", &copycat::cli::RunTrain},
     {"pipeline", "record -> train -> evaluate on one robot, in-process; prints the comparison",

@@ -17,6 +17,7 @@
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/il/policy.h"
+#include "copycat/rl/import_expert.h"
 #include "copycat/rl/trpo.h"
 
 namespace copycat::cli {
@@ -238,6 +239,22 @@ int RunEvaluate(const std::vector<std::string>& argv) {
               std::isnan(predictability) ? "-" : Format("%.5f", predictability)});
     std::cout << t.ToMarkdown();
   }
+  return 0;
+}
+
+int RunImportExpert(const std::vector<std::string>& argv) {
+  Args args("import-expert",
+            "Writes an expert checkpoint from the weights of an expert trained elsewhere: the\n"
+            "Berkeley CS294 homework-1 experts that the paper's authors used, as the YAML that\n"
+            "scripts/import_cs294_experts.py makes from their pickles (include/copycat/rl/\n"
+            "import_expert.h describes it). The expert acts with its mean on the full state,\n"
+            "standardised as openai/imitation does ((x - mean) / (std + 1e-6), unclipped).",
+            {{"weights", "the YAML file with the weights", true, ""},
+             {"out", "the expert checkpoint to write", true, ""}});
+  if (!args.ParseOrPrintHelp(argv)) return 0;
+  COPYCAT_CHECK_ARG(args.Has("weights") && args.Has("out"), "copycat import-expert: --weights and --out are required");
+  rl::ImportCs294Expert(args.Get("weights"), args.Get("out"));
+  std::cerr << "import-expert: wrote " << args.Get("out") << "\n";
   return 0;
 }
 

@@ -7,10 +7,29 @@
 #include <memory>
 #include <string>
 
+#include "copycat/common/options.h"
 #include "copycat/common/rng.h"
 #include "copycat/nn/checkpoint.h"
 #include "copycat/nn/mlp.h"
 #include "copycat/rl/running_stat.h"
+
+namespace copycat::rl {
+
+// How the raw observation is standardised before the mean net.
+//   running: (x - mean) / sqrt(var + 1e-8), clipped to +-obs_clip (this project's TRPO);
+//   cs294:   (x - mean) / (sqrt(var) + 1e-6), unclipped (openai/imitation's Standardizer,
+//            which the Berkeley CS294 experts of the paper's authors use).
+enum class ObsNorm { kRunning, kCs294 };
+
+}  // namespace copycat::rl
+
+namespace copycat {
+template <>
+struct EnumNames<rl::ObsNorm> {
+  static constexpr std::pair<rl::ObsNorm, const char*> kValues[] = {{rl::ObsNorm::kRunning, "running"},
+                                                                    {rl::ObsNorm::kCs294, "cs294"}};
+};
+}  // namespace copycat
 
 namespace copycat::rl {
 
@@ -19,6 +38,7 @@ struct PolicyNetOptions {
   nn::LayerType activation = nn::LayerType::kTanh;
   double init_log_std = -0.5;
   double obs_clip = 10.0;
+  ObsNorm obs_norm = ObsNorm::kRunning;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -26,6 +46,7 @@ struct PolicyNetOptions {
     v("activation", self.activation);
     v("init_log_std", self.init_log_std);
     v("obs_clip", self.obs_clip);
+    v("obs_norm", self.obs_norm);
   }
   void Validate() const;
 };

@@ -13,6 +13,8 @@ class RunningMeanStd {
   void Update(const Eigen::MatrixXd& x);
   // (x - mean) / sqrt(var + 1e-8), clipped to [-clip, clip], into out (float).
   void Normalize(const double* x, int n_cols, double clip, nn::Mat* out) const;
+  // (x - mean) / (sqrt(var) + 1e-6), unclipped: openai/imitation's Standardizer.
+  void NormalizeStdPlusEps(const double* x, int n_cols, nn::Mat* out) const;
   int dim() const { return static_cast<int>(mean_.size()); }
   double count() const { return count_; }
   Eigen::VectorXd& mean() { return mean_; }

@@ -140,6 +140,11 @@ class Expert : public data::FullStatePolicy {
   std::unique_ptr<GaussianPolicy> policy_;
 };
 
+// Writes `policy` as an "expert/trpo" checkpoint for `robot`; the entries of `extra` (a map,
+// e.g. how it was trained) go into its metadata.
+void SaveExpertCheckpoint(GaussianPolicy& policy, const std::string& robot, const YAML::Node& extra,
+                          const std::string& path);
+
 // The expert shipped for `robot`: experts/<robot>/expert.ckpt in the data root (throws if
 // there is none).
 std::string ShippedExpertPath(const std::string& robot);

@@ -25,7 +25,11 @@ GaussianPolicy::GaussianPolicy(int obs_dim, int act_dim, const PolicyNetOptions&
 }
 
 void GaussianPolicy::Normalize(const double* obs, int n, nn::Mat* normalized) const {
-  obs_rms_.Normalize(obs, n, options_.obs_clip, normalized);
+  if (options_.obs_norm == ObsNorm::kCs294) {
+    obs_rms_.NormalizeStdPlusEps(obs, n, normalized);
+  } else {
+    obs_rms_.Normalize(obs, n, options_.obs_clip, normalized);
+  }
 }
 
 const nn::Mat& GaussianPolicy::Mean(const nn::Mat& normalized) {

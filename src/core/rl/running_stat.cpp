@@ -33,4 +33,15 @@ void RunningMeanStd::Normalize(const double* x, int n_cols, double clip, nn::Mat
   }
 }
 
+void RunningMeanStd::NormalizeStdPlusEps(const double* x, int n_cols, nn::Mat* out) const {
+  const int d = dim();
+  nn::EnsureShape(*out, d, n_cols);
+  for (int j = 0; j < n_cols; ++j) {
+    for (int i = 0; i < d; ++i) {
+      const double z = (x[static_cast<size_t>(j) * d + i] - mean_[i]) / (std::sqrt(std::max(var_[i], 0.0)) + 1e-6);
+      (*out)(i, j) = static_cast<nn::Scalar>(z);
+    }
+  }
+}
+
 }  // namespace copycat::rl

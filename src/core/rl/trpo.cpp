@@ -300,20 +300,27 @@ std::unique_ptr<Trpo> Trpo::Resume(const std::string& path) {
   return t;
 }
 
-void Trpo::SaveExpert(const std::string& path) {
+void SaveExpertCheckpoint(GaussianPolicy& policy, const std::string& robot, const YAML::Node& extra,
+                          const std::string& path) {
   nn::Checkpoint c;
   c.kind = "expert/trpo";
   YAML::Node meta;
-  meta["robot"] = options_.env.robot;
-  meta["obs_dim"] = policy_->obs_dim();
-  meta["act_dim"] = policy_->act_dim();
-  meta["policy_options"] = SaveOptions(options_.policy);
-  meta["trained_with"] = SaveOptions(options_);
-  meta["iteration"] = iteration_;
-  meta["env_steps"] = env_steps_;
-  SavePolicy(*policy_, &c, &meta);
+  meta["robot"] = robot;
+  meta["obs_dim"] = policy.obs_dim();
+  meta["act_dim"] = policy.act_dim();
+  meta["policy_options"] = SaveOptions(policy.options());
+  for (const auto& kv : extra) meta[kv.first.as<std::string>()] = kv.second;
+  SavePolicy(policy, &c, &meta);
   c.metadata = EmitYaml(meta);
   c.Save(path);
+}
+
+void Trpo::SaveExpert(const std::string& path) {
+  YAML::Node extra;
+  extra["trained_with"] = SaveOptions(options_);
+  extra["iteration"] = iteration_;
+  extra["env_steps"] = env_steps_;
+  SaveExpertCheckpoint(*policy_, options_.env.robot, extra, path);
 }
 
 std::unique_ptr<Expert> Expert::Load(const std::string& path) {

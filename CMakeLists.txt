@@ -83,6 +83,7 @@ add_library(copycat_core
   src/core/eval/rollout.cpp
   src/core/experiment/experiment.cpp
   src/core/experiment/report.cpp
+  src/core/experiment/source.cpp
   src/core/il/dagger.cpp
   src/core/il/fca.cpp
   src/core/il/policy.cpp

@@ -9,6 +9,7 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
+#include "copycat/experiment/source.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -144,12 +145,15 @@ int RunTrain(const std::vector<std::string>& argv) {
 
 int RunPipeline(const std::vector<std::string>& argv) {
   Args args("pipeline",
-            "The default job, in-process: record expert demonstrations (paper protocol), train\n"
-            "offline methods on them, evaluate each and the expert, and print the comparison.\n"
-            "Everything goes under --out.",
+            "The default job, in-process: record expert demonstrations (paper protocol) from a\n"
+            "demonstration source (config/sources/<name>.yaml: its expert, data split and\n"
+            "normalisation), train offline methods on them, evaluate each and the expert, print\n"
+            "the comparison and the paper's two claims. Everything goes under --out.",
             {{"env", "robot", true, "hopper"},
-             {"expert", "expert checkpoint", true, "experts/<robot>/expert.ckpt"},
-             {"transitions", "demonstration size", true, "20000"},
+             {"source", "demonstration source (config/sources/)", true, "paper"},
+             {"expert", "expert checkpoint (default: the source's, experts/<robot>/<name>.ckpt)", true, ""},
+             {"transitions", "training size (windows or transitions; default: the paper's, 20000 for hopper)", true,
+              ""},
              {"methods", "comma-separated methods", true, "bc_oh,fca"},
              {"iterations", "training iterations per method (the paper: 300000)", true, "20000"},
              {"episodes", "evaluation episodes", true, "10"},
@@ -157,18 +161,22 @@ int RunPipeline(const std::vector<std::string>& argv) {
              {"out", "output directory", true, "runs/pipeline"}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
   const std::string robot = args.Get("env"), out = args.Get("out");
-  const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
+  const experiment::DemoSource source = experiment::DemoSource::Load(args.Get("source"));
+  const std::string expert_path = args.Has("expert") ? args.Get("expert") : source.ExpertPath(robot);
+  const int64_t train_size =
+      args.Has("transitions") ? args.GetInt("transitions") : experiment::DefaultTransitions(robot);
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   MakeDirs(out);
 
-  const data::DemoSet recorded =
-      RecordExpertDemos(robot, expert_path, sim::Protocol::kPaper, args.GetInt("transitions"), seed);
+  const data::DemoSet recorded = RecordExpertDemos(robot, expert_path, sim::Protocol::kPaper,
+                                                   source.RecordTransitions(train_size), seed);
   const std::string bag = out + "/demos.bag";
   copycat_ros::WriteDemoBag(bag, recorded);
   const data::DemoSet demos = copycat_ros::ReadDemoBag(bag);
-  std::cerr << Format("pipeline: recorded %lld transitions in %zu episodes -> %s\n",
-                      static_cast<long long>(demos.transitions()), demos.episodes.size(), bag.c_str());
+  std::cerr << Format("pipeline: source '%s': recorded %lld transitions in %zu episodes of %s -> %s\n",
+                      source.name.c_str(), static_cast<long long>(demos.transitions()), demos.episodes.size(),
+                      expert_path.c_str(), bag.c_str());
 
   // Evaluation episodes are seeded apart from the demonstrations (seed + 1000).
   const uint64_t eval_seed = seed + 1000;
@@ -177,6 +185,7 @@ int RunPipeline(const std::vector<std::string>& argv) {
   std::stringstream methods(args.Get("methods"));
   for (std::string m; std::getline(methods, m, ',');) {
     il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, args.GetInt("iterations"));
+    source.Apply(train_size, &o);
     o.seed = seed;
     const std::string ckpt = out + "/" + m + ".ckpt";
     std::cerr << "pipeline: training " << m << " (" << o.iterations << " iterations) ..." << std::endl;
@@ -184,12 +193,13 @@ int RunPipeline(const std::vector<std::string>& argv) {
     table.AddPolicy(m, r.kept, {Format("%.4f", r.final_test_bc), Format("%.0f", r.iterations_per_s)});
   }
   std::cout << Format(
-                   "## %s: %lld demonstration transitions, %lld iterations per method, %d evaluation "
-                   "episodes, seed %llu\n\n",
-                   robot.c_str(), static_cast<long long>(demos.transitions()),
-                   static_cast<long long>(args.GetInt("iterations")), episodes,
+                   "## %s, source '%s': %lld recorded transitions, training size %lld, %lld iterations per "
+                   "method, %d evaluation episodes, seed %llu\n\n",
+                   robot.c_str(), source.name.c_str(), static_cast<long long>(demos.transitions()),
+                   static_cast<long long>(train_size), static_cast<long long>(args.GetInt("iterations")), episodes,
                    static_cast<unsigned long long>(seed))
-            << table.ToMarkdown();
+            << table.ToMarkdown() << "\n"
+            << table.ClaimsMarkdown();
   return 0;
 }
 

@@ -3,6 +3,7 @@
 // by scripts/plot_results.py.
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "cli_args.h"
 #include "commands.h"
@@ -24,11 +25,14 @@ int RunExperiment(const std::vector<std::string>& argv) {
             "measures action predictability and the adversary probe, and writes\n"
             "<out>/<robot>/<method>/seed<k>/result.json. Finished cells are never redone, so\n"
             "re-running resumes. Demonstrations are recorded once per robot into\n"
-            "<out>/demos/<robot>.bag (paper protocol, the shipped expert). Ends by writing\n"
+            "<out>/demos/ (paper protocol, the expert of the grid's demonstration source,\n"
+            "experiment.source: config/sources/<name>.yaml; default `paper`). Ends by writing\n"
             "results.csv, results.json, results.md and the plots, and prints results.md.",
             {{"config", "grid YAML", true, "config/experiments/table1.yaml"},
              {"out", "output directory", true, "runs/experiment"},
              {"jobs", "override experiment.jobs (cells at once)", true, ""},
+             {"source", "override experiment.source (config/sources/<name>.yaml)", true, ""},
+             {"methods", "override experiment.methods (comma-separated)", true, ""},
              {"iterations", "override experiment.iterations", true, ""},
              {"report", "run nothing: rebuild the results and plots from the finished cells", false, ""},
              {"no-plot", "skip scripts/plot_results.py", false, ""}});
@@ -37,20 +41,25 @@ int RunExperiment(const std::vector<std::string>& argv) {
   experiment::ExperimentOptions o = LoadOptionsFile<experiment::ExperimentOptions>(config, "experiment");
   if (args.Has("jobs")) o.jobs = static_cast<int>(args.GetInt("jobs"));
   if (args.Has("iterations")) o.iterations = args.GetInt("iterations");
+  if (args.Has("source")) o.source = args.Get("source");
+  if (args.Has("methods")) {
+    o.methods.clear();
+    std::stringstream list(args.Get("methods"));
+    for (std::string m; std::getline(list, m, ',');) o.methods.push_back(m);
+  }
   const std::string out = args.Get("out");
   MakeDirs(out + "/demos");
 
   experiment::ExperimentHooks hooks;
-  hooks.expert = DefaultExpertPath;
-  hooks.demos = [&](const std::string& robot, int64_t transitions, uint64_t seed) {
-    const std::string bag =
-        Format("%s/demos/%s_%lld_seed%llu.bag", out.c_str(), robot.c_str(),
-               static_cast<long long>(transitions), static_cast<unsigned long long>(seed));
+  hooks.demos = [&](const std::string& robot, const std::string& expert, int64_t transitions, uint64_t seed) {
+    const std::string stem = expert.substr(expert.find_last_of('/') + 1);
+    const std::string bag = Format("%s/demos/%s_%s_%lld_seed%llu.bag", out.c_str(), robot.c_str(),
+                                   stem.substr(0, stem.size() - 5).c_str(), static_cast<long long>(transitions),
+                                   static_cast<unsigned long long>(seed));
     if (!FileExists(bag)) {
-      std::cerr << "experiment: recording " << transitions << " " << robot << " transitions -> " << bag
-                << std::endl;
-      copycat_ros::WriteDemoBag(
-          bag, RecordExpertDemos(robot, DefaultExpertPath(robot), sim::Protocol::kPaper, transitions, seed));
+      std::cerr << "experiment: recording " << transitions << " " << robot << " transitions of " << expert
+                << " -> " << bag << std::endl;
+      copycat_ros::WriteDemoBag(bag, RecordExpertDemos(robot, expert, sim::Protocol::kPaper, transitions, seed));
     }
     return copycat_ros::ReadDemoBag(bag);
   };

@@ -6,8 +6,35 @@
 #include <cstdint>
 #include <vector>
 
+#include "copycat/common/options.h"
 #include "copycat/data/demonstrations.h"
 #include "copycat/nn/types.h"
+
+namespace copycat::data {
+
+// How demonstrations become training and test windows:
+//   trajectory: whole episodes go to one side (SplitByTrajectory), every window is used;
+//   window:     the authors' code: one seeded permutation of all windows, the first ones for
+//               training and the next ones for testing (SplitWindows).
+enum class DataSplit { kTrajectory, kWindow };
+// Input normalisation: per dimension of the window, or one scalar mean and std over every
+// element of a random batch of 640 training windows (the authors' code).
+enum class InputNorm { kPerDimension, kScalar };
+
+}  // namespace copycat::data
+
+namespace copycat {
+template <>
+struct EnumNames<data::DataSplit> {
+  static constexpr std::pair<data::DataSplit, const char*> kValues[] = {{data::DataSplit::kTrajectory, "trajectory"},
+                                                                        {data::DataSplit::kWindow, "window"}};
+};
+template <>
+struct EnumNames<data::InputNorm> {
+  static constexpr std::pair<data::InputNorm, const char*> kValues[] = {
+      {data::InputNorm::kPerDimension, "per_dimension"}, {data::InputNorm::kScalar, "scalar"}};
+};
+}  // namespace copycat
 
 namespace copycat::data {
 
@@ -33,5 +60,17 @@ Split SplitByTrajectory(int num_episodes, double test_fraction, uint64_t seed);
 
 // Per-row mean and std of x (std floored at 1e-6; rows that never vary get std 1).
 void RowStatistics(const nn::Mat& x, nn::Mat* mean, nn::Mat* std);
+
+// The windows at the given column indices, in that order.
+Windows SelectWindows(const Windows& w, const std::vector<int>& columns);
+
+// The authors' split by window: a permutation of all windows seeded with `seed`; the first
+// n_train go to `train`, the next n_test to `test`. Throws InvalidArgument (naming the counts)
+// if there are fewer than n_train + n_test windows.
+void SplitWindows(const Windows& all, int n_train, int n_test, uint64_t seed, Windows* train, Windows* test);
+
+// One mean and one std over every element of `sample` columns of x drawn at random (seeded;
+// all columns if x has fewer), written into every row of mean and std (x.rows() x 1).
+void ScalarStatistics(const nn::Mat& x, int sample, uint64_t seed, nn::Mat* mean, nn::Mat* std);
 
 }  // namespace copycat::data

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "copycat/eval/predictability.h"
 #include "copycat/eval/rollout.h"
 
 namespace copycat::rl {
@@ -56,6 +57,14 @@ std::vector<std::string> KeptCheckpoints(const std::string& final_path);
 // Action predictability (eval/predictability.h) of an evaluation's recorded actions (it
 // must have been run with record_actions); NaN with fewer than 2 episodes.
 double ActionPredictability(const Evaluation& ev, int epochs = 300, uint64_t seed = 0);
+
+// The equal-sample action predictability (eval/predictability.h) of the actions recorded in
+// `evaluations` (e.g. the 5 averaged checkpoints' episodes, or the expert's 50); while they hold
+// too few samples, 20 more paper-protocol episodes of `pad_with` (episode seeds
+// MixSeed(pad_seed, k)) are added, up to 2000 episodes. `episodes_used` (optional) gets the count.
+double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations, const std::string& pad_with,
+                                 uint64_t pad_seed, int epochs, uint64_t seed,
+                                 const EqualSampleBudget& budget = {}, int* episodes_used = nullptr);
 
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);

@@ -25,4 +25,19 @@ struct PredictabilityOptions {
 double ActionPredictabilityMse(const std::vector<Eigen::MatrixXd>& episodes,
                                const PredictabilityOptions& options);
 
+// The equal-sample form: the same split by episode, then exactly train_samples and
+// test_samples samples drawn at random (seeded, without replacement) from each side, so every
+// policy and the expert are scored with the same data size and the same regressor budget
+// (epochs x train_samples / batch steps). EqualSampleShortfall says how many samples each
+// side still lacks (0 and 0: enough).
+struct EqualSampleBudget {
+  int train_samples = 8000;
+  int test_samples = 2000;
+};
+void EqualSampleShortfall(const std::vector<Eigen::MatrixXd>& episodes, const PredictabilityOptions& options,
+                          const EqualSampleBudget& budget, int* train_missing, int* test_missing);
+// Throws InvalidArgument (naming the counts) when a side has too few samples.
+double ActionPredictabilityEqualSample(const std::vector<Eigen::MatrixXd>& episodes,
+                                       const PredictabilityOptions& options, const EqualSampleBudget& budget);
+
 }  // namespace copycat::eval

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,13 @@
 namespace copycat::experiment {
 
 struct ExperimentOptions {
+  std::string source = "paper";  // demonstration source, config/sources/<source>.yaml (experiment/source.h)
   std::vector<std::string> robots = {"hopper", "walker2d", "half_cheetah", "reacher"};
   std::vector<std::string> methods = {
       "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"};
   std::vector<int64_t> seeds = {0, 1, 2, 3, 4};
   int64_t iterations = 0;            // per run; 0: each method config's own (the paper: 300000)
-  std::vector<int64_t> transitions;  // per robot, in `robots` order; empty: DESIGN §5 sizes
+  std::vector<int64_t> transitions;  // training size per robot, in `robots` order; empty: DESIGN §5 sizes
   uint64_t demo_seed = 0;            // the demonstrations of every cell
   int episodes = 10;                 // evaluation episodes per kept checkpoint
   int expert_episodes = 50;          // evaluation episodes of the expert
@@ -39,6 +41,7 @@ struct ExperimentOptions {
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
+    v("source", self.source);
     v("robots", self.robots);
     v("methods", self.methods);
     v("seeds", self.seeds);
@@ -66,7 +69,9 @@ double NormalizedReturn(double policy_return, double expert_return);
 // The expert-vs-policies table `copycat pipeline` and trainer_node print: the expert's
 // return over `episodes` paper-protocol episodes (seeds MixSeed(eval_seed, e)), then per
 // trained policy the checkpoint-averaged return, normalized return and action
-// predictability (probe seeded with predictability_seed), plus any extra columns.
+// predictability (today's form and the equal-sample one; probe seeded with
+// predictability_seed), plus any extra columns. ClaimsMarkdown states the paper's two claims
+// on these rows.
 class ExpertComparison {
  public:
   ExpertComparison(const std::string& expert_path, int episodes, uint64_t eval_seed,
@@ -75,14 +80,21 @@ class ExpertComparison {
   void AddPolicy(const std::string& name, const std::vector<std::string>& kept,
                  const std::vector<std::string>& extra = {});
   std::string ToMarkdown() const;
+  // "BC-OH more predictable than the expert" and "<fca> above BC-OH" on the rows named
+  // `bc_oh` and `fca` (a claim whose rows are missing is left out).
+  std::string ClaimsMarkdown(const std::string& bc_oh = "bc_oh", const std::string& fca = "fca") const;
 
  private:
+  struct Numbers {
+    double normalized_return, predictability_equal;
+  };
   int episodes_;
   uint64_t eval_seed_, predictability_seed_;
-  double expert_mean_ = 0;
+  double expert_mean_ = 0, expert_predictability_equal_ = 0;
   size_t extra_ = 0;
   std::vector<std::vector<std::string>> rows_;
   std::vector<std::string> header_;
+  std::map<std::string, Numbers> numbers_;
 };
 
 // The demonstration sizes of DESIGN §5 (the paper's appendix).
@@ -92,6 +104,9 @@ struct ExpertReference {
   std::string robot;
   double return_mean = 0, return_std = 0;  // over the evaluation episodes
   double action_predictability_mse = 0;
+  double action_predictability_equal_mse = 0;  // equal-sample form (eval::EqualSamplePredictability)
+  std::string source;                           // the demonstration source whose expert this is
+  std::string expert;                           // its checkpoint (experts/<robot>/<name>.ckpt)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -99,6 +114,9 @@ struct ExpertReference {
     v("return_mean", self.return_mean);
     v("return_std", self.return_std);
     v("action_predictability_mse", self.action_predictability_mse);
+    v("action_predictability_equal_mse", self.action_predictability_equal_mse);
+    v("source", self.source);
+    v("expert", self.expert);
   }
 };
 
@@ -119,6 +137,9 @@ struct CellResult {
   double train_iterations_per_s = 0;
   double train_seconds = 0;
   double cell_seconds = 0;
+  std::string source;                           // the demonstration source (experiment/source.h)
+  double action_predictability_equal_mse = 0;   // equal-sample form, over the averaged checkpoints' episodes
+  int64_t predictability_episodes = 0;          // episodes behind it (padded with more if short)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -138,14 +159,18 @@ struct CellResult {
     v("train_iterations_per_s", self.train_iterations_per_s);
     v("train_seconds", self.train_seconds);
     v("cell_seconds", self.cell_seconds);
+    v("source", self.source);
+    v("action_predictability_equal_mse", self.action_predictability_equal_mse);
+    v("predictability_episodes", self.predictability_episodes);
   }
 };
 
 struct ExperimentHooks {
-  // The demonstrations of `robot` (recorded with `seed`, at least `transitions` steps).
-  std::function<data::DemoSet(const std::string& robot, int64_t transitions, uint64_t seed)> demos;
-  // The expert checkpoint of `robot`.
-  std::function<std::string(const std::string& robot)> expert;
+  // The demonstrations of `robot`: `expert` rolled out under the paper protocol (episode
+  // seeds from `seed`) for at least `transitions` steps.
+  std::function<data::DemoSet(const std::string& robot, const std::string& expert, int64_t transitions,
+                              uint64_t seed)>
+      demos;
   // Progress lines (optional); called from worker threads under a lock.
   std::function<void(const std::string& line)> log;
 };

@@ -24,6 +24,15 @@ namespace copycat::il {
 
 enum class EncoderType { kMlp, kGru };
 
+// How the information bottleneck is trained (with `bottleneck` on):
+//   joint:     E outputs [mu; log var] and E, bottleneck, F and D train together from the start;
+//   two_stage: the paper's appendix. Stage 1 trains E, F (and D, if `adversary`) without a
+//              bottleneck; stage 2 puts a bottleneck module B (Linear(embedding, 2 x
+//              embedding) -> [mu; log var], mu starting as the identity of e_t, log var at 0)
+//              between the stage-1 E and the stage-1 F and trains "IB-F" (B and F, and E
+//              too unless stage2_frozen_encoder) with the BC loss + lambda KL; D is not used.
+enum class IbRecipe { kJoint, kTwoStage };
+
 }  // namespace copycat::il
 
 namespace copycat {
@@ -31,6 +40,11 @@ template <>
 struct EnumNames<il::EncoderType> {
   static constexpr std::pair<il::EncoderType, const char*> kValues[] = {{il::EncoderType::kMlp, "mlp"},
                                                                         {il::EncoderType::kGru, "gru"}};
+};
+template <>
+struct EnumNames<il::IbRecipe> {
+  static constexpr std::pair<il::IbRecipe, const char*> kValues[] = {{il::IbRecipe::kJoint, "joint"},
+                                                                     {il::IbRecipe::kTwoStage, "two_stage"}};
 };
 }  // namespace copycat
 
@@ -49,6 +63,9 @@ struct FcaOptions {
   double alpha = 2.0;                       // adversary weight
   double kl_weight = 1e-3;                  // lambda
   double d_noise_std = 0.0;                 // noise on mu in the D step (paper Table 6)
+  IbRecipe ib_recipe = IbRecipe::kJoint;    // see IbRecipe (the method configs choose)
+  double stage1_fraction = 0.5;             // two_stage: share of the iterations in stage 1
+  bool stage2_frozen_encoder = false;       // two_stage: E fixed (evaluation mode) in stage 2
   nn::AdamOptions adam_ef{2e-4, 0.5, 0.999, 1e-8};
   nn::AdamOptions adam_d{4e-4, 0.5, 0.999, 1e-8};
 
@@ -66,10 +83,14 @@ struct FcaOptions {
     v("alpha", self.alpha);
     v("kl_weight", self.kl_weight);
     v("d_noise_std", self.d_noise_std);
+    v("ib_recipe", self.ib_recipe);
+    v("stage1_fraction", self.stage1_fraction);
+    v("stage2_frozen_encoder", self.stage2_frozen_encoder);
     v("adam_ef", self.adam_ef);
     v("adam_d", self.adam_d);
   }
   void Validate() const;
+  bool two_stage() const { return bottleneck && ib_recipe == IbRecipe::kTwoStage; }
 };
 
 struct FcaLosses {
@@ -101,6 +122,12 @@ class FcaModel {
   // Learning-rate factor from a schedule (applied to every group's base rate).
   void SetLearningRateFactor(double factor);
 
+  // Two-stage recipe: 1 until BeginStage2(), then 2 (saved with the tensors). Stage 2
+  // starts fresh Adam moments for E, F and B. Throws FailedPrecondition for a one-stage
+  // model or when already in stage 2.
+  int stage() const { return stage_; }
+  void BeginStage2();
+
   Rng& rng() { return rng_; }
   const FcaOptions& options() const { return options_; }
   int in_dim() const { return in_dim_; }
@@ -108,7 +135,8 @@ class FcaModel {
   nn::Mlp& encoder() { return e_; }
   nn::Mlp& decoder() { return f_; }
   nn::Mlp& adversary_net() { return d_; }
-  // Trainable parameters named "E.*", "F.*", "D.*" and BatchNorm buffers.
+  nn::Mlp& bottleneck_module() { return ib_; }
+  // Trainable parameters named "E.*", "F.*", "B.*" (two-stage), "D.*" and BatchNorm buffers.
   std::vector<nn::Param> Params();
   std::vector<nn::Param> Buffers();
   std::vector<nn::Param> OptimizerState();
@@ -125,10 +153,11 @@ class FcaModel {
   int in_dim_, act_dim_, history_;
   FcaOptions options_;
   Rng rng_;
-  nn::Mlp e_, f_, d_;
+  nn::Mlp e_, f_, d_, ib_;
   nn::GaussianBottleneck bottleneck_;
-  nn::Adam adam_e_, adam_f_, adam_d_;
-  nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_;
+  nn::Adam adam_e_, adam_f_, adam_d_, adam_ib_;
+  int stage_ = 1;
+  nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_, stage_tensor_;
 };
 
 }  // namespace copycat::il

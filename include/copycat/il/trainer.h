@@ -1,6 +1,7 @@
 // Offline training of any method of the FCA family from demonstrations: windows, split by
-// trajectory, per-dimension normalisation, minibatch iterations with step learning-rate
-// decays, test loss, and the checkpoints the paper averages (from `keep_from` on).
+// trajectory or by window, per-dimension or scalar normalisation, minibatch iterations with
+// step learning-rate decays (per stage for the two-stage bottleneck recipe), test loss, and
+// the checkpoints the paper averages (from `keep_from` on).
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "copycat/data/demonstrations.h"
+#include "copycat/data/windows.h"
 #include "copycat/il/policy.h"
 
 namespace copycat::il {
@@ -22,6 +24,15 @@ struct TrainOptions {
   std::vector<int64_t> lr_milestones;  // empty: three decays, at 1/3, 2/3 and the end
   double lr_gamma = 0.1;
   double test_fraction = 0.2;
+  // trajectory: split whole episodes (test_fraction of them held out). window: the authors'
+  // code, one permutation of all windows seeded with split_seed (the same data for every
+  // training seed): train_windows for training (0: all but the test windows), then
+  // test_windows for testing (0: max(640, test_fraction x the training windows)).
+  data::DataSplit split = data::DataSplit::kTrajectory;
+  int64_t train_windows = 0;
+  int64_t test_windows = 0;
+  uint64_t split_seed = 0;
+  data::InputNorm normalization = data::InputNorm::kPerDimension;
   int64_t report_every = 5000;  // test loss and progress
   int64_t keep_from = 280000;   // save a checkpoint every report_every from here on
   uint64_t seed = 0;
@@ -36,6 +47,11 @@ struct TrainOptions {
     v("lr_milestones", self.lr_milestones);
     v("lr_gamma", self.lr_gamma);
     v("test_fraction", self.test_fraction);
+    v("split", self.split);
+    v("train_windows", self.train_windows);
+    v("test_windows", self.test_windows);
+    v("split_seed", self.split_seed);
+    v("normalization", self.normalization);
     v("report_every", self.report_every);
     v("keep_from", self.keep_from);
     v("seed", self.seed);
@@ -56,6 +72,10 @@ struct TrainResult {
   int train_windows = 0, test_windows = 0;
   double iterations_per_s = 0;
 };
+
+// The training and test windows of `demos` under the options' split (see TrainOptions).
+void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& options, data::Windows* train,
+                          data::Windows* test);
 
 // Trains and writes `out` (the final policy) plus `<out minus .ckpt>.<iteration>.ckpt` for
 // iterations >= keep_from at every report. `progress` (optional) is called at each report.

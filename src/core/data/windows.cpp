@@ -9,6 +9,16 @@
 
 namespace copycat::data {
 
+namespace {
+std::vector<int> Permutation(int n, uint64_t seed) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(seed);
+  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng.Below(static_cast<uint64_t>(i) + 1)]);
+  return order;
+}
+}  // namespace
+
 Windows MakeWindows(const DemoSet& set, const std::vector<int>& episodes, int history) {
   COPYCAT_CHECK_ARG(history >= 1, "windows: history is ", history, "; expected >= 1");
   COPYCAT_CHECK_ARG(!set.episodes.empty(), "windows: the demonstration set has no episodes");
@@ -46,10 +56,7 @@ Windows MakeWindows(const DemoSet& set, const std::vector<int>& episodes, int hi
 Split SplitByTrajectory(int n, double test_fraction, uint64_t seed) {
   COPYCAT_CHECK_ARG(test_fraction >= 0 && test_fraction < 1, "split: test_fraction is ", test_fraction,
                     "; expected in [0, 1)");
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  Rng rng(seed);
-  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng.Below(static_cast<uint64_t>(i) + 1)]);
+  const std::vector<int> order = Permutation(n, seed);
   int n_test = static_cast<int>(std::lround(test_fraction * n));
   if (test_fraction > 0 && n >= 2) n_test = std::clamp(n_test, 1, n - 1);
   Split s;
@@ -70,6 +77,56 @@ void RowStatistics(const nn::Mat& x, nn::Mat* mean, nn::Mat* std) {
     (*mean)(i, 0) = static_cast<nn::Scalar>(m);
     (*std)(i, 0) = static_cast<nn::Scalar>(v > 1e-12 ? std::sqrt(v) : 1.0);
   }
+}
+
+Windows SelectWindows(const Windows& w, const std::vector<int>& columns) {
+  Windows out;
+  const auto n = static_cast<Eigen::Index>(columns.size());
+  out.obs.resize(w.obs.rows(), n);
+  out.act.resize(w.act.rows(), n);
+  out.prev_act.resize(w.prev_act.rows(), n);
+  out.episode.reserve(columns.size());
+  out.step.reserve(columns.size());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const int c = columns[static_cast<size_t>(k)];
+    COPYCAT_CHECK_ARG(c >= 0 && c < w.size(), "windows: column ", c, " out of range (", w.size(), " windows)");
+    out.obs.col(k) = w.obs.col(c);
+    out.act.col(k) = w.act.col(c);
+    out.prev_act.col(k) = w.prev_act.col(c);
+    out.episode.push_back(w.episode[c]);
+    out.step.push_back(w.step[c]);
+  }
+  return out;
+}
+
+void SplitWindows(const Windows& all, int n_train, int n_test, uint64_t seed, Windows* train, Windows* test) {
+  COPYCAT_CHECK_ARG(n_train >= 1 && n_test >= 0, "window split: ", n_train, " training and ", n_test,
+                    " test windows; expected >= 1 and >= 0");
+  COPYCAT_CHECK_ARG(static_cast<int64_t>(n_train) + n_test <= all.size(), "window split: ", n_train,
+                    " training + ", n_test, " test windows asked for, but the demonstrations hold only ",
+                    all.size(), " windows (record more)");
+  const std::vector<int> order = Permutation(all.size(), seed);
+  *train = SelectWindows(all, std::vector<int>(order.begin(), order.begin() + n_train));
+  *test = SelectWindows(all, std::vector<int>(order.begin() + n_train, order.begin() + n_train + n_test));
+}
+
+void ScalarStatistics(const nn::Mat& x, int sample, uint64_t seed, nn::Mat* mean, nn::Mat* std) {
+  COPYCAT_CHECK_ARG(x.cols() >= 1 && sample >= 1, "scalar statistics: need at least one column");
+  std::vector<int> cols = Permutation(static_cast<int>(x.cols()), seed);
+  cols.resize(std::min<size_t>(cols.size(), static_cast<size_t>(sample)));
+  double sum = 0, sum_sq = 0;
+  for (int c : cols) {
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      const double v = x(i, c);
+      sum += v;
+      sum_sq += v * v;
+    }
+  }
+  const double n = static_cast<double>(cols.size()) * static_cast<double>(x.rows());
+  const double m = sum / n;
+  const double var = std::max(0.0, sum_sq / n - m * m);
+  mean->setConstant(x.rows(), 1, static_cast<nn::Scalar>(m));
+  std->setConstant(x.rows(), 1, static_cast<nn::Scalar>(var > 1e-12 ? std::sqrt(var) : 1.0));
 }
 
 }  // namespace copycat::data

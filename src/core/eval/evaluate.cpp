@@ -136,6 +136,31 @@ double ActionPredictability(const Evaluation& ev, int epochs, uint64_t seed) {
   return ActionPredictabilityMse(actions, po);
 }
 
+double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations, const std::string& pad_with,
+                                 uint64_t pad_seed, int epochs, uint64_t seed, const EqualSampleBudget& budget,
+                                 int* episodes_used) {
+  std::vector<Eigen::MatrixXd> actions;
+  for (const Evaluation* ev : evaluations) {
+    for (const auto& e : ev->episodes) {
+      COPYCAT_CHECK_ARG(e.actions.cols() == e.length, "action predictability: the evaluation did not record actions");
+      actions.push_back(e.actions);
+    }
+  }
+  PredictabilityOptions po;
+  po.epochs = epochs;
+  po.seed = seed;
+  int train_missing = 0, test_missing = 0;
+  EqualSampleShortfall(actions, po, budget, &train_missing, &test_missing);
+  for (uint64_t round = 0; (train_missing > 0 || test_missing > 0) && actions.size() < 2000; ++round) {
+    const Evaluation more =
+        EvaluateCheckpoint(pad_with, sim::Protocol::kPaper, 20, MixSeed(pad_seed, round), 1, true);
+    for (const auto& e : more.episodes) actions.push_back(e.actions);
+    EqualSampleShortfall(actions, po, budget, &train_missing, &test_missing);
+  }
+  if (episodes_used != nullptr) *episodes_used = static_cast<int>(actions.size());
+  return ActionPredictabilityEqualSample(actions, po, budget);
+}
+
 AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
                                     int episodes, uint64_t seed, int threads, bool record_actions) {
   COPYCAT_CHECK_ARG(!paths.empty(), "evaluate: no checkpoint to average");

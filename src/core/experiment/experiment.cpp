@@ -1,5 +1,7 @@
 #include "copycat/experiment/experiment.h"
 
+#include "copycat/experiment/source.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -85,17 +87,21 @@ T FromJson(const std::string& text, const std::string& what) {
   return r;
 }
 
-ExpertReference EvaluateExpert(const ExperimentOptions& o, const std::string& robot,
-                               const std::string& path) {
+ExpertReference EvaluateExpert(const ExperimentOptions& o, const DemoSource& source, const std::string& robot) {
+  const std::string path = source.ExpertPath(robot);
   const eval::Evaluation ev =
       eval::EvaluateCheckpoint(path, sim::Protocol::kPaper, o.expert_episodes, o.eval_seed, o.jobs, true);
   COPYCAT_CHECK_ARG(ev.robot == robot, "experiment: expert '", path, "' is for '", ev.robot, "', not '",
                     robot, "'");
   ExpertReference r;
   r.robot = robot;
+  r.source = source.name;
+  r.expert = "experts/" + robot + "/" + source.options.expert + ".ckpt";
   r.return_mean = ev.stats.mean;
   r.return_std = ev.stats.std;
   r.action_predictability_mse = eval::ActionPredictability(ev, o.predictability_epochs, o.eval_seed);
+  r.action_predictability_equal_mse = eval::EqualSamplePredictability(
+      {&ev}, path, MixSeed(o.eval_seed, 77), o.predictability_epochs, o.eval_seed);
   return r;
 }
 
@@ -116,16 +122,21 @@ struct Cell {
   std::string dir;
 };
 
-CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSet& demos,
-                   const ExpertReference& expert, const std::string& expert_path) {
+CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c, const data::DemoSet& demos,
+                   const ExpertReference& expert) {
   const double start = Now();
   int64_t queries = 0;
   const bool dagger = IsDagger(c.method, &queries);
+  const int64_t train_size = o.TransitionsFor(c.robot);
   il::TrainOptions t = il::ResolveTrainOptions(dagger ? "bc_oh" : c.method, "", c.robot, o.iterations);
+  source.Apply(train_size, &t);
   t.seed = static_cast<uint64_t>(c.seed);
   MakeDirs(c.dir);
   il::TrainResult tr;
   if (dagger) {
+    COPYCAT_CHECK_ARG(source.options.split == data::DataSplit::kTrajectory, "experiment: DAgger cells need a source "
+                      "with the trajectory split (its rounds aggregate whole episodes); source '", source.name,
+                      "' splits by window");
     il::DaggerOptions d = LoadOptionsFile<il::DaggerOptions>(
         o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
     d.queries = queries;
@@ -133,8 +144,8 @@ CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSe
     d.initial_iterations = o.iterations;
     t = il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations);
     t.seed = d.seed;
-    auto expert = rl::Expert::Load(expert_path);
-    il::RunDagger(demos, *expert, d, c.dir);
+    auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
+    il::RunDagger(demos, *expert_policy, d, c.dir);
     tr.kept = {c.dir + "/policy.ckpt"};
     tr.final_test_bc = std::nan("");
     const double seconds = Now() - start;
@@ -161,6 +172,14 @@ CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSe
   r.normalized_return = NormalizedReturn(av.mean_return, expert.return_mean);
   r.action_predictability_mse = eval::ActionPredictability(av.per_checkpoint.back(), o.predictability_epochs,
                                                            static_cast<uint64_t>(c.seed));
+  std::vector<const eval::Evaluation*> evaluations;
+  for (const auto& ev : av.per_checkpoint) evaluations.push_back(&ev);
+  int used = 0;
+  r.action_predictability_equal_mse =
+      eval::EqualSamplePredictability(evaluations, tr.kept.back(), MixSeed(o.eval_seed, 77), o.predictability_epochs,
+                                      static_cast<uint64_t>(c.seed), {}, &used);
+  r.predictability_episodes = used;
+  r.source = source.name;
 
   r.probe_prev_from_embedding_and_action = r.probe_prev_from_action = std::nan("");
   if (o.probe && demos.episodes.size() >= 2) {
@@ -168,7 +187,7 @@ CellResult RunCell(const ExperimentOptions& o, const Cell& c, const data::DemoSe
     eval::RegressorOptions ro;
     ro.epochs = o.probe_epochs;
     ro.seed = static_cast<uint64_t>(c.seed);
-    const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, t.test_fraction, t.seed, ro);
+    const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, 0.2, t.seed, ro);
     r.probe_prev_from_embedding_and_action = p.prev_from_embedding_and_action;
     r.probe_prev_from_action = p.prev_from_action;
     if (!std::isfinite(r.test_bc)) r.test_bc = p.test_bc;
@@ -190,12 +209,16 @@ ExpertComparison::ExpertComparison(const std::string& expert_path, int episodes,
   const eval::Evaluation expert =
       eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
   expert_mean_ = expert.stats.mean;
+  expert_predictability_equal_ = eval::EqualSamplePredictability({&expert}, expert_path, MixSeed(eval_seed, 77), 300,
+                                                                 predictability_seed);
   extra_ = extra_columns.size();
-  header_ = {"policy", "return (paper protocol)", "normalized return", "action predictability MSE"};
+  header_ = {"policy", "return (paper protocol)", "normalized return", "action predictability MSE",
+             "equal-sample predictability MSE"};
   for (auto& c : extra_columns) header_.push_back(std::move(c));
   std::vector<std::string> row = {
-      "expert (TRPO)", Format("%.1f ± %.1f", expert.stats.mean, expert.stats.std), "1.000",
-      Format("%.2e", eval::ActionPredictability(expert, 300, predictability_seed))};
+      "expert", Format("%.1f ± %.1f", expert.stats.mean, expert.stats.std), "1.000",
+      Format("%.2e", eval::ActionPredictability(expert, 300, predictability_seed)),
+      Format("%.2e", expert_predictability_equal_)};
   row.resize(header_.size(), "-");
   rows_.push_back(std::move(row));
 }
@@ -206,10 +229,17 @@ void ExpertComparison::AddPolicy(const std::string& name, const std::vector<std:
                     " extra cells; the table has ", extra_);
   const eval::AveragedEvaluation ev =
       eval::EvaluateAveraged(kept, sim::Protocol::kPaper, episodes_, eval_seed_, 2, true);
+  std::vector<const eval::Evaluation*> evaluations;
+  for (const auto& e : ev.per_checkpoint) evaluations.push_back(&e);
+  const Numbers n{NormalizedReturn(ev.mean_return, expert_mean_),
+                  eval::EqualSamplePredictability(evaluations, kept.back(), MixSeed(eval_seed_, 77), 300,
+                                                  predictability_seed_)};
+  numbers_[name] = n;
   std::vector<std::string> row = {
       name, Format("%.1f (mean of %zu checkpoints)", ev.mean_return, kept.size()),
-      Format("%.3f", NormalizedReturn(ev.mean_return, expert_mean_)),
-      Format("%.2e", eval::ActionPredictability(ev.per_checkpoint.back(), 300, predictability_seed_))};
+      Format("%.3f", n.normalized_return),
+      Format("%.2e", eval::ActionPredictability(ev.per_checkpoint.back(), 300, predictability_seed_)),
+      Format("%.2e", n.predictability_equal)};
   row.insert(row.end(), extra.begin(), extra.end());
   rows_.push_back(std::move(row));
 }
@@ -217,6 +247,22 @@ void ExpertComparison::AddPolicy(const std::string& name, const std::vector<std:
 std::string ExpertComparison::ToMarkdown() const {
   Table t(header_);
   for (const auto& r : rows_) t.AddRow(r);
+  return t.ToMarkdown();
+}
+
+std::string ExpertComparison::ClaimsMarkdown(const std::string& bc_oh, const std::string& fca) const {
+  Table t({"the paper's claim", "holds here?"});
+  const auto b = numbers_.find(bc_oh), f = numbers_.find(fca);
+  if (b != numbers_.end()) {
+    t.AddRow({"1. " + bc_oh + " is more predictable than the expert (equal-sample MSE lower)",
+              Format("%s (%.2e vs %.2e)", b->second.predictability_equal < expert_predictability_equal_ ? "yes" : "no",
+                     b->second.predictability_equal, expert_predictability_equal_)});
+  }
+  if (b != numbers_.end() && f != numbers_.end()) {
+    t.AddRow({"2. " + fca + " has a higher normalized return than " + bc_oh,
+              Format("%s (%.3f vs %.3f)", f->second.normalized_return > b->second.normalized_return ? "yes" : "no",
+                     f->second.normalized_return, b->second.normalized_return)});
+  }
   return t.ToMarkdown();
 }
 
@@ -289,7 +335,8 @@ ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::strin
 ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& out,
                                 const ExperimentHooks& hooks) {
   o.Validate();
-  COPYCAT_CHECK_ARG(hooks.demos && hooks.expert, "experiment: the demos and expert hooks are required");
+  COPYCAT_CHECK_ARG(hooks.demos, "experiment: the demos hook is required");
+  const DemoSource source = DemoSource::Load(o.source);
   std::mutex log_mutex;
   auto log = [&](const std::string& line) {
     if (!hooks.log) return;
@@ -303,15 +350,22 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
   std::map<std::string, data::DemoSet> demos;
   std::map<std::string, ExpertReference> experts;
   for (const auto& robot : o.robots) {
-    demos[robot] = hooks.demos(robot, o.TransitionsFor(robot), o.demo_seed);
+    const std::string path = out + "/" + robot + "/expert.json";
+    const bool known = FileExists(path);
+    if (known) {
+      experts[robot] = ExpertFromJson(ReadFile(path), path);
+      COPYCAT_CHECK_ARG(experts[robot].source == source.name, "experiment: '", path, "' is the expert of source '",
+                        experts[robot].source, "', but this grid runs source '", source.name,
+                        "' (use another --out)");
+    }
+    demos[robot] = hooks.demos(robot, source.ExpertPath(robot), source.RecordTransitions(o.TransitionsFor(robot)),
+                               o.demo_seed);
     COPYCAT_CHECK_ARG(!demos[robot].episodes.empty() && demos[robot].env.robot == robot,
                       "experiment: the demonstrations of '", robot, "' are empty or of another robot");
-    const std::string path = out + "/" + robot + "/expert.json";
-    if (FileExists(path)) {
-      experts[robot] = ExpertFromJson(ReadFile(path), path);
-    } else {
-      log(StrCat("experiment: evaluating the ", robot, " expert (", o.expert_episodes, " episodes)"));
-      experts[robot] = EvaluateExpert(o, robot, hooks.expert(robot));
+    if (!known) {
+      log(StrCat("experiment: evaluating the ", robot, " expert of source '", source.name, "' (",
+                 o.expert_episodes, " episodes)"));
+      experts[robot] = EvaluateExpert(o, source, robot);
       MakeDirs(out + "/" + robot);
       WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
     }
@@ -336,7 +390,7 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
     for (size_t i = next++; i < todo.size(); i = next++) {
       const Cell& c = todo[i];
       try {
-        const CellResult r = RunCell(o, c, demos.at(c.robot), experts.at(c.robot), hooks.expert(c.robot));
+        const CellResult r = RunCell(o, source, c, demos.at(c.robot), experts.at(c.robot));
         WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
         ++ran;
         log(Format(

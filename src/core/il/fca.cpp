@@ -18,6 +18,10 @@ void FcaOptions::Validate() const {
   COPYCAT_CHECK_ARG(alpha >= 0, "fca.alpha is ", alpha, "; expected >= 0");
   COPYCAT_CHECK_ARG(kl_weight >= 0, "fca.kl_weight is ", kl_weight, "; expected >= 0");
   COPYCAT_CHECK_ARG(d_noise_std >= 0, "fca.d_noise_std is ", d_noise_std, "; expected >= 0");
+  COPYCAT_CHECK_ARG(stage1_fraction > 0 && stage1_fraction < 1, "fca.stage1_fraction is ", stage1_fraction,
+                    "; expected in (0, 1)");
+  COPYCAT_CHECK_ARG(!(two_stage() && encoder == EncoderType::kGru),
+                    "fca.ib_recipe two_stage is for the MLP encoder; the GRU encoder trains its bottleneck jointly");
   adam_ef.Validate();
   adam_d.Validate();
 }
@@ -30,7 +34,7 @@ int AdversaryInput(const FcaOptions& o, int act_dim) {
 std::vector<nn::LayerSpec> EncoderLayers(const FcaOptions& o, int in_dim, int history) {
   COPYCAT_CHECK_ARG(history >= 1 && in_dim % history == 0, "fca: input size ", in_dim,
                     " is not a whole number of ", history, " observations");
-  const int out = o.bottleneck ? 2 * o.embedding : o.embedding;
+  const int out = o.bottleneck && !o.two_stage() ? 2 * o.embedding : o.embedding;
   std::vector<nn::LayerSpec> layers;
   if (o.input_dropout > 0) {
     COPYCAT_CHECK_ARG(history >= 2, "fca.input_dropout needs a history of at least 2 observations");
@@ -55,6 +59,14 @@ std::vector<nn::LayerSpec> EncoderLayers(const FcaOptions& o, int in_dim, int hi
   }
   return layers;
 }
+
+// The two-stage recipe's bottleneck module B: one Linear(embedding, 2 x embedding).
+std::vector<nn::LayerSpec> BottleneckModuleLayers(const FcaOptions& o) {
+  if (!o.two_stage()) return {};
+  nn::LayerSpec lin;
+  lin.out = 2 * o.embedding;
+  return {lin};
+}
 }  // namespace
 
 FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t seed, int history)
@@ -69,7 +81,17 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       bottleneck_(options.embedding),
       adam_e_(e_.Params("E."), options.adam_ef),
       adam_f_(f_.Params("F."), options.adam_ef),
-      adam_d_(d_.Params("D."), options.adam_d) {
+      adam_d_(d_.Params("D."), options.adam_d),
+      adam_ib_({}, options.adam_ef) {
+  if (options_.two_stage()) {
+    ib_ = nn::Mlp(BottleneckModuleLayers(options_), options_.embedding, rng_);
+    // mu = e_t and log var = 0 at the start of stage 2: F first sees what it was trained on.
+    std::vector<nn::Param> b = ib_.Params();
+    b[0].value->setZero();
+    b[0].value->topRows(options_.embedding).setIdentity();
+    b[1].value->setZero();
+    adam_ib_ = nn::Adam(ib_.Params("B."), options_.adam_ef);
+  }
   COPYCAT_CHECK_ARG(act_dim >= 1, "fca: action size is ", act_dim, "; expected >= 1");
   // BatchNorm weights ~ N(1, 0.02), as the authors initialise them.
   for (size_t i = 0; i < e_.num_layers(); ++i) {
@@ -108,18 +130,26 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
   COPYCAT_CHECK_ARG(act.rows() == act_dim_ && prev_act.rows() == act_dim_ && act.cols() == obs.cols() &&
                         prev_act.cols() == obs.cols(),
                     "fca: actions must be ", act_dim_, "x", obs.cols());
+  const bool stage2 = stage_ == 2;
+  const bool joint_ib = options_.bottleneck && !options_.two_stage();
+  const bool use_d = options_.adversary && !stage2;
+  const bool train_e = !(stage2 && options_.stage2_frozen_encoder);
   FcaLosses out;
-  const Mat& h = e_.Forward(Masked(obs), Mode::kTrain);
+  const Mat& h = e_.Forward(Masked(obs), train_e ? Mode::kTrain : Mode::kEval);
   const Mat* emb = &h;  // what F sees
   const Mat* mu = &h;   // what D sees
-  if (options_.bottleneck) {
+  if (joint_ib) {
     emb = &bottleneck_.Forward(h, Mode::kTrain, rng_);
+    mu = &bottleneck_.mu();
+    out.kl = bottleneck_.Kl();
+  } else if (stage2) {
+    emb = &bottleneck_.Forward(ib_.Forward(h, Mode::kTrain), Mode::kTrain, rng_);
     mu = &bottleneck_.mu();
     out.kl = bottleneck_.Kl();
   }
 
   // D step: D learns to predict a_{t-1} from the detached (noisy) embedding.
-  if (options_.adversary) {
+  if (use_d) {
     FillAdversaryInput(*mu, act, /*noisy=*/true);
     const Mat& pred_prev = d_.Forward(d_in_, Mode::kTrain);
     out.d = nn::SquaredErrorLoss(pred_prev, prev_act, backward ? &grad_d_ : nullptr);
@@ -133,7 +163,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
   const Mat& pred = f_.Forward(*emb, Mode::kTrain);
   out.bc = nn::SquaredErrorLoss(pred, act, backward ? &grad_f_ : nullptr);
   const Mat* dmu_extra = nullptr;
-  if (options_.adversary) {
+  if (use_d) {
     FillAdversaryInput(*mu, act, /*noisy=*/false);
     const Mat& pred_prev = d_.Forward(d_in_, Mode::kTrain);
     out.adversary = nn::SquaredErrorLoss(pred_prev, prev_act, backward ? &grad_d_ : nullptr, -options_.alpha);
@@ -148,8 +178,11 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
   if (!backward) return out;
 
   const Mat& dz = f_.Backward(grad_f_, /*need_input_grad=*/true, /*need_param_grads=*/true);
-  if (options_.bottleneck) {
+  if (joint_ib) {
     e_.Backward(bottleneck_.Backward(dz, dmu_extra, options_.kl_weight), false, true);
+  } else if (stage2) {
+    const Mat& dh = ib_.Backward(bottleneck_.Backward(dz, nullptr, options_.kl_weight), train_e, true);
+    if (train_e) e_.Backward(dh, false, true);
   } else {
     nn::EnsureShape(dh_, dz.rows(), dz.cols());
     dh_ = dz;
@@ -157,10 +190,24 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
     e_.Backward(dh_, false, true);
   }
   if (apply) {
-    adam_e_.Step();
+    if (train_e) adam_e_.Step();
     adam_f_.Step();
+    if (stage2) adam_ib_.Step();
   }
   return out;
+}
+
+void FcaModel::BeginStage2() {
+  if (!options_.two_stage()) {
+    throw FailedPrecondition("fca: BeginStage2 on a model without the two-stage bottleneck recipe");
+  }
+  if (stage_ == 2) throw FailedPrecondition("fca: the model is already in stage 2");
+  stage_ = 2;
+  const double lr_factor = adam_e_.lr() / options_.adam_ef.lr;
+  adam_e_ = nn::Adam(e_.Params("E."), options_.adam_ef);
+  adam_f_ = nn::Adam(f_.Params("F."), options_.adam_ef);
+  adam_ib_ = nn::Adam(ib_.Params("B."), options_.adam_ef);
+  SetLearningRateFactor(lr_factor);
 }
 
 FcaLosses FcaModel::TrainStep(const Mat& obs, const Mat& act, const Mat& prev_act) {
@@ -177,8 +224,8 @@ FcaLosses FcaModel::Evaluate(const Mat& obs, const Mat& act, const Mat& prev_act
 
 const Mat& FcaModel::Embed(const Mat& obs) {
   const Mat& h = e_.Forward(Masked(obs), Mode::kEval);
-  if (!options_.bottleneck) return h;
-  bottleneck_.Forward(h, Mode::kEval, rng_);
+  if (!options_.bottleneck || (options_.two_stage() && stage_ == 1)) return h;
+  bottleneck_.Forward(options_.two_stage() ? ib_.Forward(h, Mode::kEval) : h, Mode::kEval, rng_);
   return bottleneck_.mu();
 }
 
@@ -188,11 +235,13 @@ void FcaModel::SetLearningRateFactor(double factor) {
   adam_e_.set_lr(options_.adam_ef.lr * factor);
   adam_f_.set_lr(options_.adam_ef.lr * factor);
   adam_d_.set_lr(options_.adam_d.lr * factor);
+  adam_ib_.set_lr(options_.adam_ef.lr * factor);
 }
 
 std::vector<nn::Param> FcaModel::Params() {
   std::vector<nn::Param> out = e_.Params("E.");
   for (auto& p : f_.Params("F.")) out.push_back(p);
+  for (auto& p : ib_.Params("B.")) out.push_back(p);
   if (options_.adversary) {
     for (auto& p : d_.Params("D.")) out.push_back(p);
   }
@@ -205,17 +254,28 @@ std::vector<nn::Param> FcaModel::OptimizerState() {
   std::vector<nn::Param> out = adam_e_.State("");
   for (auto& p : adam_f_.State("")) out.push_back(p);
   for (auto& p : adam_d_.State("")) out.push_back(p);
+  for (auto& p : adam_ib_.State("")) out.push_back(p);
   return out;
 }
 
 void FcaModel::SaveTensors(nn::Checkpoint* ckpt) {
   ckpt->AddAll(Params());
   ckpt->AddAll(Buffers());
+  if (options_.two_stage()) {
+    stage_tensor_.setConstant(1, 1, static_cast<Scalar>(stage_));
+    ckpt->Add("stage", stage_tensor_);
+  }
 }
 
 void FcaModel::LoadTensors(const nn::Checkpoint& ckpt) {
   ckpt.LoadInto(Params());
   ckpt.LoadInto(Buffers());
+  if (options_.two_stage()) {
+    const Mat st = ckpt.Get("stage", 1, 1);
+    COPYCAT_CHECK_ARG(st(0, 0) == 1 || st(0, 0) == 2, "checkpoint '", ckpt.source, "': stage is ", st(0, 0),
+                      "; expected 1 or 2");
+    stage_ = static_cast<int>(st(0, 0));
+  }
 }
 
 }  // namespace copycat::il

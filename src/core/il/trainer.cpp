@@ -1,6 +1,8 @@
 #include "copycat/il/trainer.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 #include "copycat/common/check.h"
@@ -18,7 +20,8 @@ double Now() {
 
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
-      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"};
+      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib",
+      "fca_joint", "fca_frozen_encoder"};
   return kNames;
 }
 
@@ -34,7 +37,14 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   if (m == "fca_no_adversary") o->adversary = false;
   if (m == "fca_no_tca") o->target_conditioned = false;
   if (m == "fca_no_ib") o->bottleneck = false;
-  if (bc || m.rfind("fca", 0) == 0) return;
+  // The bottleneck methods follow the appendix's two stages (TCA, then IB-F on its E);
+  // fca_joint is the one-stage variant, fca_frozen_encoder keeps E fixed in stage 2.
+  if (m == "fca" || m == "fca_no_adversary" || m == "fca_no_tca" || m == "fca_frozen_encoder") {
+    o->ib_recipe = IbRecipe::kTwoStage;
+  }
+  if (m == "fca_frozen_encoder") o->stage2_frozen_encoder = true;
+  if (m == "fca_joint") o->ib_recipe = IbRecipe::kJoint;
+  if (bc || std::find(MethodNames().begin(), MethodNames().end(), m) != MethodNames().end()) return;
   std::string names;
   for (const auto& n : MethodNames()) names += (names.empty() ? "" : ", ") + n;
   throw InvalidArgument(StrCat("unknown method '", m, "'; expected one of: ", names));
@@ -71,6 +81,31 @@ void TrainOptions::Validate() const {
   COPYCAT_CHECK_ARG(batch >= 2, "train.batch is ", batch, "; expected >= 2 (BatchNorm)");
   COPYCAT_CHECK_ARG(report_every >= 1, "train.report_every is ", report_every, "; expected >= 1");
   COPYCAT_CHECK_ARG(lr_gamma > 0, "train.lr_gamma is ", lr_gamma, "; expected > 0");
+  COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0, "train.train_windows and train.test_windows must be >= 0");
+  COPYCAT_CHECK_ARG(!probe.two_stage() || iterations >= 2, "train.iterations is ", iterations,
+                    "; the two-stage method '", method, "' needs >= 2 (one per stage)");
+}
+
+void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& o, data::Windows* train,
+                          data::Windows* test) {
+  const int n_episodes = static_cast<int>(demos.episodes.size());
+  if (o.split == data::DataSplit::kTrajectory) {
+    const data::Split split = data::SplitByTrajectory(n_episodes, o.test_fraction, o.seed);
+    *train = data::MakeWindows(demos, split.train, o.history);
+    *test = data::MakeWindows(demos, split.test, o.history);
+    return;
+  }
+  std::vector<int> every(n_episodes);
+  for (int e = 0; e < n_episodes; ++e) every[e] = e;
+  const data::Windows all = data::MakeWindows(demos, every, o.history);
+  int64_t n_train = o.train_windows, n_test = o.test_windows;
+  if (n_train > 0 && n_test == 0) n_test = std::max<int64_t>(640, std::llround(o.test_fraction * n_train));
+  if (n_train == 0) {
+    if (n_test == 0) n_test = std::max<int64_t>(640, std::llround(o.test_fraction * all.size()));
+    n_test = std::min<int64_t>(n_test, all.size() / 2);
+    n_train = all.size() - n_test;
+  }
+  data::SplitWindows(all, static_cast<int>(n_train), static_cast<int>(n_test), o.split_seed, train, test);
 }
 
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
@@ -78,10 +113,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   options.Validate();
   FcaOptions model_options = options.model;
   ApplyMethod(options.method, &model_options);
-  const data::Split split =
-      data::SplitByTrajectory(static_cast<int>(demos.episodes.size()), options.test_fraction, options.seed);
-  const data::Windows train = data::MakeWindows(demos, split.train, options.history);
-  const data::Windows test = data::MakeWindows(demos, split.test, options.history);
+  data::Windows train, test;
+  MakeTrainTestWindows(demos, options, &train, &test);
   COPYCAT_CHECK_ARG(train.size() >= options.batch, "train: only ", train.size(),
                     " training windows for a batch of ", options.batch, " (record more demonstrations)");
 
@@ -95,7 +128,12 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   std::unique_ptr<Policy> own;
   if (warm_start == nullptr) {
     own = std::make_unique<Policy>(info, model_options, options.seed);
-    data::RowStatistics(train.obs, &own->normalizer().mean, &own->normalizer().std);
+    if (options.normalization == data::InputNorm::kScalar) {
+      data::ScalarStatistics(train.obs, 640, MixSeed(options.seed, 23), &own->normalizer().mean,
+                             &own->normalizer().std);
+    } else {
+      data::RowStatistics(train.obs, &own->normalizer().mean, &own->normalizer().std);
+    }
   } else {
     const PolicyInfo& w = warm_start->info();
     COPYCAT_CHECK_ARG(w.method == info.method && w.robot == info.robot && w.history == info.history &&
@@ -110,11 +148,27 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   policy.normalizer().Apply(train.obs, &train_x);
   policy.normalizer().Apply(test.obs, &test_x);
 
-  nn::StepSchedule schedule;
+  // The two-stage recipe switches to stage 2 after stage1_end iterations; without explicit
+  // lr_milestones each stage has its own three decays (each stage is a whole training).
+  FcaModel& model = policy.model();
+  const bool staged = model.options().two_stage() && model.stage() == 1;
+  const int64_t stage1_end =
+      staged ? std::clamp<int64_t>(std::llround(model.options().stage1_fraction * options.iterations), 1,
+                                   options.iterations - 1)
+             : 0;
+  nn::StepSchedule schedule, schedule2;
   schedule.milestones = options.lr_milestones;
-  schedule.gamma = options.lr_gamma;
-  if (schedule.milestones.empty()) schedule = nn::StepSchedule::ThreeDecays(options.iterations);
+  schedule.gamma = schedule2.gamma = options.lr_gamma;
+  if (schedule.milestones.empty()) {
+    schedule = nn::StepSchedule::ThreeDecays(staged ? stage1_end : options.iterations);
+    schedule2 = nn::StepSchedule::ThreeDecays(options.iterations - stage1_end);
+    schedule.gamma = schedule2.gamma = options.lr_gamma;
+  } else {
+    schedule2 = schedule;
+  }
   schedule.Validate();
+  schedule2.Validate();
+  const bool own_schedule2 = options.lr_milestones.empty();
 
   YAML::Node extra;
   extra["train"] = SaveOptions(options);
@@ -127,15 +181,20 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   Rng rng(MixSeed(options.seed, 17));
   const int b = options.batch;
   nn::Mat bx(train_x.rows(), b), ba(info.act_dim, b), bp(info.act_dim, b);
-  FcaModel& model = policy.model();
   TrainResult result;
   result.train_windows = train.size();
   result.test_windows = test.size();
   const double start = Now();
   double last_factor = 1.0;
   for (int64_t it = 1; it <= options.iterations; ++it) {
-    const double factor = schedule.Factor(it - 1);
-    if (factor != last_factor) {
+    if (staged && it == stage1_end + 1) {
+      model.BeginStage2();
+      last_factor = std::nan("");
+    }
+    const bool in_stage2 = staged && it > stage1_end;
+    const double factor = in_stage2 && own_schedule2 ? schedule2.Factor(it - 1 - stage1_end)
+                                                     : schedule.Factor(it - 1);
+    if (!(factor == last_factor)) {
       model.SetLearningRateFactor(factor);
       last_factor = factor;
     }

@@ -76,7 +76,9 @@ double StepSchedule::Factor(int64_t iteration) const {
 
 StepSchedule StepSchedule::ThreeDecays(int64_t iterations) {
   StepSchedule s;
-  s.milestones = {iterations / 3, 2 * iterations / 3, iterations};
+  // Under 3 iterations there is no room for three distinct decay points: no decay in the run.
+  s.milestones = iterations < 3 ? std::vector<int64_t>{std::max<int64_t>(iterations, 1)}
+                                : std::vector<int64_t>{iterations / 3, 2 * iterations / 3, iterations};
   return s;
 }
 

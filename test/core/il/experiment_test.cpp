@@ -172,6 +172,7 @@ TEST(Results, TablesAndClaimsFromHandMadeCells) {
 TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   const std::string out = TempDir("resume");
   ExperimentOptions o;
+  o.source = "smooth";  // expert.ckpt, whole episodes split by trajectory (the synthetic demos are short)
   o.robots = {"hopper"};
   o.methods = {"bc_so", "bc_oh"};
   o.seeds = {0, 1};
@@ -182,13 +183,13 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   o.predictability_epochs = 2;
   int demo_calls = 0;
   ExperimentHooks hooks;
-  hooks.demos = [&](const std::string& robot, int64_t transitions, uint64_t) {
+  hooks.demos = [&](const std::string& robot, const std::string& expert, int64_t transitions, uint64_t) {
     ++demo_calls;
     EXPECT_EQ(robot, "hopper");
-    EXPECT_EQ(transitions, 20000);  // DESIGN §5 size
+    EXPECT_EQ(expert, FindDataFile("experts/hopper/expert.ckpt"));  // the source's expert
+    EXPECT_EQ(transitions, 20000);  // DESIGN §5 size, recorded as it is under the trajectory split
     return Demos(4, 60);
   };
-  hooks.expert = [](const std::string& robot) { return FindDataFile("experts/" + robot + "/expert.ckpt"); };
   const ExperimentSummary first = RunExperiment(o, out, hooks);
   EXPECT_EQ(first.ran, 4);
   EXPECT_EQ(first.skipped, 0);
@@ -197,6 +198,9 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   EXPECT_EQ(first.cells[2].method, "bc_oh");
   EXPECT_EQ(first.cells[2].seed, 0);
   EXPECT_EQ(first.cells[0].checkpoints, 5);  // the paper's 5 averaged checkpoints, scaled
+  EXPECT_EQ(first.cells[0].source, "smooth");
+  EXPECT_TRUE(std::isfinite(first.cells[0].action_predictability_equal_mse));
+  EXPECT_GE(first.cells[0].predictability_episodes, 10);  // 5 checkpoints x 2 episodes, padded if short
   EXPECT_TRUE(FileExists(out + "/results.csv") && FileExists(out + "/results.md"));
 
   // Everything finished: nothing runs again and the records are the same.
@@ -216,6 +220,11 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
 
   o.methods = {"bc_oh", "nope"};
   EXPECT_THROW(RunExperiment(o, out, hooks), InvalidArgument);
+  // The same directory under another source: its expert reference is refused, not mixed in.
+  o.methods = {"bc_oh"};
+  o.source = "paper";
+  EXPECT_THROW(RunExperiment(o, out, hooks), InvalidArgument);
+  o.source = "smooth";
 
   // A DAgger cell: the expert labels exactly its queries on top of the offline windows.
   const std::string dagger_yaml = out + "/dagger.yaml";

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <set>
+#include <utility>
 
 #include "copycat/data/windows.h"
 #include "copycat/eval/predictability.h"
@@ -139,6 +140,125 @@ TEST(ActionPredictability, CopiedActionsArePredictableRandomOnesAreNot) {
   EXPECT_NEAR(iid_mse, 2.0 / 3.0, 0.12);
   EXPECT_LT(smooth_mse, 0.05 * iid_mse) << smooth_mse << " vs " << iid_mse;
   EXPECT_THROW(eval::ActionPredictabilityMse({copy[0]}, o), InvalidArgument);
+}
+
+TEST(ActionPredictability, EqualSampleUsesExactlyTheBudgetAndSaysWhatIsMissing) {
+  Rng rng(9);
+  std::vector<Eigen::MatrixXd> noise;
+  for (int e = 0; e < 10; ++e) {
+    Eigen::MatrixXd iid(2, 101);
+    for (int i = 0; i < iid.size(); ++i) iid.data()[i] = rng.Uniform(-1, 1);
+    noise.push_back(iid);
+  }
+  eval::PredictabilityOptions o;
+  o.epochs = 50;
+  o.batch = 64;
+  // 8 training episodes x 100 samples, 2 test episodes x 100.
+  int train_missing = -1, test_missing = -1;
+  eval::EqualSampleShortfall(noise, o, {700, 150}, &train_missing, &test_missing);
+  EXPECT_EQ(train_missing, 0);
+  EXPECT_EQ(test_missing, 0);
+  eval::EqualSampleShortfall(noise, o, {900, 250}, &train_missing, &test_missing);
+  EXPECT_EQ(train_missing, 100);
+  EXPECT_EQ(test_missing, 50);
+  EXPECT_THROW(eval::ActionPredictabilityEqualSample(noise, o, {900, 250}), InvalidArgument);
+  const double a = eval::ActionPredictabilityEqualSample(noise, o, {700, 150});
+  EXPECT_NEAR(a, 2.0 / 3.0, 0.2);  // noise stays unpredictable
+  EXPECT_EQ(a, eval::ActionPredictabilityEqualSample(noise, o, {700, 150}));  // seeded
+  // More episodes than needed do not change the training budget: the same number of samples.
+  std::vector<Eigen::MatrixXd> more = noise;
+  for (int e = 0; e < 10; ++e) more.push_back(noise[e]);
+  EXPECT_NO_THROW(eval::ActionPredictabilityEqualSample(more, o, {700, 150}));
+}
+
+TEST(WindowSplit, DisjointSeededAndExactlySized) {
+  const data::DemoSet s = Synthetic(5, 41);  // 5 x 40 windows
+  const data::Windows all = data::MakeWindows(s, {0, 1, 2, 3, 4}, 2);
+  data::Windows train, test, train2, test2;
+  data::SplitWindows(all, 120, 50, 0, &train, &test);
+  EXPECT_EQ(train.size(), 120);
+  EXPECT_EQ(test.size(), 50);
+  std::set<std::pair<int, int>> seen;
+  for (int k = 0; k < train.size(); ++k) seen.insert({train.episode[k], train.step[k]});
+  for (int k = 0; k < test.size(); ++k) EXPECT_EQ(seen.count({test.episode[k], test.step[k]}), 0u);
+  // Windows of one episode land on both sides: the split is by window, not by trajectory.
+  std::set<int> train_eps(train.episode.begin(), train.episode.end()), test_eps(test.episode.begin(), test.episode.end());
+  int shared = 0;
+  for (int e : test_eps) shared += static_cast<int>(train_eps.count(e));
+  EXPECT_GT(shared, 0);
+  data::SplitWindows(all, 120, 50, 0, &train2, &test2);
+  EXPECT_EQ(train.obs, train2.obs);
+  EXPECT_THROW(data::SplitWindows(all, 190, 20, 0, &train2, &test2), InvalidArgument);
+
+  // The trainer's defaults: test = max(640, 0.2 x train) windows.
+  const data::DemoSet big = Synthetic(4, 1001);
+  TrainOptions o;
+  o.split = data::DataSplit::kWindow;
+  o.train_windows = 2000;
+  MakeTrainTestWindows(big, o, &train, &test);
+  EXPECT_EQ(train.size(), 2000);
+  EXPECT_EQ(test.size(), 640);
+  o.train_windows = 3300;
+  MakeTrainTestWindows(big, o, &train, &test);
+  EXPECT_EQ(test.size(), 660);
+}
+
+TEST(ScalarStatistics, OneMeanAndStdOverEveryElement) {
+  nn::Mat x(2, 3);
+  x << 1, 2, 3, 5, 6, 7;  // elements 1 2 3 5 6 7: mean 4, variance 28/6
+  nn::Mat mean, std;
+  data::ScalarStatistics(x, 640, 0, &mean, &std);
+  ASSERT_EQ(mean.rows(), 2);
+  EXPECT_FLOAT_EQ(mean(0, 0), 4);
+  EXPECT_FLOAT_EQ(mean(1, 0), 4);
+  EXPECT_NEAR(std(0, 0), std::sqrt(28.0 / 6.0), 1e-6);
+  EXPECT_EQ(std(1, 0), std(0, 0));
+}
+
+TEST(TwoStage, StageOneThenIbFOnTheStageOneEncoder) {
+  const data::DemoSet s = Synthetic(4, 40);
+  for (const std::string method : {"fca", "fca_frozen_encoder"}) {
+    TrainOptions o;
+    o.method = method;
+    o.model.width = 16;
+    o.model.embedding = 4;
+    o.iterations = 400;
+    o.batch = 16;
+    o.report_every = 100;
+    o.keep_from = 100;
+    const std::string out = ::testing::TempDir() + "/two_stage_" + method + ".ckpt";
+    const TrainResult r = Train(s, o, out);
+    ASSERT_EQ(r.kept.size(), 4u);  // 100, 200, 300, final
+    auto at200 = Policy::Load(r.kept[1]), at300 = Policy::Load(r.kept[2]);
+    EXPECT_EQ(at200->model().stage(), 1) << method;  // stage 1 ends at 0.5 x 400
+    EXPECT_EQ(at300->model().stage(), 2) << method;
+    std::vector<nn::Param> e200 = at200->model().encoder().Params(), e300 = at300->model().encoder().Params();
+    bool same = true;
+    for (size_t i = 0; i < e200.size(); ++i) same = same && *e200[i].value == *e300[i].value;
+    EXPECT_EQ(same, method == "fca_frozen_encoder") << method << ": E in stage 2";
+    for (const auto& p : r.kept) std::remove(p.c_str());
+  }
+}
+
+TEST(TwoStage, TheBottleneckModuleStartsAsTheIdentity) {
+  FcaOptions o;
+  o.ib_recipe = IbRecipe::kTwoStage;
+  o.width = 16;
+  o.embedding = 4;
+  FcaModel m(6, 2, o, 3);
+  Rng rng(4);
+  nn::Mat x(6, 32), a(2, 32), ap(2, 32);
+  for (int i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.Normal());
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = ap.data()[i] = static_cast<float>(rng.Normal());
+  for (int k = 0; k < 20; ++k) m.TrainStep(x, a, ap);
+  const nn::Mat before = m.Act(x);
+  m.BeginStage2();
+  EXPECT_EQ(m.Act(x), before);  // mu = e_t: F sees what it was trained on
+  EXPECT_THROW(m.BeginStage2(), FailedPrecondition);
+  FcaOptions joint = o;
+  joint.ib_recipe = IbRecipe::kJoint;
+  FcaModel j(6, 2, joint, 3);
+  EXPECT_THROW(j.BeginStage2(), FailedPrecondition);
 }
 
 }  // namespace

@@ -147,7 +147,9 @@ TEST(GradCheck, MlpParameterJvpMatchesFiniteDifferences) {
 
 // The whole FCA objective: E and F gradients against V = bc + lambda KL - alpha adv,
 // D gradients against D's loss (with its embedding noise).
-void CheckFca(il::FcaOptions o) {
+// With stage2 (two-stage recipe), the check runs after BeginStage2: the objective is IB-F's
+// (bc + lambda KL), D takes no part, and a frozen E has no gradient to check.
+void CheckFca(il::FcaOptions o, bool stage2 = false) {
   o.width = 12;
   o.embedding = 4;
   o.encoder_depth = 2;
@@ -155,6 +157,11 @@ void CheckFca(il::FcaOptions o) {
   il::FcaModel model(in, act, o, 11);
   Rng rng(13);
   const Mat x = RandomMat(in, b, rng), a = RandomMat(act, b, rng), ap = RandomMat(act, b, rng);
+  if (stage2) {
+    for (int k = 0; k < 3; ++k) model.TrainStep(x, a, ap);  // move B off its identity start
+    model.BeginStage2();
+    for (int k = 0; k < 3; ++k) model.TrainStep(x, a, ap);
+  }
   model.rng().Seed(21);
   model.ComputeGradients(x, a, ap);
   std::vector<Param> params = model.Params();
@@ -162,6 +169,8 @@ void CheckFca(il::FcaOptions o) {
   for (auto& p : params) grads.push_back(*p.grad);
   for (size_t i = 0; i < params.size(); ++i) {
     const bool is_d = params[i].name.rfind("D.", 0) == 0;
+    const bool is_e = params[i].name.rfind("E.", 0) == 0;
+    if (stage2 && (is_d || (is_e && o.stage2_frozen_encoder))) continue;
     auto f = [&] {
       model.rng().Seed(21);
       const il::FcaLosses l = model.Evaluate(x, a, ap);
@@ -177,6 +186,16 @@ TEST(GradCheck, FcaFullObjective) {
   o.alpha = 2.0;
   o.kl_weight = 0.1;  // large enough that the KL term matters in the check
   CheckFca(o);
+}
+
+TEST(GradCheck, FcaTwoStageSecondStage) {
+  il::FcaOptions o;
+  o.ib_recipe = il::IbRecipe::kTwoStage;
+  o.kl_weight = 0.1;
+  CheckFca(o);  // stage 1: TCA without a bottleneck
+  CheckFca(o, /*stage2=*/true);
+  o.stage2_frozen_encoder = true;
+  CheckFca(o, /*stage2=*/true);
 }
 
 TEST(GradCheck, FcaAblations) {

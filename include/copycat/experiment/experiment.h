@@ -11,6 +11,7 @@
 //   results.csv, results.json, results.md   rebuilt from every finished cell
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -200,5 +201,27 @@ std::string ResultsCsv(const ExperimentSummary& s);
 // return, action predictability (Tables 2/4), adversary probe (Table 3), test loss (Tables
 // 5/7), and the claims check (BC-OH more predictable than the expert; FCA above BC-OH).
 std::string ResultsMarkdown(const ExperimentSummary& s);
+
+// A 95% percentile-bootstrap interval of mean(a) - mean(b): each side resampled with
+// replacement (seeded), `resamples` times. NaN estimate if a side is empty.
+struct Interval {
+  double estimate = std::nan(""), low = std::nan(""), high = std::nan("");
+};
+Interval BootstrapMeanDifference(const std::vector<double>& a, const std::vector<double>& b, uint64_t seed,
+                                 int resamples = 10000);
+
+// The paper's claims per robot, each a difference that is positive when the claim holds:
+// "bc_oh more predictable than the expert" (expert minus bc_oh, equal-sample predictability)
+// and "<m> above bc_oh" (normalized return) for every fca* and dagger* method of the grid.
+struct Claim {
+  std::string robot, claim, measure, a, b;
+  int n_a = 0, n_b = 0;
+  Interval difference;
+  // "yes" (interval above 0), "no (reversed)" (below 0), or "... (interval spans 0)".
+  std::string Verdict() const;
+};
+std::vector<Claim> Claims(const ExperimentSummary& s);
+// claims.csv: source, robot, claim, measure, difference, ci95_low, ci95_high, n_a, n_b, verdict.
+std::string ClaimsCsv(const ExperimentSummary& s);
 
 }  // namespace copycat::experiment

@@ -329,6 +329,7 @@ ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::strin
   json += "]}\n";
   WriteFileAtomic(out + "/results.json", json, "results");
   WriteFileAtomic(out + "/results.md", ResultsMarkdown(summary), "results");
+  WriteFileAtomic(out + "/claims.csv", ClaimsCsv(summary), "results");
   return summary;
 }
 

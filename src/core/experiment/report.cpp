@@ -1,8 +1,10 @@
 // results.csv and the paper-form markdown tables of an experiment.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
+#include "copycat/common/rng.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
 
@@ -151,12 +153,15 @@ class Grid {
   }
   const std::vector<std::string>& robots() const { return robots_; }
   const std::vector<std::string>& methods() const { return methods_; }
-  Stat Of(const std::string& robot, const std::string& method, double CellResult::*field) const {
+  std::vector<double> Values(const std::string& robot, const std::string& method, double CellResult::*field) const {
     std::vector<double> v;
     for (const auto& c : s_.cells) {
-      if (c.robot == robot && c.method == method) v.push_back(c.*field);
+      if (c.robot == robot && c.method == method && std::isfinite(c.*field)) v.push_back(c.*field);
     }
-    return Over(v);
+    return v;
+  }
+  Stat Of(const std::string& robot, const std::string& method, double CellResult::*field) const {
+    return Over(Values(robot, method, field));
   }
   const ExpertReference* Expert(const std::string& robot) const {
     for (const auto& e : s_.experts) {
@@ -212,22 +217,107 @@ std::string Join(const std::vector<std::string>& v) {
   return out;
 }
 
+double Mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
 }  // namespace
+
+Interval BootstrapMeanDifference(const std::vector<double>& a, const std::vector<double>& b, uint64_t seed,
+                                 int resamples) {
+  Interval r;
+  if (a.empty() || b.empty()) return r;
+  r.estimate = Mean(a) - Mean(b);
+  Rng rng(seed);
+  std::vector<double> d(static_cast<size_t>(resamples));
+  for (int k = 0; k < resamples; ++k) {
+    double sa = 0, sb = 0;
+    for (size_t i = 0; i < a.size(); ++i) sa += a[rng.Below(a.size())];
+    for (size_t i = 0; i < b.size(); ++i) sb += b[rng.Below(b.size())];
+    d[static_cast<size_t>(k)] = sa / static_cast<double>(a.size()) - sb / static_cast<double>(b.size());
+  }
+  std::sort(d.begin(), d.end());
+  r.low = d[static_cast<size_t>(std::floor(0.025 * (resamples - 1)))];
+  r.high = d[static_cast<size_t>(std::ceil(0.975 * (resamples - 1)))];
+  return r;
+}
+
+std::vector<Claim> Claims(const ExperimentSummary& s) {
+  const Grid g(s);
+  std::vector<Claim> out;
+  for (const auto& r : g.robots()) {
+    const ExpertReference* e = g.Expert(r);
+    const std::vector<double> bp = g.Values(r, "bc_oh", &CellResult::action_predictability_equal_mse);
+    if (e != nullptr && !bp.empty() && std::isfinite(e->action_predictability_equal_mse)) {
+      Claim c;
+      c.robot = r;
+      c.claim = "bc_oh more predictable than the expert";
+      c.measure = "expert minus bc_oh equal-sample predictability MSE";
+      c.a = "expert";
+      c.b = "bc_oh";
+      c.n_a = 1;
+      c.n_b = static_cast<int>(bp.size());
+      c.difference = BootstrapMeanDifference({e->action_predictability_equal_mse}, bp, 0);
+      out.push_back(c);
+    }
+    const std::vector<double> bn = g.Values(r, "bc_oh", &CellResult::normalized_return);
+    for (const auto& m : g.methods()) {
+      if (m == "bc_oh" || bn.empty()) continue;
+      if (m.rfind("fca", 0) != 0 && m.rfind("dagger", 0) != 0) continue;
+      const std::vector<double> mn = g.Values(r, m, &CellResult::normalized_return);
+      if (mn.empty()) continue;
+      Claim c;
+      c.robot = r;
+      c.claim = m + " above bc_oh";
+      c.measure = m + " minus bc_oh normalized return";
+      c.a = m;
+      c.b = "bc_oh";
+      c.n_a = static_cast<int>(mn.size());
+      c.n_b = static_cast<int>(bn.size());
+      c.difference = BootstrapMeanDifference(mn, bn, 0);
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+std::string Claim::Verdict() const {
+  if (!std::isfinite(difference.estimate)) return "-";
+  if (difference.low > 0) return "yes";
+  if (difference.high < 0) return "no (reversed)";
+  return difference.estimate > 0 ? "not shown (interval spans 0)" : "no (interval spans 0)";
+}
+
+std::string ClaimsCsv(const ExperimentSummary& s) {
+  std::string source;
+  for (const auto& c : s.cells) source = c.source;
+  std::string out = "source,robot,claim,measure,difference,ci95_low,ci95_high,n_a,n_b,verdict\n";
+  for (const Claim& c : Claims(s)) {
+    out += Format("%s,%s,%s,%s,%.6g,%.6g,%.6g,%d,%d,%s\n", source.c_str(), c.robot.c_str(), c.claim.c_str(),
+                  c.measure.c_str(), c.difference.estimate, c.difference.low, c.difference.high, c.n_a, c.n_b,
+                  c.Verdict().c_str());
+  }
+  return out;
+}
 
 std::string ResultsCsv(const ExperimentSummary& s) {
   std::string out;
   for (size_t i = 0; i < s.cells.size(); ++i) {
     CsvRow row;
     CellResult::Fields(s.cells[i], row);
-    double expert_return = std::nan(""), expert_pred = std::nan("");
+    double expert_return = std::nan(""), expert_pred = std::nan(""), expert_equal = std::nan("");
     for (const auto& e : s.experts) {
       if (e.robot == s.cells[i].robot) {
         expert_return = e.return_mean;
         expert_pred = e.action_predictability_mse;
+        expert_equal = e.action_predictability_equal_mse;
       }
     }
     row("expert_return", expert_return);
     row("expert_action_predictability_mse", expert_pred);
+    row("expert_action_predictability_equal_mse", expert_equal);
     if (i == 0) out += Join(row.keys) + "\n";
     out += Join(row.values) + "\n";
   }
@@ -302,6 +392,33 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
     md += t.ToMarkdown() + "\n";
   }
   md +=
+      "### Tables 2 and 4, equal-sample: the same metric with 8,000 training and 2,000 test samples for "
+      "every policy and the expert (eval::EqualSamplePredictability); [the paper's value]\n\n";
+  {
+    Table t(Header(g, "policy"));
+    std::vector<std::string> row = {"expert"};
+    for (const auto& r : g.robots()) {
+      const ExpertReference* e = g.Expert(r);
+      std::string paper;
+      if (PaperTable2().at("expert").count(r)) paper = Format(" [%.2e]", PaperTable2().at("expert").at(r));
+      row.push_back(e && std::isfinite(e->action_predictability_equal_mse)
+                        ? Format("%.2e", e->action_predictability_equal_mse) + paper
+                        : "-");
+    }
+    t.AddRow(row);
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> r2 = {m};
+      for (const auto& r : g.robots()) {
+        std::string paper;
+        const auto p = PaperTable2().find(m);
+        if (p != PaperTable2().end() && p->second.count(r)) paper = Format(" [%.2e]", p->second.at(r));
+        r2.push_back(Cell(g.Of(r, m, &CellResult::action_predictability_equal_mse), "%.2e") + paper);
+      }
+      t.AddRow(r2);
+    }
+    md += t.ToMarkdown() + "\n";
+  }
+  md +=
       "### Table 3: adversary probe, test MSE of a_{t-1} from [e_t, a_t] (higher = less copycat "
       "information)\n\n";
   {
@@ -359,6 +476,20 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
       t.AddRow({r, c1, compare(r, "fca", "bc_oh", "yes", "no"),
                 compare(r, "dagger_1000", "bc_oh", "yes", "no"),
                 compare(r, "fca", "dagger_100", "fca above", "fca below")});
+    }
+    md += t.ToMarkdown() + "\n";
+  }
+  md +=
+      "### The claims with 95% bootstrap intervals of the difference over seeds (10,000 resamples; "
+      "claim 1 on the equal-sample predictability)\n\n";
+  {
+    Table t({"robot", "claim", "difference", "95% interval", "seeds", "holds"});
+    for (const Claim& c : Claims(s)) {
+      const bool pred = c.b == "bc_oh" && c.a == "expert";
+      const char* fmt = pred ? "%.2e" : "%.3f";
+      t.AddRow({c.robot, c.claim, Format(fmt, c.difference.estimate),
+                "[" + Format(fmt, c.difference.low) + ", " + Format(fmt, c.difference.high) + "]",
+                Format("%d vs %d", c.n_a, c.n_b), c.Verdict()});
     }
     md += t.ToMarkdown();
   }

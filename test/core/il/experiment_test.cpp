@@ -169,6 +169,57 @@ TEST(Results, TablesAndClaimsFromHandMadeCells) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
 }
 
+TEST(Results, BootstrapIntervalOfAMeanDifference) {
+  const Interval same = BootstrapMeanDifference({1, 1, 1}, {0, 0, 0}, 0);
+  EXPECT_DOUBLE_EQ(same.estimate, 1);
+  EXPECT_DOUBLE_EQ(same.low, 1);
+  EXPECT_DOUBLE_EQ(same.high, 1);
+  const Interval spread = BootstrapMeanDifference({0, 1}, {0}, 0);
+  EXPECT_DOUBLE_EQ(spread.estimate, 0.5);
+  EXPECT_DOUBLE_EQ(spread.low, 0);  // both resamples {0,0} and {1,1} occur in 10,000 draws
+  EXPECT_DOUBLE_EQ(spread.high, 1);
+  EXPECT_TRUE(std::isnan(BootstrapMeanDifference({}, {1}, 0).estimate));
+  EXPECT_EQ(BootstrapMeanDifference({3, 1, 4, 1, 5}, {9, 2, 6}, 7).low,
+            BootstrapMeanDifference({3, 1, 4, 1, 5}, {9, 2, 6}, 7).low);  // seeded
+}
+
+TEST(Results, ClaimsWithIntervalsAndVerdicts) {
+  ExperimentSummary s;
+  ExpertReference e;
+  e.robot = "hopper";
+  e.return_mean = 1000;
+  e.action_predictability_equal_mse = 0.01;
+  s.experts.push_back(e);
+  auto cell = [](const std::string& m, int64_t seed, double norm, double pred) {
+    CellResult c;
+    c.robot = "hopper";
+    c.method = m;
+    c.seed = seed;
+    c.source = "paper";
+    c.normalized_return = norm;
+    c.action_predictability_equal_mse = pred;
+    return c;
+  };
+  for (int k = 0; k < 5; ++k) {
+    s.cells.push_back(cell("bc_oh", k, 0.2 + 0.01 * k, 0.002 + 0.0001 * k));
+    s.cells.push_back(cell("fca", k, 0.6 + 0.01 * k, 0.02));
+    s.cells.push_back(cell("fca_no_ib", k, k % 2 ? 0.3 : 0.1, 0.02));
+  }
+  const std::vector<Claim> c = Claims(s);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].claim, "bc_oh more predictable than the expert");
+  EXPECT_NEAR(c[0].difference.estimate, 0.01 - 0.0022, 1e-12);
+  EXPECT_EQ(c[0].Verdict(), "yes");
+  EXPECT_EQ(c[1].claim, "fca above bc_oh");
+  EXPECT_NEAR(c[1].difference.estimate, 0.4, 1e-12);
+  EXPECT_EQ(c[1].Verdict(), "yes");
+  EXPECT_EQ(c[2].claim, "fca_no_ib above bc_oh");
+  EXPECT_NE(c[2].Verdict().find("spans 0"), std::string::npos) << c[2].Verdict();
+  const std::string csv = ClaimsCsv(s);
+  EXPECT_EQ(csv.rfind("source,robot,claim", 0), 0u);
+  EXPECT_NE(csv.find("paper,hopper,fca above bc_oh"), std::string::npos) << csv;
+}
+
 TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   const std::string out = TempDir("resume");
   ExperimentOptions o;

@@ -38,7 +38,11 @@ NOTES = {
                "target (or folded at the elbow limit) with a zero action and stays there for the rest of the "
                "1000 steps; from scratch at frame skip 1 some episodes also flail at the elbow limit. In "
                "500-step episodes holding the target pays, and the settled distance is 1-2 mm.",
-    "humanoid": "Trained for 3M steps first (paper protocol 1475.6 ± 433.0), resumed to 12M (3047.7 ± 31.2: "
+    "humanoid": "Correction (this card said otherwise before): the row *is* reachable under this protocol. "
+                "The authors' own CS294 Humanoid expert, run here at frame skip 1 (section above), walks at "
+                "about 3.8 m/s and scores about 4,600 against the row's 4963; what follows is why ours, at 1.56 "
+                "m/s, stays far below it. "
+                "Trained for 3M steps first (paper protocol 1475.6 ± 433.0), resumed to 12M (3047.7 ± 31.2: "
                 "every paper-protocol episode survives its 2,500 steps), then to 16M: 3179.6 ± 254.6 with one "
                 "fall in 50 (min 1556.3), shipped for the higher mean. **The row is out of reach under this "
                 "protocol, not only with this compute.** A paper-protocol episode is 2,500 steps with the reward "
@@ -50,9 +54,13 @@ NOTES = {
                 "Humanoid numbers are below 1,000). That is with the forward term as the spec gives it (v3's "
                 "`1.25 · Δx / dt`, which this project computes); with gym v2's own Humanoid reward, which the "
                 "authors ran (`0.25 · Δx / timestep`: the same at gym's frame skip, a fifth of it at frame skip 1), "
-                "the ceiling is 2,500 + 125 · v. The paper's 4963 ± 47 must come from a different evaluation (a 1000-step "
-                "unscaled episode, 5 · 1000 - costs + 0.25 · v · 1000, is of that size: a guess).",
+                "the ceiling would be 2,500 + 125 · v; the CS294 expert's 4,600 at 3.8 m/s fits this project's "
+                "v3 term (2,500 + 625 · 3.8 - costs), not the v2 one.",
 }
+PAPER_PREDICTABILITY = {"ant": 6.91e-2, "hopper": 8.60e-3, "humanoid": 6.93e-1, "reacher": 1.46e-5,
+                        "walker2d": 2.47e-2, "half_cheetah": 9.81e-2}  # the paper's Table 2, expert row
+KINDS = [("cs294", "the authors' CS294 expert"), ("gym_skip", "ours, the paper's kind (gym protocol, 64-64 tanh)"),
+         ("expert", "ours, shipped (`smooth` source)")]
 ORDER = ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]
 
 
@@ -82,6 +90,59 @@ def curve_stats(path):
             if not math.isnan(r):
                 best = max(best, r)
     return iters, steps, wall_total + seg_max, best
+
+
+def study_section(root):
+    """The candidate demonstration experts of every robot against the paper's expert rows
+    (experts/<robot>/study_<kind>.json, written by scripts/expert_study.sh)."""
+    lines = ["## Which expert records the demonstrations", "",
+             "The paper's experts are the Berkeley CS294 homework-1 experts (the authors' code loads "
+             "`Hopper-v1.pkl`, the same file as the homework's `Hopper-v2.pkl`), trained at gym's frame skip "
+             "and run at frame skip 1. `scripts/import_cs294_experts.py` brings all six into this project "
+             "(`experts/<robot>/cs294.ckpt`, `copycat import-expert`): their weights are used as published, "
+             "their observation standardisation is openai/imitation's ((x - mean) / (std + 1e-6), unclipped), "
+             "and one adaptation is made for Humanoid, whose 14 body-mass inputs were constant in training at "
+             "MuJoCo 1.31's values and are set to this model's constants (left as recorded, the first "
+             "observation is 6e5 standard deviations off and it falls within 80 steps).", "",
+             "Every candidate, evaluated by `scripts/expert_study.sh` (`copycat evaluate --protocol paper "
+             "--episodes 50 --seed 0 --predictability --json`): return and forward speed, action "
+             "predictability as the earlier grids measured it (all 50 episodes) and in the equal-sample form "
+             "every result row now carries (8,000 training and 2,000 test samples), against the paper's "
+             "Table 2 expert row. `closest` marks, per robot, the candidate whose equal-sample value is nearest "
+             "to the paper's in log ratio: the criterion that chooses the `paper` source's expert.", "",
+             "| robot | expert | paper protocol return (50 ep.) | paper's return row | speed (m/s) | predictability, 50 ep. | equal-sample predictability | paper's Table 2 expert | equal / paper | closest |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    chosen = {}
+    for robot in ORDER:
+        rows = []
+        for kind, label in KINDS:
+            f = root / "experts" / robot / f"study_{kind}.json"
+            if not f.exists():
+                continue
+            e = json.loads(f.read_text())
+            ratio = e["action_predictability_equal_mse"] / PAPER_PREDICTABILITY[robot]
+            rows.append((abs(math.log10(ratio)), kind, label, e, ratio))
+        if not rows:
+            continue
+        best = min(rows)[1]
+        chosen[robot] = best
+        for _, kind, label, e, ratio in rows:
+            speed = e.get("mean_forward_speed")
+            lines.append(f"| {robot} | `{kind}`: {label} | {e['mean_return']:.1f} ± {e['std_return']:.1f} | "
+                         f"{PAPER_ROW[robot]} | {'-' if speed is None else f'{speed:.2f}'} | "
+                         f"{e['action_predictability_mse']:.2e} | {e['action_predictability_equal_mse']:.2e} | "
+                         f"{PAPER_PREDICTABILITY[robot]:.2e} | {ratio:.2f} | {'yes' if kind == best else ''} |")
+    kinds = sorted(set(chosen.values()))
+    lines += ["", "Closest by that criterion: " + ", ".join(f"{r}: `{k}`" for r, k in chosen.items()) + ". "
+              + ("The `paper` source (config/sources/paper.yaml) therefore records with `"
+                 + kinds[0] + "` on every robot." if len(kinds) == 1 else
+                 "The criterion does not pick one kind for every robot; config/sources/paper.yaml says which it uses."),
+              "",
+              "A gym_skip.ckpt that is a link to expert.ckpt (HalfCheetah, Ant, Humanoid and Reacher, whose shipped "
+              "experts were already trained at gym's frame skip; Reacher's in 500-step episodes, see its card) is "
+              "listed once, as `expert`. Hopper's gym_skip expert: `config/experts/gym_skip/hopper.yaml`, 3M "
+              "gym-protocol steps (curve in experts/hopper/gym_skip_curve.csv).", ""]
+    return lines
 
 
 def main(root):
@@ -140,6 +201,7 @@ def main(root):
     lines.append("paper's experts were trained at gym's skip and run at frame skip 1. Hopper and Walker2d")
     lines.append("here fell short that way and were trained at frame skip 1 instead (their cards say how far).")
     lines.append("")
+    lines += study_section(root)
     out = "\n".join(lines) + "\n" + "\n".join(cards)
     (root / "docs" / "experts.md").write_text(out)
     print(out)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: installs what is missing, builds, checks the
-# robots, then runs the default Hopper pipeline in-process (record 20k expert transitions
-# with the shipped expert -> train BC-OH and FCA for 20k iterations each -> evaluate) and
-# prints its result table. Pass options through to `copycat pipeline`, e.g.
+# robots, then runs the default Hopper pipeline in-process on the `paper` demonstration
+# source (record 50k transitions with the authors' CS294 expert, draw 20k training windows
+# -> train BC-OH and FCA for 20k iterations each -> evaluate) and prints its result table and
+# the paper's two claims. Pass options through to `copycat pipeline`, e.g.
 #   bash scripts/run.sh --iterations 300000 --episodes 50
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -12,4 +13,4 @@ source "$here/env.sh"
 bash "$here/setup.sh" >&2
 copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
 "$copycat" envs --check >&2
-"$copycat" pipeline --env hopper --out "$COPYCAT_ROOT/runs/pipeline_hopper" "$@"
+"$copycat" pipeline --env hopper --source paper --out "$COPYCAT_ROOT/runs/pipeline_hopper" "$@"

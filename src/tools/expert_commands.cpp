@@ -14,6 +14,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/json.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/rng.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/il/policy.h"
@@ -190,7 +191,10 @@ int RunEvaluate(const std::vector<std::string>& argv) {
              {"episodes", "number of episodes", true, "50"},
              {"seed", "random seed", true, "0"},
              {"threads", "worker threads", true, "2"},
-             {"predictability", "also report action predictability (paper Tables 2 and 4)", false, ""},
+             {"predictability",
+              "also report action predictability (paper Tables 2 and 4), today's form and the equal-sample one "
+              "(8,000 + 2,000 samples)",
+              false, ""},
              {"average",
               "average over the checkpoints the trainer kept (<stem>.<iteration>.ckpt, the paper's "
               "280k..300k); predictability is of the final one",
@@ -210,6 +214,14 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const std::string& robot = ev.robot;
   const double predictability =
       args.Has("predictability") ? eval::ActionPredictability(ev, 300, seed) : std::nan("");
+  // The equal-sample form over every evaluated checkpoint's episodes (padded from the last).
+  std::vector<const eval::Evaluation*> evaluations;
+  for (const auto& e : averaged.per_checkpoint) evaluations.push_back(&e);
+  int equal_episodes = 0;
+  const double predictability_equal =
+      args.Has("predictability")
+          ? eval::EqualSamplePredictability(evaluations, paths.back(), MixSeed(seed, 77), 300, seed, {}, &equal_episodes)
+          : std::nan("");
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");
@@ -226,17 +238,22 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     j.Add("checkpoints", static_cast<int64_t>(paths.size())).Add("seed", static_cast<int64_t>(seed));
     j.Add("mean_return", s.mean).Add("std_return", s.std).Add("min_return", s.min).Add("max_return", s.max);
     j.Add("mean_length", s.mean_length).Add("mean_forward_speed", s.mean_forward_speed);
-    if (args.Has("predictability")) j.Add("action_predictability_mse", predictability);
+    if (args.Has("predictability")) {
+      j.Add("action_predictability_mse", predictability);
+      j.Add("action_predictability_equal_mse", predictability_equal);
+      j.Add("predictability_episodes", static_cast<int64_t>(equal_episodes));
+    }
     std::cout << j.Finish() << "\n";
   } else {
     Table t({"policy", "robot", "protocol", "episodes", "checkpoints",
              paths.size() > 1 ? "return mean ± std over checkpoints" : "return mean ± std", "min..max",
-             "mean length", "forward speed (m/s)", "action predictability MSE"});
+             "mean length", "forward speed (m/s)", "action predictability MSE", "equal-sample predictability MSE"});
     t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes), std::to_string(paths.size()),
               Format("%.1f ± %.1f", s.mean, s.std), Format("%.1f..%.1f", s.min, s.max),
               Format("%.0f", s.mean_length),
               std::isnan(s.mean_forward_speed) ? "-" : Format("%.3f", s.mean_forward_speed),
-              std::isnan(predictability) ? "-" : Format("%.5f", predictability)});
+              std::isnan(predictability) ? "-" : Format("%.5f", predictability),
+              std::isnan(predictability_equal) ? "-" : Format("%.2e", predictability_equal)});
     std::cout << t.ToMarkdown();
   }
   return 0;

@@ -44,6 +44,10 @@ class FullStatePolicy {
 // steps are recorded (whole episodes only).
 DemoSet Record(const sim::EnvOptions& env, FullStatePolicy& policy, int64_t transitions, uint64_t seed);
 
+// The first whole episodes of `set` that hold at least `transitions` steps (all of them if it
+// holds fewer): what Record(..., transitions, seed) would have recorded with the same seed.
+DemoSet FirstEpisodes(const DemoSet& set, int64_t transitions);
+
 // The package version and MuJoCo version, for metadata.
 std::string SoftwareVersion();
 

@@ -85,4 +85,16 @@ DemoSet Record(const sim::EnvOptions& options, FullStatePolicy& policy, int64_t 
   return set;
 }
 
+DemoSet FirstEpisodes(const DemoSet& set, int64_t transitions) {
+  DemoSet out = set;
+  out.episodes.clear();
+  int64_t n = 0;
+  for (const Episode& e : set.episodes) {
+    if (n >= transitions) break;
+    out.episodes.push_back(e);
+    n += e.length();
+  }
+  return out;
+}
+
 }  // namespace copycat::data

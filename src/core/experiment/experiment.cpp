@@ -134,9 +134,6 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   MakeDirs(c.dir);
   il::TrainResult tr;
   if (dagger) {
-    COPYCAT_CHECK_ARG(source.options.split == data::DataSplit::kTrajectory, "experiment: DAgger cells need a source "
-                      "with the trajectory split (its rounds aggregate whole episodes); source '", source.name,
-                      "' splits by window");
     il::DaggerOptions d = LoadOptionsFile<il::DaggerOptions>(
         o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
     d.queries = queries;
@@ -145,7 +142,9 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     t = il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations);
     t.seed = d.seed;
     auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
-    il::RunDagger(demos, *expert_policy, d, c.dir);
+    // DAgger's rounds aggregate whole episodes, so it starts from the training size of whole
+    // episodes (the first ones of the same recording) under either split.
+    il::RunDagger(data::FirstEpisodes(demos, train_size), *expert_policy, d, c.dir);
     tr.kept = {c.dir + "/policy.ckpt"};
     tr.final_test_bc = std::nan("");
     const double seconds = Now() - start;

@@ -1,12 +1,14 @@
 // The experiment runner and its metrics: probe regressor and adversary probe on synthetic
 // data with known answers, checkpoint averaging, result records, tables, and resuming.
 #include "copycat/experiment/experiment.h"
+#include "copycat/experiment/source.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "copycat/common/check.h"
@@ -218,6 +220,45 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
   const std::string csv = ClaimsCsv(s);
   EXPECT_EQ(csv.rfind("source,robot,claim", 0), 0u);
   EXPECT_NE(csv.find("paper,hopper,fca above bc_oh"), std::string::npos) << csv;
+}
+
+TEST(Sources, NamedConfigsAndWhatTheyImply) {
+  const DemoSource paper = DemoSource::Load("paper");
+  EXPECT_EQ(paper.options.expert, "cs294");
+  EXPECT_EQ(paper.options.split, data::DataSplit::kWindow);
+  EXPECT_EQ(paper.options.normalization, data::InputNorm::kScalar);
+  EXPECT_EQ(paper.ExpertPath("hopper"), FindDataFile("experts/hopper/cs294.ckpt"));
+  EXPECT_EQ(paper.RecordTransitions(20000), 50000);    // >= 50k recorded, the authors' gen_data
+  EXPECT_EQ(paper.RecordTransitions(1000), 50000);
+  EXPECT_EQ(paper.RecordTransitions(200000), 252000);  // 200k + 40k test windows, + 5%
+  il::TrainOptions t;
+  paper.Apply(20000, &t);
+  EXPECT_EQ(t.split, data::DataSplit::kWindow);
+  EXPECT_EQ(t.train_windows, 20000);
+  EXPECT_EQ(t.normalization, data::InputNorm::kScalar);
+  const DemoSource smooth = DemoSource::Load("smooth");
+  EXPECT_EQ(smooth.RecordTransitions(20000), 20000);
+  il::TrainOptions u;
+  smooth.Apply(20000, &u);
+  EXPECT_EQ(u.split, data::DataSplit::kTrajectory);
+  EXPECT_EQ(u.train_windows, 0);
+  try {
+    DemoSource::Load("papr");
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("paper_trajectory_split"), std::string::npos) << e.what();
+  }
+  // Every shipped source loads and names an expert that exists for every robot.
+  for (const auto& f : std::filesystem::directory_iterator(DataRoot() + "/config/sources")) {
+    const DemoSource s = DemoSource::Load(f.path().stem().string());
+    for (const char* robot : {"hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"}) {
+      if (s.options.expert == "gym_skip" && std::string(robot) == "walker2d" &&
+          !FileExists(DataRoot() + "/experts/walker2d/gym_skip.ckpt")) {
+        continue;  // not trained yet (docs/experts.md)
+      }
+      EXPECT_TRUE(FileExists(s.ExpertPath(robot))) << s.name << " " << robot;
+    }
+  }
 }
 
 TEST(Runner, ResumesWithoutRedoingFinishedCells) {

@@ -6,7 +6,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include <fstream>
+#include <string>
+
+#include "copycat/common/check.h"
 #include "copycat/nn/loss.h"
+#include "copycat/rl/import_expert.h"
 #include "copycat/nn/random.h"
 
 namespace copycat::rl {
@@ -176,6 +181,57 @@ TEST(Trpo, ExpertRoundTripActsTheSame) {
   fine.policy().ActDeterministic(obs.data(), c.data());
   EXPECT_EQ(a, c);
   std::remove(path.c_str());
+}
+
+// A CS294-style expert for hopper (11 inputs, 3 actions) with one hidden layer of 2 tanh
+// units, written as the YAML that scripts/import_cs294_experts.py makes.
+std::string TinyCs294Yaml(int out_units = 3) {
+  std::string w0, w1;
+  for (int i = 0; i < 11 * 2; ++i) w0 += (i ? ", " : "") + std::to_string(0.01 * (i % 7) - 0.02);
+  for (int i = 0; i < 2 * out_units; ++i) w1 += (i ? ", " : "") + std::to_string(0.5 - 0.25 * i);
+  std::string mean, std;
+  for (int i = 0; i < 11; ++i) {
+    mean += (i ? ", " : "") + std::to_string(0.1 * i);
+    std += (i ? ", " : "") + std::string(i == 3 ? "0" : "2");
+  }
+  return "robot: hopper\nsource: test\nactivation: tanh\nobs_mean: [" + mean + "]\nobs_std: [" + std +
+         "]\nlog_std: [-1, -1, -1]\nlayers:\n  - {in: 11, out: 2, W: [" + w0 + "], b: [0.1, -0.1]}\n" +
+         "  - {in: 2, out: " + std::to_string(out_units) + ", W: [" + w1 + "], b: [0, 0.5, 1]}\n";
+}
+
+TEST(ImportExpert, ActsAsTheCs294NetworkWithItsStandardizer) {
+  const std::string yaml = ::testing::TempDir() + "/tiny_cs294.yaml", ckpt = ::testing::TempDir() + "/tiny_cs294.ckpt";
+  std::ofstream(yaml) << TinyCs294Yaml();
+  ImportCs294Expert(yaml, ckpt);
+  auto expert = Expert::Load(ckpt);
+  EXPECT_EQ(expert->robot(), "hopper");
+  double obs[11], act[3];
+  for (int i = 0; i < 11; ++i) obs[i] = 0.3 * i - 1;
+  expert->Act(obs, act);
+  // By hand: z = (x - mean) / (std + 1e-6) (no clip: input 3 has std 0), h = tanh(z W0 + b0), a = h W1 + b1.
+  double z[11], h[2];
+  for (int i = 0; i < 11; ++i) z[i] = (obs[i] - 0.1 * i) / ((i == 3 ? 0.0 : 2.0) + 1e-6);
+  for (int c = 0; c < 2; ++c) {
+    double u = c == 0 ? 0.1 : -0.1;
+    for (int r = 0; r < 11; ++r) u += z[r] * (0.01 * ((r * 2 + c) % 7) - 0.02);
+    h[c] = std::tanh(u);
+  }
+  const double b1[3] = {0, 0.5, 1};
+  for (int c = 0; c < 3; ++c) {
+    double a = b1[c];
+    for (int r = 0; r < 2; ++r) a += h[r] * (0.5 - 0.25 * (r * 3 + c));
+    EXPECT_NEAR(act[c], a, 1e-4) << c;
+  }
+  // A network that does not fit the robot is refused, naming the layer.
+  std::ofstream(yaml) << TinyCs294Yaml(4);
+  try {
+    ImportCs294Expert(yaml, ckpt);
+    FAIL() << "a 4-action network was accepted for hopper";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("layers[1]"), std::string::npos) << e.what();
+  }
+  std::remove(yaml.c_str());
+  std::remove(ckpt.c_str());
 }
 
 TEST(EnvState, SaveAndRestoreContinueBitForBit) {

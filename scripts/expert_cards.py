@@ -141,7 +141,12 @@ def study_section(root):
               "A gym_skip.ckpt that is a link to expert.ckpt (HalfCheetah, Ant, Humanoid and Reacher, whose shipped "
               "experts were already trained at gym's frame skip; Reacher's in 500-step episodes, see its card) is "
               "listed once, as `expert`. Hopper's gym_skip expert: `config/experts/gym_skip/hopper.yaml`, 3M "
-              "gym-protocol steps (curve in experts/hopper/gym_skip_curve.csv).", ""]
+              "gym-protocol steps (curve in experts/hopper/gym_skip_curve.csv). Walker2d's: "
+              "`config/experts/gym_skip/walker2d.yaml`, stopped at 5.3M of its 12M steps to free the cores for "
+              "the factor study (the best 5-episode paper-protocol check so far, 2712; curve in "
+              "experts/walker2d/gym_skip_curve.csv; `copycat train-expert --env walker2d --config "
+              "config/experts/gym_skip/walker2d.yaml --out D --resume` continues it from "
+              "experts/walker2d/gym_skip_state.ckpt copied to D/state.ckpt).", ""]
     return lines
 
 

@@ -71,6 +71,7 @@ set_target_properties(copycat::mujoco PROPERTIES
 # Core: ROS-free. It never sees catkin's include directories: only src/ros/ adds them.
 add_library(copycat_core
   src/core/common/json.cpp
+  src/core/common/subprocess.cpp
   src/core/common/paths.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp

@@ -1,7 +1,6 @@
 // `copycat experiment`: the robot x method x seed grid (core experiment/), with the
 // demonstrations recorded once per robot into bags through the ROS glue and the plots drawn
 // by scripts/plot_results.py.
-#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -10,6 +9,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat_ros/demo_bag.h"
@@ -69,9 +69,9 @@ int RunExperiment(const std::vector<std::string>& argv) {
 
   if (!args.Has("no-plot")) {
     const std::string script = DataRoot() + "/scripts/plot_results.py";
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "/results.csv' '" + out + "' >&2";
-    if (FileExists(script) && std::system(cmd.c_str()) != 0) {
-      std::cerr << "experiment: plotting failed (results are written; run: " << cmd << ")" << std::endl;
+    const std::vector<std::string> cmd = {"/usr/bin/python3", script, out + "/results.csv", out};
+    if (FileExists(script) && RunProcess(cmd) != 0) {
+      std::cerr << "experiment: plotting failed (results are written; run: " << QuoteCommand(cmd) << ")" << std::endl;
     }
   }
   std::cout << experiment::ResultsMarkdown(s);

@@ -15,6 +15,7 @@
 #include "copycat/common/json.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/rng.h"
+#include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/il/policy.h"
@@ -170,8 +171,9 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   }
   const std::string plot = DataRoot() + "/scripts/plot_curve.py";
   if (FileExists(plot)) {
-    const std::string cmd = "/usr/bin/python3 " + plot + " " + curve + " " + out + "/curve.png 1>&2";
-    if (std::system(cmd.c_str()) != 0) std::cerr << "train-expert: plotting failed (curve.csv is intact)\n";
+    if (RunProcess({"/usr/bin/python3", plot, curve, out + "/curve.png"}) != 0) {
+      std::cerr << "train-expert: plotting failed (curve.csv is intact)\n";
+    }
   }
   std::cout << Format("trained %s: %lld iterations, %lld env steps, %.0f s; expert at %s\n", robot.c_str(),
                       static_cast<long long>(trpo->iteration()), static_cast<long long>(trpo->env_steps()),

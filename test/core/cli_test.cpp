@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace {
 
 struct CliRun {
@@ -34,6 +36,31 @@ CliRun Copycat(const std::string& args) {
     fclose(f);
   }
   return r;
+}
+
+// One argument quoted for the shell popen runs (the test's own shell, not copycat's).
+std::string ShellQuote(const std::string& a) {
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+TEST(Cli, AnOutputPathIsNeverShellText) {
+  const std::string parent = ::testing::TempDir() + "/cli_noshell_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + ShellQuote(parent)).c_str());
+  const std::string config = parent + "/grid.yaml";
+  std::ofstream(config) << "experiment: {source: smooth, robots: [hopper], methods: [bc_oh], seeds: [0]}\n";
+  // Quotes, spaces, $() and a newline: a shell would run the touch commands.
+  const std::string out = parent + "/x'; touch " + parent + "/INJECTED; echo '$(touch " + parent +
+                          "/INJECTED2) a\nb";
+  const CliRun r = Copycat("experiment --config " + ShellQuote(config) + " --out " + ShellQuote(out) + " --report");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Exists(out + "/results.csv")) << r.err;  // written where it was asked, name and all
+  EXPECT_FALSE(Exists(parent + "/INJECTED"));
+  EXPECT_FALSE(Exists(parent + "/INJECTED2"));
+  std::system(("rm -rf " + ShellQuote(parent)).c_str());
 }
 
 TEST(Cli, HelpListsTheCommands) {

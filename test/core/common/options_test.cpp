@@ -7,6 +7,7 @@
 
 #include "copycat/common/paths.h"
 #include "copycat/experiment/experiment.h"
+#include "copycat/experiment/source.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -95,10 +96,12 @@ int LoadAll(const std::string& relative, const std::string& section) {
 TEST(Options, EveryShippedConfigLoads) {
   EXPECT_EQ(LoadAll<EnvOptions>("config/envs", "env"), 6);
   EXPECT_GE(LoadAll<rl::TrpoOptions>("config/experts", "trpo"), 6);
-  EXPECT_EQ(LoadAll<il::TrainOptions>("config/methods", "train"), 8);
+  EXPECT_EQ(LoadAll<rl::TrpoOptions>("config/experts/gym_skip", "trpo"), 2);
+  EXPECT_GE(LoadAll<experiment::DemoSourceOptions>("config/sources", "source"), 6);
+  EXPECT_EQ(LoadAll<il::TrainOptions>("config/methods", "train"), 10);
   EXPECT_EQ(LoadAll<il::FcaOptions>("config/methods/robots", "model"), 6);
   EXPECT_EQ(LoadAll<il::DaggerOptions>("config/online", "dagger"), 1);
-  EXPECT_GE(LoadAll<experiment::ExperimentOptions>("config/experiments", "experiment"), 1);
+  EXPECT_GE(LoadAll<experiment::ExperimentOptions>("config/experiments", "experiment"), 7);
 }
 
 }  // namespace

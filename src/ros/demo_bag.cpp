@@ -202,6 +202,16 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
                         "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(),
                         "/", s.full.size(), "/", s.action.size(), "; expected ", np, "/", nf, "/", nu,
                         " for ", set.env.robot);
+      auto finite = [&](const std::vector<double>& v, const char* topic) {
+        for (size_t i = 0; i < v.size(); ++i) {
+          COPYCAT_CHECK_ARG(std::isfinite(v[i]), "bag '", path, "': ", topic, " of episode ", episode, " step ", t,
+                            " holds a non-finite value (", v[i], ") at element ", i);
+        }
+      };
+      finite(s.positions, "observation");
+      finite(s.full, "full_state");
+      finite(s.action, "action");
+      finite({s.reward}, "step_info reward");
       ep.positions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.positions.data(), np);
       ep.full.col(t) = Eigen::Map<const Eigen::VectorXd>(s.full.data(), nf);
       ep.actions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.action.data(), nu);

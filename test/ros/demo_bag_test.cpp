@@ -3,6 +3,9 @@
 #include "copycat_ros/demo_bag.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
 #include <topic_tools/shape_shifter.h>
 
 #include <cstdio>
@@ -97,6 +100,30 @@ TEST(DemoBag, BadBagsGiveClearErrors) {
   const std::string e = ErrorOf(cut);
   EXPECT_NE(e.find("cut.bag"), std::string::npos) << e;
   for (const auto& p : {junk, path, cut}) std::remove(p.c_str());
+}
+
+TEST(DemoBag, NonFiniteValuesAreRefusedNamingTopicEpisodeAndStep) {
+  DemoSet set = SmallSet(4);
+  set.episodes[0].actions(1, 7) = std::nan("");
+  const std::string path = ::testing::TempDir() + "/nan_action.bag";
+  WriteDemoBag(path, set);
+  try {
+    ReadDemoBag(path);
+    FAIL() << "a NaN action was read";
+  } catch (const copycat::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("action of episode 0 step 7 holds a non-finite value"), std::string::npos)
+        << e.what();
+  }
+  set = SmallSet(4);
+  set.episodes[0].positions(0, 3) = std::numeric_limits<double>::infinity();
+  WriteDemoBag(path, set);
+  try {
+    ReadDemoBag(path);
+    FAIL() << "an inf observation was read";
+  } catch (const copycat::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("observation of episode 0 step 3"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {

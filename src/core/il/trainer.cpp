@@ -205,6 +205,11 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       bp.col(j) = train.prev_act.col(k);
     }
     const FcaLosses losses = model.TrainStep(bx, ba, bp);
+    if (!std::isfinite(losses.total) || !std::isfinite(losses.d)) {
+      throw FailedPrecondition(StrCat("train: the loss is not finite at iteration ", it, " (bc ", losses.bc,
+                                      ", kl ", losses.kl, ", adversary ", losses.adversary, ", D ", losses.d,
+                                      "); nothing was written to '", out, "' at this iteration"));
+    }
     if (it % options.report_every == 0 || it == options.iterations) {
       TrainProgress p;
       p.iteration = it;

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -162,8 +163,14 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
     const uint64_t cols = r.Get<uint64_t>("tensor cols");
     COPYCAT_CHECK_ARG(rows < (1u << 30) && cols < (1u << 30), "checkpoint '", src, "': tensor '", t.name,
                       "' has an implausible shape ", rows, "x", cols);
+    // The data must be in the file before anything is allocated for it.
+    r.Need(sizeof(Scalar) * rows * cols, "tensor data");
     t.value.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     r.GetBytes(t.value.data(), sizeof(Scalar) * rows * cols, "tensor data");
+    for (Eigen::Index k = 0; k < t.value.size(); ++k) {
+      COPYCAT_CHECK_ARG(std::isfinite(t.value.data()[k]), "checkpoint '", src, "': tensor '", t.name,
+                        "' holds a non-finite value (", t.value.data()[k], ") at element ", k);
+    }
     c.tensors.push_back(std::move(t));
   }
   const uint64_t nblobs = r.Get<uint64_t>("blob count");
@@ -175,8 +182,10 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& src) {
     }
     const uint64_t raw_size = r.Get<uint64_t>("blob size");
     const std::string packed = r.GetString("blob bytes");
-    COPYCAT_CHECK_ARG(raw_size < (uint64_t{1} << 34), "checkpoint '", src, "': blob '", name,
-                      "' claims an implausible size ", raw_size);
+    // zlib expands at most ~1032:1, so a larger claim is a lie; refuse it before allocating.
+    COPYCAT_CHECK_ARG(raw_size <= packed.size() * uint64_t{1032} + 64 && raw_size < (uint64_t{1} << 34),
+                      "checkpoint '", src, "': blob '", name, "' claims ", raw_size, " bytes from ", packed.size(),
+                      " compressed bytes; expected at most ", packed.size() * uint64_t{1032} + 64);
     std::string bytes(raw_size, '\0');
     uLongf out_size = raw_size;
     const int rc = uncompress(reinterpret_cast<Bytef*>(bytes.data()), &out_size,

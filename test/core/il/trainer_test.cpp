@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 #include <set>
 #include <utility>
 
@@ -106,6 +107,27 @@ TEST_P(EveryMethod, OverfitsATinyDataset) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod, ::testing::ValuesIn(MethodNames()));
+
+TEST(Train, ANonFiniteLossStopsTrainingAndNamesTheIteration) {
+  data::DemoSet s = Synthetic(4, 12);
+  s.episodes[1].actions(0, 5) = std::nan("");
+  TrainOptions o;
+  o.method = "bc_oh";
+  o.model.width = 16;
+  o.model.embedding = 4;
+  o.iterations = 200;
+  o.batch = 16;
+  o.test_fraction = 0;
+  const std::string out = ::testing::TempDir() + "/nan_train.ckpt";
+  std::remove(out.c_str());
+  try {
+    Train(s, o, out);
+    FAIL() << "a NaN action trained";
+  } catch (const FailedPrecondition& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite at iteration"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::ifstream(out).good());  // no NaN policy written
+}
 
 TEST(Methods, UnknownMethodListsTheKnownOnes) {
   FcaOptions o;

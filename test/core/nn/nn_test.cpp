@@ -229,6 +229,44 @@ TEST(Checkpoint, BadFilesFailWithClearErrors) {
   }
 }
 
+TEST(Checkpoint, NonFiniteWeightsAndOversizedClaimsAreRefusedBeforeUse) {
+  // A NaN weight: refused at load, naming the tensor.
+  Checkpoint nan_ckpt;
+  nan_ckpt.kind = "test";
+  Mat w = Mat::Ones(2, 3);
+  w(1, 2) = std::nanf("");
+  nan_ckpt.Add("E.0.weight", w);
+  const std::string nan_err = LoadError(nan_ckpt.Serialize());
+  EXPECT_NE(nan_err.find("tensor 'E.0.weight' holds a non-finite value"), std::string::npos) << nan_err;
+  // A blob that claims 2 GiB from a few compressed bytes: refused before allocating.
+  Checkpoint blob;
+  blob.kind = "test";
+  blob.blobs.emplace_back("state", std::string(100, 'x'));
+  std::string bytes = blob.Serialize();
+  const size_t at = bytes.find("state") + 5;  // the raw size follows the blob name
+  uint64_t claim = 0;
+  std::memcpy(&claim, &bytes[at], 8);
+  ASSERT_EQ(claim, 100u);
+  claim = uint64_t{2} << 30;
+  std::memcpy(&bytes[at], &claim, 8);
+  const uint64_t sum = Fnv1a(bytes.data(), bytes.size() - 8);
+  std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
+  const std::string blob_err = LoadError(bytes);
+  EXPECT_NE(blob_err.find("blob 'state' claims 2147483648 bytes"), std::string::npos) << blob_err;
+  // A tensor shape whose data is not in the file: refused before allocating.
+  Checkpoint shape;
+  shape.kind = "test";
+  shape.Add("t", Mat::Ones(4, 4));
+  std::string sb = shape.Serialize();
+  const size_t rows_at = sb.find('t', sb.find("test") + 4) + 1;  // rows follow the tensor name
+  const uint64_t big_rows = 12000;
+  std::memcpy(&sb[rows_at], &big_rows, 8);
+  const uint64_t sum2 = Fnv1a(sb.data(), sb.size() - 8);
+  std::memcpy(&sb[sb.size() - 8], &sum2, 8);
+  const std::string shape_err = LoadError(sb);
+  EXPECT_NE(shape_err.find("truncated: tensor data"), std::string::npos) << shape_err;
+}
+
 TEST(Checkpoint, MismatchedModelIsRejectedByTensorName) {
   il::FcaModel m(10, 3, SmallFca(), 5);
   const Checkpoint c = SampleCheckpoint(m);

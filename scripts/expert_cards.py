@@ -113,6 +113,7 @@ def study_section(root):
              "| robot | expert | paper protocol return (50 ep.) | paper's return row | speed (m/s) | predictability, 50 ep. | equal-sample predictability | paper's Table 2 expert | equal / paper | closest |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     chosen = {}
+    distance = {kind: [] for kind, _ in KINDS}  # |log10(equal / paper)| per robot, per kind
     for robot in ORDER:
         rows = []
         for kind, label in KINDS:
@@ -126,17 +127,30 @@ def study_section(root):
             continue
         best = min(rows)[1]
         chosen[robot] = best
+        by_kind = {kind: d for d, kind, _, _, _ in rows}
+        for kind, _ in KINDS:  # a gym_skip that links to expert.ckpt is that expert
+            d = by_kind.get(kind, by_kind.get("expert") if kind == "gym_skip" else None)
+            if d is not None:
+                distance[kind].append(d)
         for _, kind, label, e, ratio in rows:
             speed = e.get("mean_forward_speed")
             lines.append(f"| {robot} | `{kind}`: {label} | {e['mean_return']:.1f} ± {e['std_return']:.1f} | "
                          f"{PAPER_ROW[robot]} | {'-' if speed is None else f'{speed:.2f}'} | "
                          f"{e['action_predictability_mse']:.2e} | {e['action_predictability_equal_mse']:.2e} | "
                          f"{PAPER_PREDICTABILITY[robot]:.2e} | {ratio:.2f} | {'yes' if kind == best else ''} |")
-    kinds = sorted(set(chosen.values()))
-    lines += ["", "Closest by that criterion: " + ", ".join(f"{r}: `{k}`" for r, k in chosen.items()) + ". "
-              + ("The `paper` source (config/sources/paper.yaml) therefore records with `"
-                 + kinds[0] + "` on every robot." if len(kinds) == 1 else
-                 "The criterion does not pick one kind for every robot; config/sources/paper.yaml says which it uses."),
+    mean = {k: sum(v) / len(v) for k, v in distance.items() if len(v) == len(chosen)}
+    cs_ratio = [json.loads((root / "experts" / r / "study_cs294.json").read_text())["action_predictability_equal_mse"]
+                / PAPER_PREDICTABILITY[r] for r in ORDER if (root / "experts" / r / "study_cs294.json").exists()]
+    pick = min(mean, key=mean.get) if mean else None
+    lines += ["", "Closest per robot: " + ", ".join(f"{r}: `{k}`" for r, k in chosen.items()) + ". A source is one "
+              "kind of expert for every robot, so the criterion is applied over the six robots: the mean of "
+              "|log10(equal-sample / paper)| is " + ", ".join(f"`{k}` {v:.2f}" for k, v in sorted(mean.items(), key=lambda kv: kv[1]))
+              + (f". The `paper` source (config/sources/paper.yaml) therefore records with `{pick}`." if pick else "."),
+              (f"Even the authors' own experts, which reproduce the paper's *return* row here, measure "
+               f"{min(cs_ratio):.2f}-{max(cs_ratio):.2f} of the paper's predictability row (more predictable): "
+               "the rest of the gap lies in how the paper measured predictability (its regressor's sample budget "
+               "and training are not published), not in the experts; docs/results.md takes it up."
+               if cs_ratio else ""),
               "",
               "A gym_skip.ckpt that is a link to expert.ckpt (HalfCheetah, Ant, Humanoid and Reacher, whose shipped "
               "experts were already trained at gym's frame skip; Reacher's in 500-step episodes, see its card) is "
@@ -153,7 +167,12 @@ def study_section(root):
 def main(root):
     root = pathlib.Path(root)
     lines = [
-        "# Shipped TRPO experts",
+        "# Experts",
+        "",
+        "Three kinds per robot: `cs294.ckpt`, the authors' own experts (the demonstration source `paper` "
+        "records with them; section \"Which expert records the demonstrations\"), `gym_skip.ckpt`, ours of the "
+        "paper's kind, and `expert.ckpt`, ours as shipped before (the `smooth` source). The table and cards "
+        "below are of `expert.ckpt`.",
         "",
         "Each expert was trained by `scripts/train_experts.sh` (`copycat train-expert --env <robot>`",
         "with `config/experts/<robot>.yaml`: full state, actions clipped to the bounds, seed 0, under",

@@ -62,14 +62,26 @@ std::string Args::Get(const std::string& name) const {
 }
 
 long Args::GetInt(const std::string& name) const {
+  // Options that count something (iterations, episodes, ...) must be >= 1 wherever they
+  // appear: 0 or a negative count is never "use the default" silently.
+  static const char* const kCounts[] = {"iterations", "episodes", "transitions", "threads", "jobs",
+                                        "queries",    "steps",    "total-steps", "rounds"};
   const std::string v = Get(name);
+  long x = 0;
+  bool ok = false;
   try {
     size_t used = 0;
-    const long x = std::stol(v, &used);
-    if (used == v.size()) return x;
+    x = std::stol(v, &used);
+    ok = used == v.size();
   } catch (const std::exception&) {
   }
-  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer"));
+  if (!ok) throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer"));
+  for (const char* c : kCounts) {
+    if (name == c && x < 1) {
+      throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer >= 1"));
+    }
+  }
+  return x;
 }
 
 double Args::GetDouble(const std::string& name) const {

@@ -20,6 +20,9 @@ namespace copycat::cli {
 namespace {}  // namespace
 
 std::string DefaultExpertPath(const std::string& robot) {
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.Validate();  // an unknown robot is named as such, with the known ones
   return FindDataFile("experts/" + robot + "/expert.ckpt");
 }
 
@@ -129,6 +132,14 @@ int RunTrain(const std::vector<std::string>& argv) {
   il::TrainOptions o = il::ResolveTrainOptions(method, args.Get("config"), demos.env.robot,
                                                args.Has("iterations") ? args.GetInt("iterations") : 0);
   if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  {
+    data::Windows train, test;
+    il::MakeTrainTestWindows(demos, o, &train, &test);
+    if (test.size() == 0 && o.test_fraction > 0) {
+      std::cerr << "copycat train: warning: the test split is empty (" << demos.episodes.size()
+                << " episode(s) in the bag); the test loss will not be measured\n";
+    }
+  }
   MakeParentDirs(args.Get("out"));
   const auto result = il::Train(demos, o, args.Get("out"), [&](const il::TrainProgress& p) {
     const double rate = p.iteration / std::max(p.elapsed_s, 1e-9);
@@ -167,6 +178,7 @@ int RunPipeline(const std::vector<std::string>& argv) {
       args.Has("transitions") ? args.GetInt("transitions") : experiment::DefaultTransitions(robot);
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const int episodes = static_cast<int>(args.GetInt("episodes"));
+  const int64_t iterations = args.GetInt("iterations");  // checked before anything runs
   MakeDirs(out);
 
   const data::DemoSet recorded = RecordExpertDemos(robot, expert_path, sim::Protocol::kPaper,
@@ -184,7 +196,7 @@ int RunPipeline(const std::vector<std::string>& argv) {
                                      {"test loss a_t", "train it/s"});
   std::stringstream methods(args.Get("methods"));
   for (std::string m; std::getline(methods, m, ',');) {
-    il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, args.GetInt("iterations"));
+    il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, iterations);
     source.Apply(train_size, &o);
     o.seed = seed;
     const std::string ckpt = out + "/" + m + ".ckpt";
@@ -196,7 +208,7 @@ int RunPipeline(const std::vector<std::string>& argv) {
                    "## %s, source '%s': %lld recorded transitions, training size %lld, %lld iterations per "
                    "method, %d evaluation episodes, seed %llu\n\n",
                    robot.c_str(), source.name.c_str(), static_cast<long long>(demos.transitions()),
-                   static_cast<long long>(train_size), static_cast<long long>(args.GetInt("iterations")), episodes,
+                   static_cast<long long>(train_size), static_cast<long long>(iterations), episodes,
                    static_cast<unsigned long long>(seed))
             << table.ToMarkdown() << "\n"
             << table.ClaimsMarkdown();

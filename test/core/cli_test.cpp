@@ -81,6 +81,22 @@ TEST(Cli, EnvsPrintsOneRowPerRobot) {
   EXPECT_NE(r.out.find("skip 1, dt 0.002 s, limit 2000, reward x 0.25"), std::string::npos);
 }
 
+TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
+  for (const char* bad : {"0", "-5"}) {
+    const CliRun r = Copycat(std::string("pipeline --iterations ") + bad);
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_NE(r.err.find(std::string("--iterations is ") + bad + "; expected an integer >= 1"), std::string::npos)
+        << r.err;
+  }
+  const CliRun e = Copycat("evaluate --policy x.ckpt --episodes 0");
+  EXPECT_NE(e.err.find("--episodes is 0; expected an integer >= 1"), std::string::npos) << e.err;
+  const CliRun robot = Copycat("record --env hopperx --out /dev/null");
+  EXPECT_EQ(robot.code, 1);
+  EXPECT_NE(robot.err.find("unknown robot 'hopperx'; expected one of"), std::string::npos) << robot.err;
+  const CliRun source = Copycat("pipeline --env hopperx");
+  EXPECT_NE(source.err.find("unknown robot 'hopperx'"), std::string::npos) << source.err;
+}
+
 TEST(Cli, EnvsCheckPasses) {
   const CliRun r = Copycat("envs --check --steps 100");
   EXPECT_EQ(r.code, 0) << r.out << r.err;

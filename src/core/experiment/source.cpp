@@ -7,6 +7,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
+#include "copycat/sim/env.h"
 
 namespace copycat::experiment {
 
@@ -35,6 +36,9 @@ DemoSource DemoSource::Load(const std::string& name) {
 }
 
 std::string DemoSource::ExpertPath(const std::string& robot) const {
+  sim::EnvOptions env;
+  env.robot = robot;
+  env.Validate();  // an unknown robot is named as such, with the known ones
   return FindDataFile("experts/" + robot + "/" + options.expert + ".ckpt");
 }
 

@@ -117,7 +117,6 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   MakeTrainTestWindows(demos, options, &train, &test);
   COPYCAT_CHECK_ARG(train.size() >= options.batch, "train: only ", train.size(),
                     " training windows for a batch of ", options.batch, " (record more demonstrations)");
-
   PolicyInfo info;
   info.method = options.method;
   info.robot = demos.env.robot;

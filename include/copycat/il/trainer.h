@@ -68,6 +68,8 @@ struct TrainProgress {
 
 struct TrainResult {
   std::vector<std::string> kept;  // checkpoint paths, in iteration order (the final one last)
+  std::vector<std::string> removed;  // stale numbered checkpoints of an earlier run, deleted at the start
+  std::string run_id;
   double final_test_bc = 0;
   int train_windows = 0, test_windows = 0;
   double iterations_per_s = 0;
@@ -78,13 +80,22 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& option
                           data::Windows* test);
 
 // Trains and writes `out` (the final policy) plus `<out minus .ckpt>.<iteration>.ckpt` for
-// iterations >= keep_from at every report. `progress` (optional) is called at each report.
+// iterations >= keep_from at every report, each with the run's id. Before the first iteration
+// it checks that `out` can be written (InvalidArgument naming the reason) and removes the
+// numbered checkpoints an earlier run left beside `out` (listed in TrainResult::removed). `progress` (optional) is called at each report.
 // With `warm_start`, that policy (its weights, optimiser state and normaliser) is trained
 // further instead of a fresh one (DAgger's rounds); it must fit the demonstrations and the
 // method.
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress = nullptr,
                   Policy* warm_start = nullptr);
+
+// The trainer's kept checkpoints beside `out`: `<out minus .ckpt>.<iteration>.ckpt`, in
+// iteration order (`out` itself not included), whichever run wrote them.
+std::vector<std::string> NumberedCheckpoints(const std::string& out);
+// The run id a training run writes into every checkpoint it keeps ("" for a checkpoint
+// without one, from an older build).
+std::string CheckpointRunId(const std::string& path);
 
 // The options of `method` from `config`; with no config, config/methods/<method>.yaml with the
 // robot's adversary settings (paper Table 6, config/methods/robots/<robot>.yaml). If

@@ -7,6 +7,7 @@
 #include "copycat/common/check.h"
 #include "copycat/eval/predictability.h"
 #include "copycat/il/policy.h"
+#include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 
 namespace copycat::eval {
@@ -180,31 +181,14 @@ AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::
 }
 
 std::vector<std::string> KeptCheckpoints(const std::string& final_path) {
-  namespace fs = std::filesystem;
-  COPYCAT_CHECK_ARG(fs::exists(final_path), "checkpoint '", final_path, "' does not exist");
-  const std::string ext = ".ckpt";
-  const bool has_ext =
-      final_path.size() > ext.size() && final_path.substr(final_path.size() - ext.size()) == ext;
-  const fs::path stem = has_ext ? final_path.substr(0, final_path.size() - ext.size()) : final_path;
-  const fs::path dir = stem.has_parent_path() ? stem.parent_path() : fs::path(".");
-  const std::string base = stem.filename().string();
-  std::vector<std::pair<long long, std::string>> kept;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() <= base.size() + 1 + ext.size() || name.compare(0, base.size() + 1, base + ".") != 0 ||
-        name.substr(name.size() - ext.size()) != ext) {
-      continue;
-    }
-    const std::string middle = name.substr(base.size() + 1, name.size() - base.size() - 1 - ext.size());
-    if (middle.empty() ||
-        !std::all_of(middle.begin(), middle.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-      continue;
-    }
-    kept.emplace_back(std::stoll(middle), (stem.has_parent_path() ? dir / name : fs::path(name)).string());
-  }
-  std::sort(kept.begin(), kept.end());
+  COPYCAT_CHECK_ARG(std::filesystem::exists(final_path), "checkpoint '", final_path, "' does not exist");
+  // Only the run that wrote `final_path`: a sibling left by an earlier run on the same name
+  // has another run id (checkpoints without one, from older builds, are all taken).
+  const std::string run = il::CheckpointRunId(final_path);
   std::vector<std::string> out;
-  for (auto& k : kept) out.push_back(k.second);
+  for (const auto& p : il::NumberedCheckpoints(final_path)) {
+    if (run.empty() || il::CheckpointRunId(p) == run) out.push_back(p);
+  }
   out.push_back(final_path);
   return out;
 }

@@ -1,12 +1,20 @@
 #include "copycat/il/trainer.h"
 
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/table.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/data/windows.h"
 #include "copycat/nn/loss.h"
@@ -108,6 +116,59 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& o, dat
   data::SplitWindows(all, static_cast<int>(n_train), static_cast<int>(n_test), o.split_seed, train, test);
 }
 
+std::vector<std::string> NumberedCheckpoints(const std::string& out) {
+  namespace fs = std::filesystem;
+  const std::string ext = ".ckpt";
+  const bool has_ext = out.size() > ext.size() && out.substr(out.size() - ext.size()) == ext;
+  const fs::path stem = has_ext ? out.substr(0, out.size() - ext.size()) : out;
+  const fs::path dir = stem.has_parent_path() ? stem.parent_path() : fs::path(".");
+  const std::string base = stem.filename().string();
+  std::vector<std::pair<long long, std::string>> kept;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= base.size() + 1 + ext.size() || name.compare(0, base.size() + 1, base + ".") != 0 ||
+        name.substr(name.size() - ext.size()) != ext) {
+      continue;
+    }
+    const std::string middle = name.substr(base.size() + 1, name.size() - base.size() - 1 - ext.size());
+    if (middle.empty() || middle.size() > 18 ||
+        !std::all_of(middle.begin(), middle.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      continue;
+    }
+    kept.emplace_back(std::stoll(middle), (stem.has_parent_path() ? dir / name : fs::path(name)).string());
+  }
+  std::sort(kept.begin(), kept.end());
+  std::vector<std::string> paths;
+  for (auto& k : kept) paths.push_back(k.second);
+  return paths;
+}
+
+std::string CheckpointRunId(const std::string& path) {
+  const nn::Checkpoint c = nn::Checkpoint::Load(path);
+  try {
+    const YAML::Node meta = YAML::Load(c.metadata);
+    if (meta["extra"] && meta["extra"]["run_id"]) return meta["extra"]["run_id"].as<std::string>();
+  } catch (const YAML::Exception&) {
+  }
+  return "";
+}
+
+namespace {
+// Fails now, not at the first kept checkpoint hours later, if `out` cannot be written.
+void CheckWritable(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  COPYCAT_CHECK_ARG(!fs::is_directory(out, ec), "train: --out '", out, "' is a directory; expected a file name");
+  const std::string probe = out + ".write-check";
+  {
+    std::ofstream f(probe, std::ios::binary);
+    COPYCAT_CHECK_ARG(f.good(), "train: cannot write '", out, "' (", std::strerror(errno), ")");
+  }
+  fs::remove(probe, ec);
+}
+}  // namespace
+
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress, Policy* warm_start) {
   options.Validate();
@@ -169,7 +230,18 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   schedule2.Validate();
   const bool own_schedule2 = options.lr_milestones.empty();
 
+  CheckWritable(out);
+  TrainResult result;
+  for (const auto& stale : NumberedCheckpoints(out)) {
+    std::error_code ec;
+    if (std::filesystem::remove(stale, ec)) result.removed.push_back(stale);
+  }
+  result.run_id = Format("%016llx", static_cast<unsigned long long>(MixSeed(
+                                        options.seed, static_cast<uint64_t>(
+                                                          std::chrono::steady_clock::now().time_since_epoch().count()) ^
+                                                          static_cast<uint64_t>(::getpid()))));
   YAML::Node extra;
+  extra["run_id"] = result.run_id;
   extra["train"] = SaveOptions(options);
   extra["demos_seed"] = demos.seed;
   extra["expert_checksum"] = demos.expert_checksum;
@@ -180,7 +252,6 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   Rng rng(MixSeed(options.seed, 17));
   const int b = options.batch;
   nn::Mat bx(train_x.rows(), b), ba(info.act_dim, b), bp(info.act_dim, b);
-  TrainResult result;
   result.train_windows = train.size();
   result.test_windows = test.size();
   const double start = Now();

@@ -109,11 +109,12 @@ TEST(CheckpointAveraging, KeptCheckpointsInIterationOrderThenTheFinalOne) {
   for (const char* f : {"p.ckpt", "p.100.ckpt", "p.20.ckpt", "p.x.ckpt", "pp.5.ckpt", "p.30.ckpt.tmp"}) {
     Touch(dir + "/" + f);
   }
-  const std::vector<std::string> kept = eval::KeptCheckpoints(dir + "/p.ckpt");
-  ASSERT_EQ(kept.size(), 3u);
+  // The naming rule (which run wrote them is checked by eval::KeptCheckpoints, tested with
+  // real runs in trainer_test's OneRunPerOutputAndTheOutputCheckedFirst).
+  const std::vector<std::string> kept = il::NumberedCheckpoints(dir + "/p.ckpt");
+  ASSERT_EQ(kept.size(), 2u);
   EXPECT_EQ(kept[0], dir + "/p.20.ckpt");
   EXPECT_EQ(kept[1], dir + "/p.100.ckpt");
-  EXPECT_EQ(kept[2], dir + "/p.ckpt");
   EXPECT_THROW(eval::KeptCheckpoints(dir + "/missing.ckpt"), InvalidArgument);
 }
 

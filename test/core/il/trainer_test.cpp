@@ -2,12 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <utility>
 
 #include "copycat/data/windows.h"
+#include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
 
 namespace copycat::il {
@@ -127,6 +131,42 @@ TEST(Train, ANonFiniteLossStopsTrainingAndNamesTheIteration) {
     EXPECT_NE(std::string(e.what()).find("not finite at iteration"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::ifstream(out).good());  // no NaN policy written
+}
+
+TEST(Train, OneRunPerOutputAndTheOutputCheckedFirst) {
+  const data::DemoSet s = Synthetic(4, 30);
+  TrainOptions o;
+  o.method = "bc_oh";
+  o.model.width = 16;
+  o.model.embedding = 4;
+  o.batch = 16;
+  o.iterations = 300;
+  o.report_every = 20;
+  o.keep_from = 200;
+  const std::string dir = ::testing::TempDir() + "/one_run_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string out = dir + "/p.ckpt";
+  const TrainResult first = Train(s, o, out);
+  EXPECT_EQ(first.kept.size(), 6u);  // 200, 220, ..., 280, final
+  EXPECT_TRUE(first.removed.empty());
+  std::filesystem::copy_file(first.kept[0], dir + "/first_run.ckpt.keep");
+  o.iterations = 100;
+  o.keep_from = 60;
+  const TrainResult second = Train(s, o, out);
+  EXPECT_EQ(second.removed.size(), 5u);  // the first run's 200..280, gone before the new run starts
+  EXPECT_NE(second.run_id, first.run_id);
+  EXPECT_EQ(NumberedCheckpoints(out).size(), 2u);  // 60 and 80
+  for (const auto& p : NumberedCheckpoints(out)) EXPECT_EQ(CheckpointRunId(p), second.run_id);
+  EXPECT_EQ(eval::KeptCheckpoints(out), second.kept);  // what --average takes: this run's, final last
+  // A stale sibling that survived (e.g. copied in later) is not averaged: another run id.
+  std::filesystem::copy_file(dir + "/first_run.ckpt.keep", dir + "/p.10.ckpt");
+  EXPECT_EQ(NumberedCheckpoints(out).size(), 3u);
+  EXPECT_EQ(eval::KeptCheckpoints(out), second.kept);
+  // An output that cannot be written fails before the first iteration, leaving nothing behind.
+  o.iterations = 1000000;
+  EXPECT_THROW(Train(s, o, dir), InvalidArgument);                        // a directory
+  EXPECT_THROW(Train(s, o, dir + "/no/such/dir/p.ckpt"), InvalidArgument);  // a parent that is missing
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Methods, UnknownMethodListsTheKnownOnes) {

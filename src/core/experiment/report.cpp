@@ -467,11 +467,14 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
     };
     for (const auto& r : g.robots()) {
       const ExpertReference* e = g.Expert(r);
-      const Stat bp = g.Of(r, "bc_oh", &CellResult::action_predictability_mse);
+      // The equal-sample form where the grid measured it (records from before it have 0).
+      const bool equal = e && e->action_predictability_equal_mse > 0;
+      const Stat bp = g.Of(r, "bc_oh", equal ? &CellResult::action_predictability_equal_mse
+                                               : &CellResult::action_predictability_mse);
+      const double ep = !e ? std::nan("") : equal ? e->action_predictability_equal_mse : e->action_predictability_mse;
       std::string c1 = "-";
-      if (e && bp.n > 0 && std::isfinite(e->action_predictability_mse)) {
-        c1 = Format("%s (%.2e vs %.2e)", bp.mean < e->action_predictability_mse ? "yes" : "no", bp.mean,
-                    e->action_predictability_mse);
+      if (bp.n > 0 && std::isfinite(ep)) {
+        c1 = Format("%s (%.2e vs %.2e%s)", bp.mean < ep ? "yes" : "no", bp.mean, ep, equal ? ", equal-sample" : "");
       }
       t.AddRow({r, c1, compare(r, "fca", "bc_oh", "yes", "no"),
                 compare(r, "dagger_1000", "bc_oh", "yes", "no"),

@@ -116,6 +116,23 @@ class PolicyNodeImpl : public PolicyNode {
     *out = std::move(l);
   }
 
+  // Runs the candidate on the window of the current episode (a window of zeros before the
+  // first observation) and refuses it (CORRUPT) unless every action value is finite: a policy
+  // that would output NaN never takes control, and the old one keeps it.
+  void Probe(const std::string& path, Loaded* candidate, Srv::Response* res) {
+    const int dim = candidate->policy->info().input_dim();
+    copycat::nn::Mat window = copycat::nn::Mat::Zero(dim, 1);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (window_ && window_started_ && window_->window().rows() == dim) window = window_->window();
+    }
+    const copycat::nn::Mat& a = candidate->policy->Act(window);
+    if (a.allFinite()) return;
+    res->status = Srv::Response::CORRUPT;
+    res->message = StrCat("'", path, "' rejected: its action on a probe window from the current episode is not "
+                          "finite (first value ", a(0, 0), ")");
+  }
+
   void Install(Loaded l) {
     const auto& info = l.policy->info();
     if (!window_ || info.history != history_ || info.obs_dim != obs_dim_) {
@@ -138,6 +155,7 @@ class PolicyNodeImpl : public PolicyNode {
     }
     Loaded candidate;
     Validate(req.path, in_control.get(), &res, &candidate);
+    if (res.status == Srv::Response::OK) Probe(req.path, &candidate, &res);
     std::unique_lock<std::mutex> lock(mutex_);
     if (res.status == Srv::Response::OK) {
       if (!current_.policy) {

@@ -344,6 +344,26 @@ TEST(BadInput, RejectedWhileTheLoopKeepsRunning) {
   const auto rc = Load(corrupt);
   EXPECT_EQ(rc.status, LoadPolicy::Response::CORRUPT);
   EXPECT_NE(rc.message.find("checksum"), std::string::npos) << rc.message;
+  // Finite weights whose action overflows: refused by the probe run, not installed.
+  {
+    auto p = copycat::il::Policy::Load(MakePolicy(dir + "/overflow.ckpt", 4));
+    std::vector<copycat::nn::Param> f = p->model().decoder().Params();
+    for (auto& w : f) w.value->setConstant(3e38f);  // finite, but the products overflow to inf
+    p->Save(dir + "/overflow.ckpt");
+  }
+  const auto ro = Load(dir + "/overflow.ckpt");
+  EXPECT_EQ(ro.status, LoadPolicy::Response::CORRUPT) << ro.message;
+  EXPECT_NE(ro.message.find("not finite"), std::string::npos) << ro.message;
+  EXPECT_EQ(ro.checksum, ra.checksum);
+  // A NaN weight: refused when the checkpoint is read.
+  {
+    auto p = copycat::il::Policy::Load(MakePolicy(dir + "/nan.ckpt", 5));
+    p->model().encoder().Params()[0].value->coeffRef(0, 0) = std::nanf("");
+    p->Save(dir + "/nan.ckpt");
+  }
+  const auto rn = Load(dir + "/nan.ckpt");
+  EXPECT_EQ(rn.status, LoadPolicy::Response::CORRUPT) << rn.message;
+  EXPECT_NE(rn.message.find("non-finite"), std::string::npos) << rn.message;
   const auto ri = Load(MakePolicy(dir + "/walker.ckpt", 3, "walker2d", 8, 6));
   EXPECT_EQ(ri.status, LoadPolicy::Response::INCOMPATIBLE) << ri.message;
   EXPECT_EQ(ri.checksum, ra.checksum);  // A is still in control

@@ -7,7 +7,10 @@
 //   action      (copycat_imitation/Action)       a_k
 //   step_info   (copycat_imitation/StepInfo)     reward of step k, terminated/truncated;
 //                                                its `step` is k + 1 (actions taken)
-//   /copycat/metadata (std_msgs/String, once, first): YAML from data::Metadata()
+//   /copycat/metadata (std_msgs/String): YAML from data::Metadata(), written first when the bag
+//                     is opened (so a bag from a killed recorder, once `rosbag reindex`ed,
+//                     still reads back: episodes end at the step_info that says so) and
+//                     again with the final counts at Close; the reader takes the last.
 #pragma once
 
 #include <rosbag/bag.h>
@@ -21,24 +24,32 @@ namespace copycat_ros {
 
 inline constexpr char kMetadataTopic[] = "/copycat/metadata";
 
-// Writes steps as they come; the metadata (which counts them) is written on Close, stamped
-// before every step so it reads first. A writer destroyed without Close leaves a bag the
-// reader rejects for its missing metadata.
+// Writes steps as they come into `<path>.partial` and renames it to `path` at Close, so an
+// existing bag at `path` is untouched until a new one is complete. Any write failure (a full
+// disk, a file-size limit: SIGXFSZ should be ignored so the write fails with EFBIG) throws
+// InvalidArgument with one line naming the bag, and removes the partial file. A writer
+// destroyed without Close (an exception elsewhere) closes and keeps `<path>.partial`. Chunks of
+// 64 KiB reach the disk as they fill, so a killed writer loses at most the last one.
 class DemoBagWriter {
  public:
-  // Opens (truncates) the bag. dt_s: the control period (the stamps' spacing).
-  DemoBagWriter(const std::string& path, double dt_s);
+  // Opens `<path>.partial` and writes `metadata_yaml` first. dt_s: the control period.
+  DemoBagWriter(const std::string& path, double dt_s, const std::string& metadata_yaml);
   ~DemoBagWriter();
   void WriteStep(uint32_t episode, uint32_t step, const Eigen::VectorXd& positions,
                  const Eigen::VectorXd& full, const Eigen::VectorXd& action, double reward, bool terminated,
                  bool truncated);
   // Every step of a finished episode (the demo_recorder writes whole episodes only).
   void WriteEpisode(uint32_t episode, const copycat::data::Episode& ep);
+  // Writes the final metadata, closes and renames the bag into place.
   void Close(const std::string& metadata_yaml);
+  const std::string& partial_path() const { return partial_; }
 
  private:
-  rosbag::Bag bag_;
-  std::string path_;
+  [[noreturn]] void Fail(const std::string& what, const std::exception& e);
+  // Held by pointer: after a failed write rosbag's own destructor would throw again (and
+  // terminate), so a failed bag object is released, not destroyed.
+  std::unique_ptr<rosbag::Bag> bag_;
+  std::string path_, partial_;
   double dt_s_;
   uint64_t ticks_ = 0;
   bool open_ = false;

@@ -3,7 +3,10 @@
 #include <rosbag/view.h>
 #include <std_msgs/String.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <map>
 
 #include "copycat/common/check.h"
@@ -28,26 +31,63 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-DemoBagWriter::DemoBagWriter(const std::string& path, double dt_s) : path_(path), dt_s_(dt_s) {
+DemoBagWriter::DemoBagWriter(const std::string& path, double dt_s, const std::string& metadata_yaml)
+    : bag_(std::make_unique<rosbag::Bag>()), path_(path), partial_(path + ".partial"), dt_s_(dt_s) {
   try {
-    bag_.open(path, rosbag::bagmode::Write);
+    bag_->open(partial_, rosbag::bagmode::Write);
+    bag_->setChunkThreshold(64 * 1024);
   } catch (const rosbag::BagException& e) {
-    throw InvalidArgument(StrCat("bag '", path, "': cannot be written: ", e.what()));
+    throw InvalidArgument(StrCat("bag '", path, "': cannot be written (", partial_, "): ", e.what()));
   }
   open_ = true;
+  std_msgs::String meta;
+  meta.data = metadata_yaml;
+  try {
+    bag_->write(kMetadataTopic, ros::Time(1, 0), meta);
+  } catch (const rosbag::BagException& e) {
+    Fail("writing its metadata", e);
+  }
 }
 
 DemoBagWriter::~DemoBagWriter() {
-  if (open_) bag_.close();
+  if (!open_) return;
+  try {
+    bag_->close();
+  } catch (const std::exception&) {
+    (void)bag_.release();  // see the member's comment
+  }
+}
+
+void DemoBagWriter::Fail(const std::string& what, const std::exception& e) {
+  const int err = errno;
+  try {
+    bag_->close();
+  } catch (const std::exception&) {
+    (void)bag_.release();  // see the member's comment
+  }
+  open_ = false;
+  std::remove(partial_.c_str());
+  throw InvalidArgument(StrCat("bag '", path_, "': write failed while ", what, " (", e.what(),
+                               err != 0 ? StrCat("; ", std::strerror(err)) : std::string(),
+                               "); the previous file at that path, if any, is untouched"));
 }
 
 void DemoBagWriter::Close(const std::string& metadata_yaml) {
   if (!open_) return;
   std_msgs::String meta;
   meta.data = metadata_yaml;
-  bag_.write(kMetadataTopic, ros::Time(1, 0), meta);
-  bag_.close();
+  try {
+    bag_->write(kMetadataTopic, ros::Time(1, 0), meta);
+    bag_->close();
+  } catch (const rosbag::BagException& e) {
+    Fail("closing it", e);
+  }
   open_ = false;
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    std::remove(partial_.c_str());
+    throw InvalidArgument(StrCat("bag '", path_, "': cannot move the finished bag into place: ", std::strerror(err)));
+  }
 }
 
 void DemoBagWriter::WriteEpisode(uint32_t episode, const copycat::data::Episode& ep) {
@@ -69,18 +109,23 @@ void DemoBagWriter::WriteStep(uint32_t episode, uint32_t step, const Eigen::Vect
   const auto fs = FullStateMsg(episode, step, ToVector(full), stamp);
   const auto act = ActionMsg(episode, step, ToVector(action), stamp);
   const auto info = StepInfoMsg(episode, step + 1, reward, terminated, truncated, after);
-  bag_.write(topics::kObservation, stamp, obs);
-  bag_.write(topics::kFullState, stamp, fs);
-  bag_.write(topics::kAction, stamp, act);
-  bag_.write(topics::kStepInfo, after, info);
+  try {
+    bag_->write(topics::kObservation, stamp, obs);
+    bag_->write(topics::kFullState, stamp, fs);
+    bag_->write(topics::kAction, stamp, act);
+    bag_->write(topics::kStepInfo, after, info);
+  } catch (const rosbag::BagException& e) {
+    Fail(StrCat("writing episode ", episode, " step ", step), e);
+  }
 }
 
 void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set) {
   const copycat::sim::Env probe(set.env);
-  DemoBagWriter writer(path, probe.timing().dt_s);
+  const std::string metadata = copycat::data::Metadata(set);
+  DemoBagWriter writer(path, probe.timing().dt_s, metadata);
   for (size_t e = 0; e < set.episodes.size(); ++e)
     writer.WriteEpisode(static_cast<uint32_t>(e), set.episodes[e]);
-  writer.Close(copycat::data::Metadata(set));
+  writer.Close(metadata);
 }
 
 namespace {

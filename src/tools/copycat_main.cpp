@@ -1,4 +1,5 @@
 // `copycat`: every job of the package in-process, no roscore (DESIGN §1a).
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -43,6 +44,9 @@ void PrintUsage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file-size limit a write then fails with EFBIG, which the writers report, instead of
+  // the process dying of SIGXFSZ with no message.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     PrintUsage(stderr);
     return 2;

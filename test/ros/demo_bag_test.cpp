@@ -4,7 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <cmath>
+#include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <topic_tools/shape_shifter.h>
 
@@ -60,7 +67,7 @@ TEST(DemoBag, RoundTripIsExact) {
   BagReadReport report;
   const DemoSet back = ReadDemoBag(path, &report);
   EXPECT_EQ(report.dropped_unfinished_episodes, 0);
-  EXPECT_EQ(report.messages, 1 + 4 * set.transitions());
+  EXPECT_EQ(report.messages, 2 + 4 * set.transitions());  // metadata at open and at close
   EXPECT_EQ(back.env.robot, "hopper");
   EXPECT_EQ(back.env.max_episode_steps, 150);
   EXPECT_EQ(back.seed, 3u);
@@ -102,6 +109,79 @@ TEST(DemoBag, BadBagsGiveClearErrors) {
   for (const auto& p : {junk, path, cut}) std::remove(p.c_str());
 }
 
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(DemoBag, AFullDiskLeavesThePreviousBagUntouchedWithOneLineError) {
+  const std::string path = ::testing::TempDir() + "/full_disk.bag";
+  WriteDemoBag(path, SmallSet(5));
+  const std::string before = FileBytes(path);
+  ASSERT_GT(before.size(), 10000u);
+  // A child under a file-size limit far below the new bag's size (as a full disk would be).
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{};
+    lim.rlim_cur = lim.rlim_max = 8192;
+    setrlimit(RLIMIT_FSIZE, &lim);
+    try {
+      WriteDemoBag(path, SmallSet(6));
+    } catch (const copycat::InvalidArgument& e) {
+      const std::string m = e.what();
+      _exit(m.find("write failed") != std::string::npos && m.find('\n') == std::string::npos ? 3 : 4);
+    } catch (...) {
+      _exit(5);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "the writer died of a signal";
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "0: no error; 4: an unclear message; 5: another exception";
+  EXPECT_EQ(FileBytes(path), before);  // byte-identical
+  EXPECT_FALSE(std::ifstream(path + ".partial").good());  // and no fragment left
+  std::remove(path.c_str());
+}
+
+TEST(DemoBag, AKilledWritersBagReadsBackAfterReindexWithItsFinishedEpisodes) {
+  const std::string path = ::testing::TempDir() + "/killed.bag";
+  for (const char* suffix : {"", ".partial", ".orig.partial"}) std::remove((path + suffix).c_str());
+  const DemoSet set = SmallSet(7);
+  ASSERT_GE(set.episodes.size(), 3u);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const copycat::sim::Env probe(set.env);
+    DemoBagWriter w(path, probe.timing().dt_s, copycat::data::Metadata(set));
+    w.WriteEpisode(0, set.episodes[0]);
+    w.WriteEpisode(1, set.episodes[1]);
+    // The third episode is cut off before its last step; it is long enough that the chunks
+    // holding episode 1 have reached the disk.
+    for (int t = 0; t + 1 < set.episodes[2].length(); ++t) {
+      w.WriteStep(2, t, set.episodes[2].positions.col(t), set.episodes[2].full.col(t),
+                  set.episodes[2].actions.col(t), set.episodes[2].rewards[t], false, false);
+    }
+    raise(SIGKILL);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(std::ifstream(path).good());  // never renamed into place
+  const std::string partial = path + ".partial";
+  ASSERT_EQ(std::system(("rosbag reindex '" + partial + "' >/dev/null 2>&1").c_str()), 0);
+  BagReadReport report;
+  const DemoSet back = ReadDemoBag(partial, &report);
+  ASSERT_EQ(back.episodes.size(), 2u);
+  EXPECT_EQ(report.dropped_unfinished_episodes, 1);
+  EXPECT_EQ(back.episodes[1].actions, set.episodes[1].actions);
+  EXPECT_EQ(back.env.robot, "hopper");
+  std::remove(partial.c_str());
+  std::remove((path + ".orig.partial").c_str());
+}
+
 TEST(DemoBag, NonFiniteValuesAreRefusedNamingTopicEpisodeAndStep) {
   DemoSet set = SmallSet(4);
   set.episodes[0].actions(1, 7) = std::nan("");
@@ -130,7 +210,7 @@ TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
   const DemoSet set = SmallSet(5);
   const std::string path = Temp("unfinished.bag");
   {
-    DemoBagWriter w(path, 0.002);
+    DemoBagWriter w(path, 0.002, copycat::data::Metadata(set));
     w.WriteEpisode(0, set.episodes[0]);
     // Episode 1 stops half-way (the recorder was stopped).
     const auto& half = set.episodes[1];

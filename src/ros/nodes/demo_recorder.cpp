@@ -60,7 +60,8 @@ class Recorder {
     nf_ = probe.obs_dim(copycat::sim::ObsMode::kFull);
     nu_ = probe.action_dim();
     copycat::MakeParentDirs(out_);
-    writer_ = std::make_unique<DemoBagWriter>(out_, probe.timing().dt_s);
+    // The metadata goes in first: a killed recorder's bag, reindexed, still reads back.
+    writer_ = std::make_unique<DemoBagWriter>(out_, probe.timing().dt_s, data::Metadata(set_));
 
     ros::NodeHandle nh;
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -192,6 +193,7 @@ int Main() {
 }  // namespace copycat_ros
 
 int main(int argc, char** argv) {
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit becomes a write error the writer reports
   return copycat_ros::RunNode("demo_recorder", argc, argv, &copycat_ros::Main,
                               ros::init_options::NoSigintHandler);
 }

@@ -121,11 +121,16 @@ void DemoBagWriter::WriteStep(uint32_t episode, uint32_t step, const Eigen::Vect
 
 void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set) {
   const copycat::sim::Env probe(set.env);
-  const std::string metadata = copycat::data::Metadata(set);
-  DemoBagWriter writer(path, probe.timing().dt_s, metadata);
+  // At open, what a recorder knows then (no episodes yet), as the demo_recorder node writes it.
+  copycat::data::DemoSet header;
+  header.env = set.env;
+  header.seed = set.seed;
+  header.expert_checksum = set.expert_checksum;
+  header.expert_path = set.expert_path;
+  DemoBagWriter writer(path, probe.timing().dt_s, copycat::data::Metadata(header));
   for (size_t e = 0; e < set.episodes.size(); ++e)
     writer.WriteEpisode(static_cast<uint32_t>(e), set.episodes[e]);
-  writer.Close(metadata);
+  writer.Close(copycat::data::Metadata(set));
 }
 
 namespace {

@@ -151,6 +151,22 @@ TEST(RecordGraph, BagEqualsInProcessRecordingMessageForMessage) {
 TEST(RecordGraph, LockStepTopicsAreContiguousAndAnsweredOnce) {
   Tap tap;
   ros::WallDuration(1.5).sleep();
+  // The tap hears observations and actions on two connections, so at an arbitrary moment
+  // under load the action stream can lag a few messages behind: pause the loop and wait
+  // until both streams are quiet before counting (every published message has arrived).
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  ASSERT_TRUE(ros::service::call("sim/pause", pause));
+  size_t last_obs = 0, last_act = 0;
+  for (int quiet = 0, i = 0; quiet < 5 && i < 200; ++i) {
+    ros::WallDuration(0.1).sleep();
+    std::lock_guard<std::mutex> l(tap.mutex);
+    quiet = tap.observations.size() == last_obs && tap.actions.size() == last_act ? quiet + 1 : 0;
+    last_obs = tap.observations.size();
+    last_act = tap.actions.size();
+  }
+  pause.request.data = false;
+  ASSERT_TRUE(ros::service::call("sim/pause", pause));
   std::lock_guard<std::mutex> l(tap.mutex);
   ASSERT_GT(tap.observations.size(), 100u);
   std::map<std::pair<uint32_t, uint32_t>, int> answered;

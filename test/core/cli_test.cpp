@@ -11,7 +11,14 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <cstring>
+
+#include "copycat/il/policy.h"
+#include "copycat/il/trainer.h"
+#include "copycat/nn/checkpoint.h"
 
 namespace {
 
@@ -61,6 +68,64 @@ TEST(Cli, AnOutputPathIsNeverShellText) {
   EXPECT_FALSE(Exists(parent + "/INJECTED"));
   EXPECT_FALSE(Exists(parent + "/INJECTED2"));
   std::system(("rm -rf " + ShellQuote(parent)).c_str());
+}
+
+// Peak resident memory (MB) of the children waited for so far.
+double ChildrenPeakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+TEST(Cli, CraftedCheckpointsAreRefusedBeforeTheyAllocate) {
+  const std::string dir = ::testing::TempDir() + "/cli_crafted_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + ShellQuote(dir)).c_str());
+  // A 1 MB file whose blob claims 2 GiB (checksum fixed up, so only the claim is wrong).
+  {
+    copycat::nn::Checkpoint c;
+    c.kind = "expert/trpo";
+    std::string noise(1 << 20, '\0');
+    uint64_t x = 88172645463325252ull;
+    for (char& ch : noise) {
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;
+      ch = static_cast<char>(x);
+    }
+    c.blobs.emplace_back("state", noise);
+    std::string bytes = c.Serialize();
+    const size_t at = bytes.find("state") + 5;
+    const uint64_t claim = uint64_t{2} << 30;
+    std::memcpy(&bytes[at], &claim, 8);
+    const uint64_t sum = copycat::nn::Fnv1a(bytes.data(), bytes.size() - 8);
+    std::memcpy(&bytes[bytes.size() - 8], &sum, 8);
+    std::ofstream(dir + "/blob.ckpt", std::ios::binary) << bytes;
+  }
+  // A small policy whose metadata says width 12000.
+  {
+    copycat::il::PolicyInfo info;
+    info.method = "bc_oh";
+    info.obs_dim = 5;
+    info.act_dim = 3;
+    copycat::il::FcaOptions o;
+    copycat::il::ApplyMethod("bc_oh", &o);
+    o.width = 16;
+    o.embedding = 4;
+    copycat::il::Policy(info, o, 1).Save(dir + "/small.ckpt");
+    copycat::nn::Checkpoint c = copycat::nn::Checkpoint::Load(dir + "/small.ckpt");
+    const size_t w = c.metadata.find("width: 16");
+    ASSERT_NE(w, std::string::npos) << c.metadata;
+    c.metadata.replace(w, 9, "width: 12000");
+    c.Save(dir + "/width.ckpt");
+  }
+  const CliRun blob = Copycat("evaluate --policy " + ShellQuote(dir + "/blob.ckpt") + " --episodes 1");
+  EXPECT_EQ(blob.code, 1);
+  EXPECT_NE(blob.err.find("blob 'state' claims 2147483648 bytes"), std::string::npos) << blob.err;
+  const CliRun width = Copycat("evaluate --policy " + ShellQuote(dir + "/width.ckpt") + " --episodes 1");
+  EXPECT_EQ(width.code, 1);
+  EXPECT_NE(width.err.find("model.width 12000"), std::string::npos) << width.err;
+  EXPECT_LT(ChildrenPeakRssMb(), 300.0);  // every copycat this test binary has run so far
+  std::system(("rm -rf " + ShellQuote(dir)).c_str());
 }
 
 TEST(Cli, HelpListsTheCommands) {

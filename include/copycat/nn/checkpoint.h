@@ -37,6 +37,13 @@ class Checkpoint {
   std::vector<std::pair<std::string, std::string>> blobs;  // opaque bytes (e.g. simulator state)
 
   void Add(const std::string& name, const Mat& value) { tensors.push_back({name, value}); }
+  // Every value the tensors hold: an upper bound on what a model built from this file may
+  // allocate for its parameters (checked before building one from the metadata's sizes).
+  int64_t TotalValues() const {
+    int64_t n = 0;
+    for (const auto& t : tensors) n += static_cast<int64_t>(t.value.size());
+    return n;
+  }
   void AddAll(const std::vector<Param>& params);
   // The tensor `name`; throws if absent or not rows x cols.
   const Mat& Get(const std::string& name, Eigen::Index rows, Eigen::Index cols) const;

@@ -332,6 +332,18 @@ std::unique_ptr<Expert> Expert::Load(const std::string& path) {
   e->robot_ = meta["robot"].as<std::string>();
   const PolicyNetOptions po =
       LoadOptions<PolicyNetOptions>(meta["policy_options"], path + ": policy_options");
+  po.Validate();
+  {  // the sizes in the metadata must fit the tensors in the file before anything is allocated
+    int64_t least = 0, prev = meta["obs_dim"].as<int64_t>();
+    for (int h : po.hidden) {
+      least += prev * h;
+      prev = h;
+    }
+    least += prev * meta["act_dim"].as<int64_t>();
+    COPYCAT_CHECK_ARG(meta["obs_dim"].as<int64_t>() >= 1 && meta["act_dim"].as<int64_t>() >= 1 && least <= c.TotalValues(),
+                      "checkpoint '", path, "': obs_dim, act_dim and policy_options.hidden need ", least,
+                      " weights, but the file holds ", c.TotalValues(), " values");
+  }
   e->policy_ =
       std::make_unique<GaussianPolicy>(meta["obs_dim"].as<int>(), meta["act_dim"].as<int>(), po, e->rng_);
   e->policy_->LoadFrom(c, "pi.", meta["policy"]);

@@ -33,6 +33,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/hot_swap.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client_seeds.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/dagger.test DEPENDENCIES graph_tests dagger_node)
 endif()
 

@@ -95,6 +95,8 @@ class SimNodeImpl : public SimNode {
     COPYCAT_CHECK_ARG(mode == "lockstep" || mode == "realtime", "~mode is '", mode,
                       "'; expected lockstep or realtime");
     realtime_ = mode == "realtime";
+    COPYCAT_CHECK_ARG(!(realtime_ && !p.Get("auto_episodes", true)),
+                      "~auto_episodes false (episodes only on ~reset) needs ~mode lockstep");
     rate_hz_ = p.Get("rate_hz", 500.0);
     COPYCAT_CHECK_ARG(rate_hz_ > 0, "~rate_hz is ", rate_hz_, "; expected > 0");
     timeout_s_ = p.Get("action_timeout_s", 1.0);
@@ -103,6 +105,7 @@ class SimNodeImpl : public SimNode {
     publish_joint_states_ = p.Get("publish_joint_states", true);
     publish_clock_ = p.Get("publish_clock", false);
     paused_ = p.Get("start_paused", false);
+    auto_episodes_ = p.Get("auto_episodes", true);
     max_episodes_ = p.Get("max_episodes", 0);
     status_period_s_ = p.Get("status_period_s", 0.1);
     wait_for_subscribers_ = p.Get("wait_for_subscribers", 1);
@@ -156,11 +159,14 @@ class SimNodeImpl : public SimNode {
       spinner = std::make_unique<ros::AsyncSpinner>(1);
       spinner->start();
     }
-    while (Running()) {
+    // A client-driven sim (~auto_episodes false) starts nothing: every episode comes from
+    // ~reset. Otherwise episode 0 starts at the unpause, unless a ~reset already started one
+    // while paused (that episode, with the client's seed, is the first).
+    while (Running() && auto_episodes_) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         if (!paused_) {
-          StartEpisode(copycat::MixSeed(seed_, 0));
+          if (!episode_active_) StartEpisode(copycat::MixSeed(seed_, 0));
           break;
         }
       }
@@ -267,10 +273,11 @@ class SimNodeImpl : public SimNode {
 
   bool OnReset(copycat_imitation::Reset::Request& req, copycat_imitation::Reset::Response& res) {
     auto lock = ServiceLock();
-    ++episode_;
+    if (started_any_) ++episode_;  // the run's first episode is episode 0, however it starts
     StartEpisode(req.use_seed ? req.seed : copycat::MixSeed(seed_, episode_));
     res.ok = true;
     res.episode = episode_;
+    res.step = step_;  // of the first observation, already published
     res.message = StrCat("episode ", episode_, " started", paused_ ? " (paused)" : "");
     return true;
   }
@@ -316,6 +323,7 @@ class SimNodeImpl : public SimNode {
     env_->Reset(seed);
     step_ = 0;
     have_action_ = false;
+    episode_active_ = started_any_ = true;
     PublishObservation();
   }
 
@@ -330,8 +338,12 @@ class SimNodeImpl : public SimNode {
     info_pub_.publish(StepInfoMsg(episode_, step_ + 1, r.reward, r.terminated, r.truncated, stamp));
     if (r.done()) {
       if (max_episodes_ > 0 && static_cast<int>(episode_) + 1 >= max_episodes_) return false;
-      ++episode_;
-      StartEpisode(copycat::MixSeed(seed_, episode_));
+      if (auto_episodes_) {
+        ++episode_;
+        StartEpisode(copycat::MixSeed(seed_, episode_));
+      } else {
+        episode_active_ = false;  // the client's next ~reset starts the next one
+      }
     } else {
       ++step_;
       PublishObservation();
@@ -410,7 +422,7 @@ class SimNodeImpl : public SimNode {
     auto waited_since = std::chrono::steady_clock::now();
     while (Running()) {
       TakeInbox();
-      if (have_action_ && MayStep()) {
+      if (have_action_ && episode_active_ && MayStep()) {
         const std::vector<double> a = action_;
         if (!StepWith(a)) break;
         waited_since = std::chrono::steady_clock::now();
@@ -426,7 +438,7 @@ class SimNodeImpl : public SimNode {
       lock.lock();
       const double waited =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - waited_since).count();
-      if (!paused_ && !have_action_ && timeout_s_ > 0 && waited > timeout_s_) {
+      if (!paused_ && episode_active_ && !have_action_ && timeout_s_ > 0 && waited > timeout_s_) {
         ++status_.action_timeouts;
         status_.last_error = StrCat("no action for episode ", episode_, " step ", step_, " after ",
                                     timeout_s_, " s (still waiting on '", action_sub_.getTopic(), "')");
@@ -435,7 +447,7 @@ class SimNodeImpl : public SimNode {
         PublishStatus();
         waited_since = std::chrono::steady_clock::now();
       }
-      if (paused_) waited_since = std::chrono::steady_clock::now();
+      if (paused_ || !episode_active_) waited_since = std::chrono::steady_clock::now();
     }
   }
 
@@ -475,6 +487,9 @@ class SimNodeImpl : public SimNode {
 
   std::mutex mutex_;
   bool paused_ = false, have_action_ = false;
+  bool auto_episodes_ = true;   // false: episodes start only on ~reset (a client drives the run)
+  bool episode_active_ = false;  // an episode is running (its observation is out)
+  bool started_any_ = false;
   int step_budget_ = 0;
   uint32_t episode_ = 0, step_ = 0;
   std::vector<double> action_, held_;

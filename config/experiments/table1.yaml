@@ -3,6 +3,7 @@
 # include/copycat/experiment/experiment.h). `iterations: 0` keeps each method's own schedule
 # (config/methods/*.yaml: the paper's 300k); docs/results.md says what was actually run.
 experiment:
+  source: smooth        # the setup these runs used (config/sources/smooth.yaml)
   robots: [hopper, walker2d, half_cheetah, reacher]
   methods: [bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib,
             dagger_100, dagger_1000]

@@ -1,6 +1,7 @@
 # The offline rows of Table 1 on the robots whose experts changed after the grid (docs/results.md).
 # Keys: copycat::experiment::ExperimentOptions (include/copycat/experiment/experiment.h).
 experiment:
+  source: smooth        # the setup these runs used (config/sources/smooth.yaml)
   robots: [hopper, walker2d, reacher]
   methods: [bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib]
   seeds: [0, 1, 2, 3, 4]

@@ -21,6 +21,13 @@ if(COPYCAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (clang only): scripts/fuzz.sh configures a separate build with
+# -DCOPYCAT_FUZZ=ON, where everything is compiled with coverage instrumentation and ASan.
+option(COPYCAT_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(COPYCAT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
 
 find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
@@ -166,6 +173,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp test/core/il/experiment_test.cpp
                    test/core/il/dagger_test.cpp)
   target_link_libraries(il_tests copycat_core)
+  # The fuzz targets' corpus, replayed (no libFuzzer needed; scripts/fuzz.sh fuzzes them).
+  catkin_add_gtest(fuzz_replay_tests test/gtest_main.cpp test/fuzz/corpus_replay_test.cpp test/fuzz/fuzz_targets.cpp)
+  target_link_libraries(fuzz_replay_tests copycat_core)
+  target_compile_definitions(fuzz_replay_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
   target_link_libraries(rl_tests copycat_core)
@@ -204,3 +215,13 @@ install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts
                  scripts/setup.sh scripts/summarize_tests.py scripts/train_experts.sh
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# The libFuzzer targets (COPYCAT_FUZZ, set at the top).
+if(COPYCAT_FUZZ)
+  foreach(target checkpoint options)
+    add_executable(${target}_fuzz test/fuzz/${target}_fuzz.cpp test/fuzz/fuzz_targets.cpp)
+    target_link_libraries(${target}_fuzz copycat_core)
+    target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address)
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address)
+  endforeach()
+endif()

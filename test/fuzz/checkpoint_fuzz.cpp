@@ -1,0 +1,7 @@
+// libFuzzer target: checkpoint bytes (scripts/fuzz.sh builds it with clang -fsanitize=fuzzer).
+#include "fuzz_targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  copycat::fuzz::Checkpoint(data, size);
+  return 0;
+}

@@ -1,0 +1,34 @@
+// Every input in test/fuzz/corpus/<target>/ (the seeds and whatever fuzzing found and fixed)
+// goes through its fuzz target again: a regression test that needs no libFuzzer.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "fuzz_targets.h"
+
+namespace {
+
+int Replay(const std::string& target, void (*fn)(const uint8_t*, size_t)) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(std::string(COPYCAT_SOURCE_DIR) + "/test/fuzz/corpus/" + target)) {
+    std::ifstream in(f.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    SCOPED_TRACE(f.path().string());
+    fn(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());  // must not crash or throw otherwise
+    ++n;
+  }
+  return n;
+}
+
+TEST(FuzzCorpus, CheckpointInputsAreAcceptedOrRefusedCleanly) {
+  EXPECT_GE(Replay("checkpoint", &copycat::fuzz::Checkpoint), 3);
+}
+
+TEST(FuzzCorpus, OptionsInputsAreAcceptedOrRefusedCleanly) {
+  EXPECT_GE(Replay("options", &copycat::fuzz::Options), 3);
+}
+
+}  // namespace

@@ -217,13 +217,10 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const double predictability =
       args.Has("predictability") ? eval::ActionPredictability(ev, 300, seed) : std::nan("");
   // The equal-sample form over every evaluated checkpoint's episodes (padded from the last).
-  std::vector<const eval::Evaluation*> evaluations;
-  for (const auto& e : averaged.per_checkpoint) evaluations.push_back(&e);
   int equal_episodes = 0;
   const double predictability_equal =
-      args.Has("predictability")
-          ? eval::EqualSamplePredictability(evaluations, paths.back(), MixSeed(seed, 77), 300, seed, {}, &equal_episodes)
-          : std::nan("");
+      args.Has("predictability") ? eval::EqualSamplePredictability(averaged, seed, 300, seed, &equal_episodes)
+                                 : std::nan("");
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");

@@ -65,6 +65,12 @@ double ActionPredictability(const Evaluation& ev, int epochs = 300, uint64_t see
 double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations, const std::string& pad_with,
                                  uint64_t pad_seed, int epochs, uint64_t seed,
                                  const EqualSampleBudget& budget = {}, int* episodes_used = nullptr);
+// The forms every caller uses: the episodes of all averaged checkpoints (padded from the last
+// one), or of one evaluation of `path`; padding episodes seeded apart from `eval_seed`'s.
+double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t eval_seed, int epochs, uint64_t seed,
+                                 int* episodes_used = nullptr);
+double EqualSamplePredictability(const Evaluation& evaluation, const std::string& path, uint64_t eval_seed,
+                                 int epochs, uint64_t seed);
 
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);

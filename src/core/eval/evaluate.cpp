@@ -162,6 +162,19 @@ double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluatio
   return ActionPredictabilityEqualSample(actions, po, budget);
 }
 
+double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t eval_seed, int epochs, uint64_t seed,
+                                 int* episodes_used) {
+  std::vector<const Evaluation*> evaluations;
+  for (const auto& e : averaged.per_checkpoint) evaluations.push_back(&e);
+  return EqualSamplePredictability(evaluations, averaged.paths.back(), MixSeed(eval_seed, 77), epochs, seed, {},
+                                   episodes_used);
+}
+
+double EqualSamplePredictability(const Evaluation& evaluation, const std::string& path, uint64_t eval_seed,
+                                 int epochs, uint64_t seed) {
+  return EqualSamplePredictability({&evaluation}, path, MixSeed(eval_seed, 77), epochs, seed);
+}
+
 AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
                                     int episodes, uint64_t seed, int threads, bool record_actions) {
   COPYCAT_CHECK_ARG(!paths.empty(), "evaluate: no checkpoint to average");

@@ -100,8 +100,8 @@ ExpertReference EvaluateExpert(const ExperimentOptions& o, const DemoSource& sou
   r.return_mean = ev.stats.mean;
   r.return_std = ev.stats.std;
   r.action_predictability_mse = eval::ActionPredictability(ev, o.predictability_epochs, o.eval_seed);
-  r.action_predictability_equal_mse = eval::EqualSamplePredictability(
-      {&ev}, path, MixSeed(o.eval_seed, 77), o.predictability_epochs, o.eval_seed);
+  r.action_predictability_equal_mse =
+      eval::EqualSamplePredictability(ev, path, o.eval_seed, o.predictability_epochs, o.eval_seed);
   return r;
 }
 
@@ -171,12 +171,9 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.normalized_return = NormalizedReturn(av.mean_return, expert.return_mean);
   r.action_predictability_mse = eval::ActionPredictability(av.per_checkpoint.back(), o.predictability_epochs,
                                                            static_cast<uint64_t>(c.seed));
-  std::vector<const eval::Evaluation*> evaluations;
-  for (const auto& ev : av.per_checkpoint) evaluations.push_back(&ev);
   int used = 0;
-  r.action_predictability_equal_mse =
-      eval::EqualSamplePredictability(evaluations, tr.kept.back(), MixSeed(o.eval_seed, 77), o.predictability_epochs,
-                                      static_cast<uint64_t>(c.seed), {}, &used);
+  r.action_predictability_equal_mse = eval::EqualSamplePredictability(av, o.eval_seed, o.predictability_epochs,
+                                                                      static_cast<uint64_t>(c.seed), &used);
   r.predictability_episodes = used;
   r.source = source.name;
 
@@ -208,8 +205,8 @@ ExpertComparison::ExpertComparison(const std::string& expert_path, int episodes,
   const eval::Evaluation expert =
       eval::EvaluateCheckpoint(expert_path, sim::Protocol::kPaper, episodes, eval_seed, 2, true);
   expert_mean_ = expert.stats.mean;
-  expert_predictability_equal_ = eval::EqualSamplePredictability({&expert}, expert_path, MixSeed(eval_seed, 77), 300,
-                                                                 predictability_seed);
+  expert_predictability_equal_ =
+      eval::EqualSamplePredictability(expert, expert_path, eval_seed, 300, predictability_seed);
   extra_ = extra_columns.size();
   header_ = {"policy", "return (paper protocol)", "normalized return", "action predictability MSE",
              "equal-sample predictability MSE"};
@@ -228,11 +225,8 @@ void ExpertComparison::AddPolicy(const std::string& name, const std::vector<std:
                     " extra cells; the table has ", extra_);
   const eval::AveragedEvaluation ev =
       eval::EvaluateAveraged(kept, sim::Protocol::kPaper, episodes_, eval_seed_, 2, true);
-  std::vector<const eval::Evaluation*> evaluations;
-  for (const auto& e : ev.per_checkpoint) evaluations.push_back(&e);
   const Numbers n{NormalizedReturn(ev.mean_return, expert_mean_),
-                  eval::EqualSamplePredictability(evaluations, kept.back(), MixSeed(eval_seed_, 77), 300,
-                                                  predictability_seed_)};
+                  eval::EqualSamplePredictability(ev, eval_seed_, 300, predictability_seed_)};
   numbers_[name] = n;
   std::vector<std::string> row = {
       name, Format("%.1f (mean of %zu checkpoints)", ev.mean_return, kept.size()),

@@ -13,6 +13,7 @@
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
   <arg name="start_paused" default="false" doc="start paused: the first observation waits for ~pause false"/>
   <arg name="auto_episodes" default="true" doc="start episodes by itself (false: only on ~reset, a client drives the run; lockstep only)"/>
+  <arg name="action_source" default="" doc="optional: take only actions whose source field is this (others are refused and counted); empty: any"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority of the node (0: normal scheduling)"/>
   <arg name="manager" default="" doc="nodelet manager to load the simulator into (empty: its own process, sim_node)"/>
   <!-- One parameter set for both forms: the node's private namespace is sim/. -->
@@ -30,6 +31,7 @@
   <param name="sim/realtime_priority" value="$(arg realtime_priority)"/>
   <param name="sim/start_paused" value="$(arg start_paused)"/>
   <param name="sim/auto_episodes" value="$(arg auto_episodes)"/>
+  <param name="sim/action_source" value="$(arg action_source)"/>
   <node if="$(eval manager == '')" name="sim" pkg="copycat_imitation" type="sim_node" output="screen"/>
   <node unless="$(eval manager == '')" name="sim" pkg="nodelet" type="nodelet" output="screen"
         args="load copycat_imitation/SimNodelet $(arg manager)"/>

@@ -106,6 +106,7 @@ class SimNodeImpl : public SimNode {
     publish_clock_ = p.Get("publish_clock", false);
     paused_ = p.Get("start_paused", false);
     auto_episodes_ = p.Get("auto_episodes", true);
+    action_source_ = p.Get<std::string>("action_source", "");
     max_episodes_ = p.Get("max_episodes", 0);
     status_period_s_ = p.Get("status_period_s", 0.1);
     wait_for_subscribers_ = p.Get("wait_for_subscribers", 1);
@@ -241,6 +242,13 @@ class SimNodeImpl : public SimNode {
 
   void ProcessAction(const Arrival& arrival) {
     const copycat_imitation::Action::ConstPtr& msg = arrival.msg;
+    if (!action_source_.empty() && msg->source != action_source_) {
+      // Two publishers on one action topic (an expert_node beside a client): the other one's
+      // actions get a defined answer, a counted refusal, instead of racing the client's.
+      Reject(StrCat("action for episode ", msg->episode, " step ", msg->step, " comes from '", msg->source,
+                    "'; this sim takes ~action_source '", action_source_, "' only"));
+      return;
+    }
     if (static_cast<int>(msg->action.size()) != nu_) {
       Reject(StrCat("action for episode ", msg->episode, " step ", msg->step, " has ", msg->action.size(),
                     " values; ", env_->spec().name, " expects ", nu_));
@@ -490,6 +498,7 @@ class SimNodeImpl : public SimNode {
   bool auto_episodes_ = true;   // false: episodes start only on ~reset (a client drives the run)
   bool episode_active_ = false;  // an episode is running (its observation is out)
   bool started_any_ = false;
+  std::string action_source_;  // non-empty: only actions whose `source` is this are taken
   int step_budget_ = 0;
   uint32_t episode_ = 0, step_ = 0;
   std::vector<double> action_, held_;

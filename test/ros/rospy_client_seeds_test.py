@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A client with its own seeds drives sim_node episode by episode (~auto_episodes false):
 every ~reset gets exactly one episode, whose first observation the reply names, with no
-action timeout. Run twice by rospy_client_seeds.test: started paused and not."""
+action timeout. Run by rospy_client_seeds.test three times: started paused, not paused, and
+with an expert_node publishing on the same action topic (refused by ~action_source)."""
 import os
 import sys
 import threading
@@ -90,6 +91,10 @@ class SeededClient(unittest.TestCase):
             self.assertEqual(self.status.action_timeouts, 0, self.status.last_error)
             # Three seeds, three different first states.
             self.assertEqual(len({self.first[e][1] for e in self.first}), 3)
+            if rospy.get_param("~expert_beside", False):
+                # The expert's actions got their answer: refused and counted, never stepped on.
+                self.assertGreater(self.status.rejected_actions, 0)
+                self.assertIn("~action_source", self.status.last_error)
 
 
 if __name__ == "__main__":

@@ -23,6 +23,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(ros_glue_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/demo_bag_test.cpp)
   target_link_libraries(ros_glue_tests copycat_ros ${catkin_LIBRARIES})
+  # The bag fuzz target's corpus, replayed (the core targets' replay is fuzz_replay_tests).
+  catkin_add_gtest(fuzz_bag_replay_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
+                   ${PROJECT_SOURCE_DIR}/test/fuzz/corpus_replay_test.cpp ${PROJECT_SOURCE_DIR}/test/fuzz/bag_target.cpp)
+  target_link_libraries(fuzz_bag_replay_tests copycat_ros ${catkin_LIBRARIES})
+  target_compile_definitions(fuzz_bag_replay_tests PRIVATE COPYCAT_FUZZ_BAG COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # Node graphs (rostest launches a master). One test binary; each .test picks its tests.
   find_package(rostest REQUIRED)
@@ -45,3 +50,10 @@ foreach(node sim_node expert_node policy_node demo_recorder trainer_node dagger_
   add_dependencies(${node} ${PROJECT_NAME}_generate_messages_cpp)
   install(TARGETS ${node} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
+
+if(COPYCAT_FUZZ)
+  add_executable(bag_fuzz ${PROJECT_SOURCE_DIR}/test/fuzz/bag_fuzz.cpp ${PROJECT_SOURCE_DIR}/test/fuzz/bag_target.cpp)
+  target_link_libraries(bag_fuzz copycat_ros ${catkin_LIBRARIES})
+  target_compile_options(bag_fuzz PRIVATE -fsanitize=fuzzer,address)
+  target_link_options(bag_fuzz PRIVATE -fsanitize=fuzzer,address)
+endif()

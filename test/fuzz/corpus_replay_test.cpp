@@ -23,6 +23,9 @@ int Replay(const std::string& target, void (*fn)(const uint8_t*, size_t)) {
   return n;
 }
 
+#ifdef COPYCAT_FUZZ_BAG
+TEST(FuzzCorpus, BagInputsAreAcceptedOrRefusedCleanly) { EXPECT_GE(Replay("bag", &copycat::fuzz::Bag), 2); }
+#else
 TEST(FuzzCorpus, CheckpointInputsAreAcceptedOrRefusedCleanly) {
   EXPECT_GE(Replay("checkpoint", &copycat::fuzz::Checkpoint), 3);
 }
@@ -30,5 +33,6 @@ TEST(FuzzCorpus, CheckpointInputsAreAcceptedOrRefusedCleanly) {
 TEST(FuzzCorpus, OptionsInputsAreAcceptedOrRefusedCleanly) {
   EXPECT_GE(Replay("options", &copycat::fuzz::Options), 3);
 }
+#endif
 
 }  // namespace

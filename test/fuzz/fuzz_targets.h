@@ -11,6 +11,9 @@ namespace copycat::fuzz {
 
 // A checkpoint file's bytes: parsed, then loaded as whatever kind it claims (policy, expert).
 void Checkpoint(const uint8_t* data, size_t size);
+// A demonstration bag's bytes (written to a temporary file, then read as `copycat train`
+// reads it). In the ROS glue: test/fuzz/bag_target.cpp, linked with copycat_ros.
+void Bag(const uint8_t* data, size_t size);
 // A YAML config's text: loaded as each options struct a user writes (env, train, TRPO,
 // experiment, source, DAgger).
 void Options(const uint8_t* data, size_t size);

@@ -162,6 +162,28 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   EXPECT_NE(source.err.find("unknown robot 'hopperx'"), std::string::npos) << source.err;
 }
 
+TEST(Cli, AnyIterationCountFromOneTrainsAndAnEmptyTestSplitIsAWarning) {
+  const std::string dir = ::testing::TempDir() + "/cli_iters_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + ShellQuote(dir)).c_str());
+  const std::string bag = dir + "/one.bag";
+  const CliRun rec = Copycat("record --env hopper --protocol gym --transitions 200 --out " + ShellQuote(bag));
+  ASSERT_EQ(rec.code, 0) << rec.err;  // one episode (up to 1000 steps)
+  for (const char* method : {"bc_oh", "fca"}) {
+    for (const char* n : {"1", "2", "7"}) {
+      const CliRun r = Copycat(std::string("train --method ") + method + " --iterations " + n + " --demos " +
+                               ShellQuote(bag) + " --out " + ShellQuote(dir + "/p.ckpt"));
+      if (std::string(method) == "fca" && std::string(n) == "1") {  // two stages need two iterations
+        EXPECT_EQ(r.code, 1);
+        EXPECT_NE(r.err.find("needs >= 2 (one per stage)"), std::string::npos) << r.err;
+        continue;
+      }
+      EXPECT_EQ(r.code, 0) << method << " " << n << ": " << r.err;
+      EXPECT_NE(r.err.find("the test split is empty"), std::string::npos) << r.err;
+    }
+  }
+  std::system(("rm -rf " + ShellQuote(dir)).c_str());
+}
+
 TEST(Cli, EnvsCheckPasses) {
   const CliRun r = Copycat("envs --check --steps 100");
   EXPECT_EQ(r.code, 0) << r.out << r.err;

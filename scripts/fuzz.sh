@@ -22,11 +22,12 @@ CC=clang CXX=clang++ cmake -S "$COPYCAT_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=Rel
   exit 1
 }
 for t in "${targets[@]}"; do cmake --build "$build" --target "${t}_fuzz" -- -j"$(nproc)" >&2; done
+bin="$build/devel/lib/copycat_imitation"
 cd "$build"
 for t in "${targets[@]}"; do
   corpus="$COPYCAT_ROOT/test/fuzz/corpus/$t"
   echo "fuzz: $t for $seconds s (corpus $corpus)" >&2
-  "./${t}_fuzz" -max_total_time="$seconds" -rss_limit_mb=1024 -max_len=262144 -print_final_stats=1 "$corpus" \
+  "$bin/${t}_fuzz" -max_total_time="$seconds" -rss_limit_mb=1024 -max_len=262144 -print_final_stats=1 "$corpus" \
     2>"$build/${t}_fuzz.log" || { tail -n 40 "$build/${t}_fuzz.log" >&2; exit 1; }
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$build/${t}_fuzz.log" | sed "s/^/fuzz: $t: /" >&2
 done

@@ -252,10 +252,11 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
                         "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(),
                         "/", s.full.size(), "/", s.action.size(), "; expected ", np, "/", nf, "/", nu,
                         " for ", set.env.robot);
+      const uint32_t ep_index = episode, step_index = t;  // (a lambda cannot capture structured bindings)
       auto finite = [&](const std::vector<double>& v, const char* topic) {
         for (size_t i = 0; i < v.size(); ++i) {
-          COPYCAT_CHECK_ARG(std::isfinite(v[i]), "bag '", path, "': ", topic, " of episode ", episode, " step ", t,
-                            " holds a non-finite value (", v[i], ") at element ", i);
+          COPYCAT_CHECK_ARG(std::isfinite(v[i]), "bag '", path, "': ", topic, " of episode ", ep_index, " step ",
+                            step_index, " holds a non-finite value (", v[i], ") at element ", i);
         }
       };
       finite(s.positions, "observation");

@@ -23,6 +23,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(ros_glue_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/demo_bag_test.cpp)
   target_link_libraries(ros_glue_tests copycat_ros ${catkin_LIBRARIES})
+  target_compile_definitions(ros_glue_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The bag fuzz target's corpus, replayed (the core targets' replay is fuzz_replay_tests).
   catkin_add_gtest(fuzz_bag_replay_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
                    ${PROJECT_SOURCE_DIR}/test/fuzz/corpus_replay_test.cpp ${PROJECT_SOURCE_DIR}/test/fuzz/bag_target.cpp)

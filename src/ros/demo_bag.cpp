@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
 
 #include "copycat/common/check.h"
@@ -153,7 +154,113 @@ void CheckDefinition(const std::string& path, const rosbag::ConnectionInfo& c) {
 
 }  // namespace
 
+// rosbag trusts the length fields of a bag's records and allocates what they claim (a crafted
+// 1 KB bag asked for 2.3 GB; scripts/fuzz.sh found it). Before rosbag opens a bag, every
+// record's header and data length is checked against the bytes that remain, in the file and,
+// for an uncompressed chunk, in the chunk; a compressed chunk's claimed size is bounded.
+// An unindexed bag (index_pos 0: a killed writer) is left to rosbag, which names it so.
+namespace {
+
+uint32_t ReadU32(const char* p) {
+  uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+
+// The header's fields (name=value, each behind a 4-byte length) into `fields`.
+bool ParseHeader(const std::string& h, std::map<std::string, std::string>* fields) {
+  size_t i = 0;
+  while (i < h.size()) {
+    if (h.size() - i < 4) return false;
+    const uint32_t n = ReadU32(h.data() + i);
+    i += 4;
+    if (n > h.size() - i) return false;
+    const std::string f = h.substr(i, n);
+    i += n;
+    const size_t eq = f.find('=');
+    if (eq == std::string::npos) return false;
+    (*fields)[f.substr(0, eq)] = f.substr(eq + 1);
+  }
+  return true;
+}
+
+// Walks the records in bytes [begin, end) of `data` (a chunk held in memory).
+void CheckInnerRecords(const std::string& path, const std::string& data, uint64_t chunk_at) {
+  size_t i = 0;
+  while (i < data.size()) {
+    auto fail = [&](const char* what) {
+      throw InvalidArgument(StrCat("bag '", path, "': the chunk at offset ", chunk_at, " holds a record at ", i,
+                                   " whose ", what, " run past the chunk; not a valid bag"));
+    };
+    if (data.size() - i < 4) fail("header length would");
+    const uint32_t h = ReadU32(data.data() + i);
+    if (h > data.size() - i - 4) fail("header bytes would");
+    i += 4 + h;
+    if (data.size() - i < 4) fail("data length would");
+    const uint32_t d = ReadU32(data.data() + i);
+    if (d > data.size() - i - 4) fail("data bytes would");
+    i += 4 + d;
+  }
+}
+
+void CheckBagFraming(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) return;  // rosbag names the problem
+  in.seekg(0, std::ios::end);
+  const uint64_t size = static_cast<uint64_t>(in.tellg());
+  const std::string magic = "#ROSBAG V2.0\n";
+  std::string head(magic.size(), '\0');
+  in.seekg(0);
+  if (!in.read(head.data(), static_cast<std::streamsize>(head.size())) || head != magic) return;  // rosbag's error
+  uint64_t pos = magic.size();
+  constexpr uint32_t kMaxHeader = 16u << 20;
+  bool first = true;
+  while (pos < size) {
+    auto fail = [&](const std::string& what) {
+      throw InvalidArgument(StrCat("bag '", path, "': the record at offset ", pos, " ", what,
+                                   " (file size ", size, "); not a valid bag"));
+    };
+    char len[4];
+    if (size - pos < 4 || !in.seekg(static_cast<std::streamoff>(pos)) || !in.read(len, 4)) fail("is cut off");
+    const uint32_t h = ReadU32(len);
+    if (h > kMaxHeader || h > size - pos - 4) fail(StrCat("claims a ", h, "-byte header"));
+    std::string header(h, '\0');
+    in.read(header.data(), h);
+    std::map<std::string, std::string> fields;
+    if (!ParseHeader(header, &fields)) fail("has a malformed header");
+    if (size - pos - 4 - h < 4 || !in.read(len, 4)) fail("is cut off before its data length");
+    const uint32_t d = ReadU32(len);
+    if (d > size - pos - 8 - h) fail(StrCat("claims ", d, " data bytes"));
+    const std::string op = fields.count("op") ? fields["op"] : "";
+    if (first) {
+      first = false;
+      const std::string index = fields.count("index_pos") ? fields["index_pos"] : "";
+      uint64_t index_pos = 0;
+      if (index.size() == 8) std::memcpy(&index_pos, index.data(), 8);
+      if (index_pos == 0) return;  // unindexed: rosbag says so and how to fix it
+    }
+    if (op == std::string(1, '\x05')) {  // a chunk
+      const std::string compression = fields.count("compression") ? fields["compression"] : "";
+      const std::string claimed = fields.count("size") ? fields["size"] : "";
+      uint32_t unpacked = 0;
+      if (claimed.size() == 4) std::memcpy(&unpacked, claimed.data(), 4);
+      if (compression == "none") {
+        if (unpacked != d) fail(StrCat("is an uncompressed chunk of ", d, " bytes claiming ", unpacked));
+        std::string data(d, '\0');
+        in.read(data.data(), d);
+        CheckInnerRecords(path, data, pos);
+      } else if (unpacked > (1u << 30)) {
+        fail(StrCat("is a compressed chunk claiming ", unpacked, " bytes"));
+      }
+    }
+    pos += 8 + static_cast<uint64_t>(h) + d;
+  }
+}
+
+}  // namespace
+
 copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report) {
+  CheckBagFraming(path);
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <iterator>
 #include <limits>
 #include <topic_tools/shape_shifter.h>
@@ -180,6 +181,28 @@ TEST(DemoBag, AKilledWritersBagReadsBackAfterReindexWithItsFinishedEpisodes) {
   EXPECT_EQ(back.env.robot, "hopper");
   std::remove(partial.c_str());
   std::remove((path + ".orig.partial").c_str());
+}
+
+TEST(DemoBag, LengthFieldsBeyondTheFileAreRefusedBeforeRosbagAllocates) {
+  // Found by scripts/fuzz.sh: a record length inside a chunk made rosbag ask for 2.3 GB.
+  const std::string crafted =
+      std::string(COPYCAT_SOURCE_DIR) + "/test/fuzz/corpus/bag/oom_rosbag_header_length.bag";
+  try {
+    ReadDemoBag(crafted);
+    FAIL() << "the crafted bag was read";
+  } catch (const copycat::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a valid bag"), std::string::npos) << e.what();
+  }
+  // A top-level record whose header claims more than the file holds.
+  const DemoSet set = SmallSet(8);
+  const std::string path = ::testing::TempDir() + "/long_header.bag";
+  WriteDemoBag(path, set);
+  std::string bytes = FileBytes(path);
+  const uint32_t huge = 0x7fffffff;
+  std::memcpy(&bytes[13 + 4096 + 8 + 100], &huge, 4);  // somewhere past the bag header record
+  std::ofstream(path, std::ios::binary) << bytes;
+  EXPECT_THROW(ReadDemoBag(path), copycat::InvalidArgument);
+  std::remove(path.c_str());
 }
 
 TEST(DemoBag, NonFiniteValuesAreRefusedNamingTopicEpisodeAndStep) {

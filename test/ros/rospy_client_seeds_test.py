@@ -27,6 +27,7 @@ class SeededClient(unittest.TestCase):
         self.first = {}      # episode -> (step, positions) of its first observation
         self.steps = {}      # episode -> observations heard
         self.ended = set()   # episodes whose step_info said done
+        self.repeated_first = []  # episodes whose step 0 was published more than once
         self.status = None
         self.pub = rospy.Publisher("action", Action, queue_size=100, tcp_nodelay=True)
         rospy.Subscriber("observation", Observation, self.on_obs, tcp_nodelay=True)
@@ -37,10 +38,12 @@ class SeededClient(unittest.TestCase):
         with self.lock:
             self.steps[m.episode] = self.steps.get(m.episode, 0) + 1
             if m.step == 0:
-                self.assertNotIn(m.episode, self.first, "episode %d's step 0 published twice" % m.episode)
+                if m.episode in self.first:  # checked by the test (a callback cannot fail it)
+                    self.repeated_first.append(m.episode)
                 self.first[m.episode] = (m.step, tuple(m.positions))
         # A constant push: Hopper falls within a few hundred steps, so episodes end.
-        self.pub.publish(Action(episode=m.episode, step=m.step, action=[1.0, -1.0, 1.0], source="rospy"))
+        if not rospy.is_shutdown():
+            self.pub.publish(Action(episode=m.episode, step=m.step, action=[1.0, -1.0, 1.0], source="rospy"))
 
     def on_info(self, m):
         with self.lock:
@@ -61,6 +64,8 @@ class SeededClient(unittest.TestCase):
         return False
 
     def test_each_reset_is_exactly_one_episode_without_timeouts(self):
+        if rospy.get_param("~auto_episodes", False):
+            return self.reset_while_start_paused_is_the_first_episode()
         paused = rospy.get_param("~start_paused")
         rospy.wait_for_service("sim/reset", 20)
         reset = rospy.ServiceProxy("sim/reset", Reset)
@@ -87,6 +92,7 @@ class SeededClient(unittest.TestCase):
                 self.assertNotIn(k + 1, self.steps, "an episode the client did not ask for started")
         self.assertTrue(self.wait_for(lambda: self.status is not None and self.status.episode == 2))
         with self.lock:
+            self.assertEqual(self.repeated_first, [], "step 0 published twice")
             self.assertEqual(sorted(self.first), [0, 1, 2])
             self.assertEqual(self.status.action_timeouts, 0, self.status.last_error)
             # Three seeds, three different first states.
@@ -95,6 +101,27 @@ class SeededClient(unittest.TestCase):
                 # The expert's actions got their answer: refused and counted, never stepped on.
                 self.assertGreater(self.status.rejected_actions, 0)
                 self.assertIn("~action_source", self.status.last_error)
+
+
+    def reset_while_start_paused_is_the_first_episode(self):
+        """~auto_episodes true, ~start_paused: a seeded ~reset while paused is episode 0, and the
+        unpause continues it instead of starting (and publishing step 0 of) another."""
+        rospy.wait_for_service("sim/reset", 20)
+        reset = rospy.ServiceProxy("sim/reset", Reset)
+        pause = rospy.ServiceProxy("sim/pause", SetBool)
+        self.assertTrue(self.wait_for(lambda: self.pub.get_num_connections() > 0), "sim never subscribed")
+        r = reset(True, 11)
+        self.assertTrue(r.ok, r.message)
+        self.assertEqual((r.episode, r.step), (0, 0))
+        self.assertTrue(self.wait_for(lambda: 0 in self.first), "no first observation")
+        with self.lock:
+            first = self.first[0]
+        self.assertTrue(pause(False).success)
+        self.assertTrue(self.wait_for(lambda: self.steps.get(0, 0) > 20), "episode 0 did not continue")
+        with self.lock:
+            self.assertEqual(self.first[0], first)
+            self.assertEqual(self.repeated_first, [], "step 0 published twice")
+            self.assertEqual(self.status.action_timeouts if self.status else 0, 0)
 
 
 if __name__ == "__main__":

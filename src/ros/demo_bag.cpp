@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
@@ -184,23 +185,36 @@ bool ParseHeader(const std::string& h, std::map<std::string, std::string>* field
   return true;
 }
 
-// Walks the records in bytes [begin, end) of `data` (a chunk held in memory).
-void CheckInnerRecords(const std::string& path, const std::string& data, uint64_t chunk_at) {
+// Walks the records of a chunk held in memory: each one's lengths and header fields must fit;
+// their start offsets go into `starts` (what the chunk's index records may point at).
+void CheckInnerRecords(const std::string& path, const std::string& data, uint64_t chunk_at,
+                       std::set<uint32_t>* starts) {
   size_t i = 0;
   while (i < data.size()) {
     auto fail = [&](const char* what) {
       throw InvalidArgument(StrCat("bag '", path, "': the chunk at offset ", chunk_at, " holds a record at ", i,
-                                   " whose ", what, " run past the chunk; not a valid bag"));
+                                   " whose ", what, "; not a valid bag"));
     };
-    if (data.size() - i < 4) fail("header length would");
+    starts->insert(static_cast<uint32_t>(i));
+    if (data.size() - i < 4) fail("header length runs past the chunk");
     const uint32_t h = ReadU32(data.data() + i);
-    if (h > data.size() - i - 4) fail("header bytes would");
+    if (h > data.size() - i - 4) fail("header bytes run past the chunk");
+    std::map<std::string, std::string> fields;
+    if (!ParseHeader(data.substr(i + 4, h), &fields)) fail("header fields are malformed");
     i += 4 + h;
-    if (data.size() - i < 4) fail("data length would");
+    if (data.size() - i < 4) fail("data length runs past the chunk");
     const uint32_t d = ReadU32(data.data() + i);
-    if (d > data.size() - i - 4) fail("data bytes would");
+    if (d > data.size() - i - 4) fail("data bytes run past the chunk");
     i += 4 + d;
   }
+}
+
+template <typename T>
+bool Field(const std::map<std::string, std::string>& fields, const char* name, T* out) {
+  const auto it = fields.find(name);
+  if (it == fields.end() || it->second.size() != sizeof(T)) return false;
+  std::memcpy(out, it->second.data(), sizeof(T));
+  return true;
 }
 
 void CheckBagFraming(const std::string& path) {
@@ -212,14 +226,17 @@ void CheckBagFraming(const std::string& path) {
   std::string head(magic.size(), '\0');
   in.seekg(0);
   if (!in.read(head.data(), static_cast<std::streamsize>(head.size())) || head != magic) return;  // rosbag's error
-  uint64_t pos = magic.size();
+  uint64_t pos = magic.size(), index_pos = 0;
   constexpr uint32_t kMaxHeader = 16u << 20;
-  bool first = true;
+  std::set<uint64_t> records, chunks, chunk_refs;
+  std::set<uint32_t> inner;  // record starts in the last uncompressed chunk
+  bool first = true, last_chunk_checked = false;
   while (pos < size) {
     auto fail = [&](const std::string& what) {
       throw InvalidArgument(StrCat("bag '", path, "': the record at offset ", pos, " ", what,
                                    " (file size ", size, "); not a valid bag"));
     };
+    records.insert(pos);
     char len[4];
     if (size - pos < 4 || !in.seekg(static_cast<std::streamoff>(pos)) || !in.read(len, 4)) fail("is cut off");
     const uint32_t h = ReadU32(len);
@@ -231,29 +248,53 @@ void CheckBagFraming(const std::string& path) {
     if (size - pos - 4 - h < 4 || !in.read(len, 4)) fail("is cut off before its data length");
     const uint32_t d = ReadU32(len);
     if (d > size - pos - 8 - h) fail(StrCat("claims ", d, " data bytes"));
-    const std::string op = fields.count("op") ? fields["op"] : "";
+    uint8_t op = 0;
+    if (!Field(fields, "op", &op)) fail("has no op field");
     if (first) {
       first = false;
-      const std::string index = fields.count("index_pos") ? fields["index_pos"] : "";
-      uint64_t index_pos = 0;
-      if (index.size() == 8) std::memcpy(&index_pos, index.data(), 8);
+      if (op != 0x03 || !Field(fields, "index_pos", &index_pos)) fail("is not a bag header");
       if (index_pos == 0) return;  // unindexed: rosbag says so and how to fix it
-    }
-    if (op == std::string(1, '\x05')) {  // a chunk
-      const std::string compression = fields.count("compression") ? fields["compression"] : "";
-      const std::string claimed = fields.count("size") ? fields["size"] : "";
+    } else if (op == 0x05) {  // a chunk
+      std::string compression;
+      compression = fields.count("compression") ? fields["compression"] : "";
       uint32_t unpacked = 0;
-      if (claimed.size() == 4) std::memcpy(&unpacked, claimed.data(), 4);
+      if (!Field(fields, "size", &unpacked)) fail("is a chunk without its size");
+      chunks.insert(pos);
+      inner.clear();
+      last_chunk_checked = compression == "none";
       if (compression == "none") {
         if (unpacked != d) fail(StrCat("is an uncompressed chunk of ", d, " bytes claiming ", unpacked));
         std::string data(d, '\0');
         in.read(data.data(), d);
-        CheckInnerRecords(path, data, pos);
+        CheckInnerRecords(path, data, pos, &inner);
       } else if (unpacked > (1u << 30)) {
         fail(StrCat("is a compressed chunk claiming ", unpacked, " bytes"));
       }
+    } else if (op == 0x04 && last_chunk_checked) {  // the index of the chunk before it
+      uint32_t count = 0, ver = 0;
+      if (!Field(fields, "count", &count) || !Field(fields, "ver", &ver) || ver != 1 ||
+          static_cast<uint64_t>(count) * 12 != d) {
+        fail("is an index record whose count does not match its data");
+      }
+      std::string data(d, '\0');
+      in.read(data.data(), d);
+      for (uint32_t k = 0; k < count; ++k) {
+        const uint32_t offset = ReadU32(data.data() + 12 * k + 8);
+        if (!inner.count(offset)) fail(StrCat("indexes offset ", offset, ", where its chunk has no record"));
+      }
+    } else if (op == 0x06) {  // chunk info: must point at a chunk
+      uint64_t chunk_pos = 0;
+      if (!Field(fields, "chunk_pos", &chunk_pos)) fail("is a chunk info without chunk_pos");
+      chunk_refs.insert(chunk_pos);
     }
     pos += 8 + static_cast<uint64_t>(h) + d;
+  }
+  auto fail_at_end = [&](const std::string& what) {
+    throw InvalidArgument(StrCat("bag '", path, "': ", what, "; not a valid bag"));
+  };
+  if (!records.count(index_pos)) fail_at_end(StrCat("the header's index_pos ", index_pos, " is not a record"));
+  for (uint64_t c : chunk_refs) {
+    if (!chunks.count(c)) fail_at_end(StrCat("a chunk info points at offset ", c, ", which is not a chunk"));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "copycat_ros/demo_bag.h"
 
+#include <ros/exception.h>
 #include <rosbag/view.h>
 #include <std_msgs/String.h>
 
@@ -364,6 +365,9 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   } catch (const rosbag::BagException& e) {
     throw InvalidArgument(
         StrCat("bag '", path, "': read failed after ", r.messages, " messages: ", e.what()));
+  } catch (const ros::Exception& e) {  // e.g. a message whose bytes overrun its own length
+    throw InvalidArgument(
+        StrCat("bag '", path, "': message ", r.messages, " cannot be deserialized: ", e.what()));
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(StrCat("bag '", path, "': metadata is not valid YAML: ", e.what()));
   }

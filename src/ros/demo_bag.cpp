@@ -299,6 +299,39 @@ void CheckBagFraming(const std::string& path) {
   }
 }
 
+// roscpp sizes a message's arrays from their length fields before it checks that the bytes
+// are there (a 1 KB message can make it allocate a gigabyte). The step messages are laid out
+// as Header (seq, stamp, frame_id) then episode, step, then for Observation/FullState/Action a
+// float64[] (and Action's string source); their lengths are checked against the message's
+// own size here, before it is deserialized. (A layout change to msg/*.msg must follow here;
+// the round-trip tests would catch a mismatch.)
+void CheckStepMessage(const std::string& path, const rosbag::MessageInstance& m, bool has_array, bool has_string) {
+  const uint32_t size = m.size();
+  std::vector<uint8_t> buf(size);
+  ros::serialization::OStream os(buf.data(), size);
+  m.write(os);
+  size_t i = 0;
+  auto fail = [&](const char* what) {
+    throw InvalidArgument(StrCat("bag '", path, "': a ", m.getTopic(), " message's ", what,
+                                 " runs past its ", size, " bytes; not a valid bag"));
+  };
+  auto need = [&](uint64_t n, const char* what) {
+    if (n > size - i) fail(what);
+    i += n;
+  };
+  auto length = [&](const char* what) {
+    need(4, what);
+    uint32_t n;
+    std::memcpy(&n, buf.data() + i - 4, 4);
+    return n;
+  };
+  need(12, "header");
+  need(length("frame_id"), "frame_id");
+  need(8, "episode/step");
+  if (has_array) need(uint64_t{8} * length("array"), "array");
+  if (has_string) need(length("source"), "source");
+}
+
 }  // namespace
 
 copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report) {
@@ -329,6 +362,16 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
     }
     for (const rosbag::MessageInstance& m : view) {
       ++r.messages;
+      using ros::message_traits::DataType;
+      const std::string& type = m.getDataType();
+      if (type == DataType<copycat_imitation::Observation>::value() ||
+          type == DataType<copycat_imitation::FullState>::value()) {
+        CheckStepMessage(path, m, /*has_array=*/true, /*has_string=*/false);
+      } else if (type == DataType<copycat_imitation::Action>::value()) {
+        CheckStepMessage(path, m, true, true);
+      } else if (type == DataType<copycat_imitation::StepInfo>::value()) {
+        CheckStepMessage(path, m, false, false);
+      }
       const std::string& topic = m.getTopic();
       if (topic == kMetadataTopic) {
         auto s = m.instantiate<std_msgs::String>();

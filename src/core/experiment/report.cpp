@@ -364,60 +364,38 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
     }
     md += t.ToMarkdown() + "\n";
   }
+  // Tables 2 and 4 in both predictability forms: expert and policies, [the paper's value].
+  auto predictability_table = [&](double ExpertReference::*expert_field, double CellResult::*cell_field) {
+    Table t(Header(g, "policy"));
+    std::vector<std::string> row = {"expert"};
+    for (const auto& r : g.robots()) {
+      const ExpertReference* e = g.Expert(r);
+      std::string paper;
+      if (PaperTable2().at("expert").count(r)) paper = Format(" [%.2e]", PaperTable2().at("expert").at(r));
+      row.push_back(e && std::isfinite(e->*expert_field) ? Format("%.2e", e->*expert_field) + paper : "-");
+    }
+    t.AddRow(row);
+    for (const auto& m : g.methods()) {
+      std::vector<std::string> r2 = {m};
+      for (const auto& r : g.robots()) {
+        std::string paper;
+        const auto p = PaperTable2().find(m);
+        if (p != PaperTable2().end() && p->second.count(r)) paper = Format(" [%.2e]", p->second.at(r));
+        r2.push_back(Cell(g.Of(r, m, cell_field), "%.2e") + paper);
+      }
+      t.AddRow(r2);
+    }
+    return t.ToMarkdown() + "\n";
+  };
   md +=
       "### Tables 2 and 4: action predictability (test MSE of a_t from a_{t-1..t-9}); [the paper's "
       "value]\n\n";
-  {
-    Table t(Header(g, "policy"));
-    std::vector<std::string> row = {"expert"};
-    for (const auto& r : g.robots()) {
-      const ExpertReference* e = g.Expert(r);
-      std::string paper;
-      if (PaperTable2().at("expert").count(r)) paper = Format(" [%.2e]", PaperTable2().at("expert").at(r));
-      row.push_back(e && std::isfinite(e->action_predictability_mse)
-                        ? Format("%.2e", e->action_predictability_mse) + paper
-                        : "-");
-    }
-    t.AddRow(row);
-    for (const auto& m : g.methods()) {
-      std::vector<std::string> r2 = {m};
-      for (const auto& r : g.robots()) {
-        std::string paper;
-        const auto p = PaperTable2().find(m);
-        if (p != PaperTable2().end() && p->second.count(r)) paper = Format(" [%.2e]", p->second.at(r));
-        r2.push_back(Cell(g.Of(r, m, &CellResult::action_predictability_mse), "%.2e") + paper);
-      }
-      t.AddRow(r2);
-    }
-    md += t.ToMarkdown() + "\n";
-  }
+  md += predictability_table(&ExpertReference::action_predictability_mse, &CellResult::action_predictability_mse);
   md +=
       "### Tables 2 and 4, equal-sample: the same metric with 8,000 training and 2,000 test samples for "
       "every policy and the expert (eval::EqualSamplePredictability); [the paper's value]\n\n";
-  {
-    Table t(Header(g, "policy"));
-    std::vector<std::string> row = {"expert"};
-    for (const auto& r : g.robots()) {
-      const ExpertReference* e = g.Expert(r);
-      std::string paper;
-      if (PaperTable2().at("expert").count(r)) paper = Format(" [%.2e]", PaperTable2().at("expert").at(r));
-      row.push_back(e && std::isfinite(e->action_predictability_equal_mse)
-                        ? Format("%.2e", e->action_predictability_equal_mse) + paper
-                        : "-");
-    }
-    t.AddRow(row);
-    for (const auto& m : g.methods()) {
-      std::vector<std::string> r2 = {m};
-      for (const auto& r : g.robots()) {
-        std::string paper;
-        const auto p = PaperTable2().find(m);
-        if (p != PaperTable2().end() && p->second.count(r)) paper = Format(" [%.2e]", p->second.at(r));
-        r2.push_back(Cell(g.Of(r, m, &CellResult::action_predictability_equal_mse), "%.2e") + paper);
-      }
-      t.AddRow(r2);
-    }
-    md += t.ToMarkdown() + "\n";
-  }
+  md += predictability_table(&ExpertReference::action_predictability_equal_mse,
+                             &CellResult::action_predictability_equal_mse);
   md +=
       "### Table 3: adversary probe, test MSE of a_{t-1} from [e_t, a_t] (higher = less copycat "
       "information)\n\n";

@@ -40,7 +40,7 @@ NOTES = {
                "500-step episodes holding the target pays, and the settled distance is 1-2 mm.",
     "humanoid": "Correction (this card said otherwise before): the row *is* reachable under this protocol. "
                 "The authors' own CS294 Humanoid expert, run here at frame skip 1 (section above), walks at "
-                "about 3.8 m/s and scores about 4,600 against the row's 4963; what follows is why ours, at 1.56 "
+                "about 3.7 m/s and scores 4409.6 ± 791.3 over 50 episodes (some fall) against the row's 4963; what follows is why ours, at 1.56 "
                 "m/s, stays far below it. "
                 "Trained for 3M steps first (paper protocol 1475.6 ± 433.0), resumed to 12M (3047.7 ± 31.2: "
                 "every paper-protocol episode survives its 2,500 steps), then to 16M: 3179.6 ± 254.6 with one "
@@ -54,8 +54,8 @@ NOTES = {
                 "Humanoid numbers are below 1,000). That is with the forward term as the spec gives it (v3's "
                 "`1.25 · Δx / dt`, which this project computes); with gym v2's own Humanoid reward, which the "
                 "authors ran (`0.25 · Δx / timestep`: the same at gym's frame skip, a fifth of it at frame skip 1), "
-                "the ceiling would be 2,500 + 125 · v; the CS294 expert's 4,600 at 3.8 m/s fits this project's "
-                "v3 term (2,500 + 625 · 3.8 - costs), not the v2 one.",
+                "the ceiling would be 2,500 + 125 · v; the CS294 expert's returns at 3.7 m/s fit this project's "
+                "v3 term (2,500 + 625 · v - costs), not the v2 one.",
 }
 PAPER_PREDICTABILITY = {"ant": 6.91e-2, "hopper": 8.60e-3, "humanoid": 6.93e-1, "reacher": 1.46e-5,
                         "walker2d": 2.47e-2, "half_cheetah": 9.81e-2}  # the paper's Table 2, expert row

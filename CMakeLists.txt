@@ -211,7 +211,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(cli_tests copycat)
 endif()
 
-install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts/plot_curve.py scripts/run.sh
+install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts/expert_study.sh
+                 scripts/factor_study.sh scripts/factor_table.py scripts/fuzz.sh scripts/import_cs294_experts.py
+                 scripts/plot_curve.py scripts/run.sh
                  scripts/setup.sh scripts/summarize_tests.py scripts/train_experts.sh
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -223,5 +225,6 @@ if(COPYCAT_FUZZ)
     target_link_libraries(${target}_fuzz copycat_core)
     target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address)
     target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address)
+    install(TARGETS ${target}_fuzz RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   endforeach()
 endif()

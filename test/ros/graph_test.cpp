@@ -3,6 +3,7 @@
 // SIGINT, a policy is hot-swapped into a 500 Hz loop, bad input is rejected while the loop
 // keeps running.
 #include <gtest/gtest.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -202,12 +203,39 @@ TEST(RecordGraph, RecorderStoppedBySigintKeepsItsFinishedEpisodes) {
     _exit(127);
   }
   ASSERT_GT(pid, 0);
-  // Let it see at least two whole episodes (the sim runs ~2000-step Hopper episodes).
-  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(60);
+  // Under load the recorder can take seconds to start and subscribe, while the free-running
+  // graph finishes episodes meanwhile: count only the episodes that end after the master
+  // lists the recorder on all four of its topics (the second of them is then one it saw whole).
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(90);
+  auto recorder_subscribed = [] {
+    XmlRpc::XmlRpcValue request, response, payload;
+    request[0] = ros::this_node::getName();
+    if (!ros::master::execute("getSystemState", request, response, payload, false)) return false;
+    int topics = 0;
+    for (int i = 0; i < payload[1].size(); ++i) {
+      const std::string topic = payload[1][i][0];
+      for (int j = 0; j < payload[1][i][1].size(); ++j) {
+        if (std::string(payload[1][i][1][j]) == "/sigint_recorder" &&
+            (topic == "/observation" || topic == "/full_state" || topic == "/action" || topic == "/step_info")) {
+          ++topics;
+        }
+      }
+    }
+    return topics == 4;
+  };
+  while (!recorder_subscribed()) {
+    ASSERT_LT(ros::WallTime::now(), until) << "the recorder never subscribed";
+    ros::WallDuration(0.05).sleep();
+  }
+  int dones_at_subscription = 0;
+  {
+    std::lock_guard<std::mutex> l(tap.mutex);
+    dones_at_subscription = tap.dones;
+  }
   for (;;) {
     {
       std::lock_guard<std::mutex> l(tap.mutex);
-      if (tap.dones >= 3) break;
+      if (tap.dones >= dones_at_subscription + 3) break;
     }
     ASSERT_LT(ros::WallTime::now(), until) << "the graph did not finish episodes";
     ros::WallDuration(0.05).sleep();

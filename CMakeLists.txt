@@ -89,8 +89,10 @@ add_library(copycat_core
   src/core/eval/probe.cpp
   src/core/eval/regressor.cpp
   src/core/eval/rollout.cpp
+  src/core/experiment/claim.cpp
   src/core/experiment/experiment.cpp
   src/core/experiment/report.cpp
+  src/core/experiment/slurm.cpp
   src/core/experiment/source.cpp
   src/core/il/dagger.cpp
   src/core/il/fca.cpp
@@ -171,7 +173,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp test/core/il/experiment_test.cpp
-                   test/core/il/dagger_test.cpp)
+                   test/core/il/dagger_test.cpp test/core/experiment/claim_test.cpp test/core/experiment/slurm_test.cpp)
   target_link_libraries(il_tests copycat_core)
   # The fuzz targets' corpus, replayed (no libFuzzer needed; scripts/fuzz.sh fuzzes them).
   catkin_add_gtest(fuzz_replay_tests test/gtest_main.cpp test/fuzz/corpus_replay_test.cpp test/fuzz/fuzz_targets.cpp)
@@ -209,6 +211,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>"
                                               COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_tests copycat)
+
+  # The grid on a real single-node Slurm (scripts/slurm_local.sh; needs root) and in shards.
+  catkin_add_gtest(slurm_tests test/gtest_main.cpp test/slurm/slurm_grid_test.cpp TIMEOUT 1200)
+  target_link_libraries(slurm_tests copycat_core)
+  target_compile_definitions(slurm_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>"
+                                                COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(slurm_tests copycat)
 endif()
 
 install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts/expert_study.sh

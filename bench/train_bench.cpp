@@ -11,6 +11,7 @@
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
 #include "copycat/eval/probe.h"
+#include "copycat/experiment/slurm.h"
 #include "copycat/il/trainer.h"
 
 namespace copycat::bench {
@@ -49,6 +50,7 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
   Table t({"method", "it/s, alone", "it/s, " + std::to_string(b.jobs) + " at once",
            "300k iterations (min, at once)"});
   double row_seconds = 0, fca = 0, bc = 0;
+  experiment::TrainRates rates_table;
   for (const auto& m : il::MethodNames()) {
     log << "bench train: " << m << " ..." << std::endl;
     const il::TrainResult alone = il::Train(demos, Options(m, b.iterations), dir + "/" + m + ".ckpt");
@@ -63,6 +65,7 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
     }
     for (auto& th : threads) th.join();
     const double together = Median(rates);
+    rates_table.its_per_s[m] = together;
     const double minutes = 300000 / together / 60;
     row_seconds += 5 * 300000 / together;
     if (m == "fca") fca = alone.iterations_per_s;
@@ -90,8 +93,19 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
              static_cast<long long>(b.iterations), overhead)
       << t.ToMarkdown()
       << Format("\nOne full Table-1 row (8 methods x 5 seeds x 300k iterations, %d at once): %.2f hours\n",
-                b.jobs, row_seconds / 3600)
-      << Format("RESULT table1_row_hours=%.2f fca_its_per_s=%.0f bc_oh_its_per_s=%.0f\n", row_seconds / 3600,
+                b.jobs, row_seconds / 3600);
+  if (!b.rates_out.empty()) {
+    WriteFileAtomic(
+        b.rates_out,
+        rates_table.ToYaml(Format(
+            "Iterations/s of one training per core, %d at once, Hopper-sized data: copycat bench train.\n"
+            "overhead_seconds is kept at the shipped default: this bench's Hopper overhead is %.1f s, "
+            "Humanoid's is larger.",
+            b.jobs, overhead)),
+        "train rates");
+    log << "bench train: rates written to " << b.rates_out << std::endl;
+  }
+  out << Format("RESULT table1_row_hours=%.2f fca_its_per_s=%.0f bc_oh_its_per_s=%.0f\n", row_seconds / 3600,
                 fca, bc);
   return 0;
 }

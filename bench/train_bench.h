@@ -7,12 +7,14 @@
 
 #include <cstdint>
 #include <ostream>
+#include <string>
 
 namespace copycat::bench {
 
 struct TrainBenchOptions {
   int64_t iterations = 3000;  // measured per method
   int jobs = 2;               // the grid's concurrency
+  std::string rates_out;      // non-empty: write the "at once" rates there (experiment/slurm.h TrainRates)
 };
 
 // Ends with `RESULT table1_row_hours=<x> fca_its_per_s=<y> bc_oh_its_per_s=<z>` on `out`.

@@ -18,6 +18,7 @@ packages=(
   python3-genpy python3-catkin-pkg python3-yaml python3-numpy python3-matplotlib
   libmujoco-dev libqhull-dev libeigen3-dev libyaml-cpp-dev zlib1g-dev libgtest-dev libgmock-dev
   python3-torch libopenblas0-pthread
+  slurm-wlm munge
 )
 
 missing=()

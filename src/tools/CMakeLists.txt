@@ -9,6 +9,7 @@ add_executable(copycat
   data_commands.cpp
   envs_command.cpp
   experiment_command.cpp
+  slurm_launcher.cpp
   expert_commands.cpp
   ${PROJECT_SOURCE_DIR}/bench/env_bench.cpp
   ${PROJECT_SOURCE_DIR}/bench/nn_bench.cpp

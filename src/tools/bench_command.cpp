@@ -28,7 +28,8 @@ int RunBench(const std::vector<std::string>& argv) {
        {"seed", "random seed", true, "0"},
        {"gym-steps", "trpo: env steps of each gym-protocol curve (0: skip them)", true, "1000000"},
        {"minutes", "trpo: wall-time budget for the Hopper recipe", true, "15"},
-       {"realtime-priority", "ros: SCHED_FIFO priority of the sims and policies (0: normal)", true, "0"}});
+       {"realtime-priority", "ros: SCHED_FIFO priority of the sims and policies (0: normal)", true, "0"},
+       {"rates-out", "train: also write the rates for experiment --launcher slurm --rates to this file", true, ""}});
   args.Parse(argv);
   if (args.help() || args.positional().empty()) {
     std::cout << args.Usage();
@@ -59,6 +60,7 @@ int RunBench(const std::vector<std::string>& argv) {
   if (name == "train") {
     bench::TrainBenchOptions o;
     if (args.Has("iterations")) o.iterations = args.GetInt("iterations");
+    o.rates_out = args.Get("rates-out");
     return bench::RunTrainBench(o, std::cout, std::cerr);
   }
   if (name == "ros") {

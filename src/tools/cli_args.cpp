@@ -53,12 +53,19 @@ void Args::Parse(const std::vector<std::string>& argv) {
       value = "true";
     }
     values_[name] = value;
+    all_values_[name].push_back(value);
   }
 }
 
 std::string Args::Get(const std::string& name) const {
   const auto it = values_.find(name);
   return it != values_.end() ? it->second : Find(name).default_value;
+}
+
+std::vector<std::string> Args::GetAll(const std::string& name) const {
+  Find(name);
+  const auto it = all_values_.find(name);
+  return it != all_values_.end() ? it->second : std::vector<std::string>{};
 }
 
 long Args::GetInt(const std::string& name) const {
@@ -75,10 +82,12 @@ long Args::GetInt(const std::string& name) const {
     ok = used == v.size();
   } catch (const std::exception&) {
   }
-  if (!ok) throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer"));
+  if (!ok)
+    throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer"));
   for (const char* c : kCounts) {
     if (name == c && x < 1) {
-      throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer >= 1"));
+      throw InvalidArgument(
+          StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer >= 1"));
     }
   }
   return x;

@@ -30,7 +30,8 @@ class Args {
   std::string Usage() const;
 
   bool Has(const std::string& name) const { return values_.count(name) > 0; }
-  std::string Get(const std::string& name) const;  // value or the spec's default
+  std::string Get(const std::string& name) const;  // value (the last one given) or the spec's default
+  std::vector<std::string> GetAll(const std::string& name) const;  // every value given, in order
   long GetInt(const std::string& name) const;
   double GetDouble(const std::string& name) const;
   const std::vector<std::string>& positional() const { return positional_; }
@@ -41,6 +42,7 @@ class Args {
   std::string command_, summary_;
   std::vector<Spec> specs_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
   std::vector<std::string> positional_;
   bool help_ = false;
 };

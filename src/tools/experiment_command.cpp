@@ -1,6 +1,10 @@
 // `copycat experiment`: the robot x method x seed grid (core experiment/), with the
 // demonstrations recorded once per robot into bags through the ROS glue and the plots drawn
-// by scripts/plot_results.py.
+// by scripts/plot_results.py. Runs here (all cells, a shard or one cell), or writes the grid
+// as a Slurm job array and submits it (slurm_launcher.cpp).
+#include <unistd.h>
+
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -14,28 +18,83 @@
 #include "copycat/experiment/experiment.h"
 #include "copycat_ros/demo_bag.h"
 #include "demo_source.h"
+#include "slurm_launcher.h"
 
 namespace copycat::cli {
+namespace {
+
+// The claim label of a Slurm task ("slurm job 12_3"), empty elsewhere.
+std::string SlurmLabel() {
+  const char* array = std::getenv("SLURM_ARRAY_JOB_ID");
+  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* job = std::getenv("SLURM_JOB_ID");
+  if (array != nullptr && task != nullptr) return StrCat("slurm job ", array, "_", task);
+  if (job != nullptr) return StrCat("slurm job ", job);
+  return "";
+}
+
+std::string DemoBagPath(const std::string& out, const std::string& robot, const std::string& expert,
+                        int64_t transitions, uint64_t seed) {
+  const std::string stem = expert.substr(expert.find_last_of('/') + 1);
+  return Format("%s/demos/%s_%s_%lld_seed%llu.bag", out.c_str(), robot.c_str(),
+                stem.substr(0, stem.size() - 5).c_str(), static_cast<long long>(transitions),
+                static_cast<unsigned long long>(seed));
+}
+
+void Plot(const std::string& out) {
+  const std::string script = DataRoot() + "/scripts/plot_results.py";
+  const std::vector<std::string> cmd = {"/usr/bin/python3", script, out + "/results.csv", out};
+  if (FileExists(script) && RunProcess(cmd) != 0) {
+    std::cerr << "experiment: plotting failed (results are written; run: " << QuoteCommand(cmd) << ")"
+              << std::endl;
+  }
+}
+
+}  // namespace
 
 int RunExperiment(const std::vector<std::string>& argv) {
-  Args args("experiment",
-            "Runs a grid robot x method x seed (section `experiment` of --config, keys:\n"
-            "copycat::experiment::ExperimentOptions): for each cell, trains the method on the\n"
-            "robot's demonstrations, evaluates the kept checkpoints (the paper's averaging),\n"
-            "measures action predictability and the adversary probe, and writes\n"
-            "<out>/<robot>/<method>/seed<k>/result.json. Finished cells are never redone, so\n"
-            "re-running resumes. Demonstrations are recorded once per robot into\n"
-            "<out>/demos/ (paper protocol, the expert of the grid's demonstration source,\n"
-            "experiment.source: config/sources/<name>.yaml; default `paper`). Ends by writing\n"
-            "results.csv, results.json, results.md and the plots, and prints results.md.",
-            {{"config", "grid YAML", true, "config/experiments/table1.yaml"},
-             {"out", "output directory", true, "runs/experiment"},
-             {"jobs", "override experiment.jobs (cells at once)", true, ""},
-             {"source", "override experiment.source (config/sources/<name>.yaml)", true, ""},
-             {"methods", "override experiment.methods (comma-separated)", true, ""},
-             {"iterations", "override experiment.iterations", true, ""},
-             {"report", "run nothing: rebuild the results and plots from the finished cells", false, ""},
-             {"no-plot", "skip scripts/plot_results.py", false, ""}});
+  Args args(
+      "experiment",
+      "Runs a grid robot x method x seed (section `experiment` of --config, keys:\n"
+      "copycat::experiment::ExperimentOptions): for each cell, trains the method on the\n"
+      "robot's demonstrations, evaluates the kept checkpoints (the paper's averaging),\n"
+      "measures action predictability and the adversary probe, and writes\n"
+      "<out>/<robot>/<method>/seed<k>/result.json. Finished cells are never redone, so\n"
+      "re-running resumes. Demonstrations are recorded once per robot into\n"
+      "<out>/demos/ (paper protocol, the expert of the grid's demonstration source,\n"
+      "experiment.source: config/sources/<name>.yaml; default `paper`). Ends by writing\n"
+      "results.csv, results.json, results.md and the plots, and prints results.md.\n"
+      "\n"
+      "Several processes may share --out (shards on machines with a shared filesystem,\n"
+      "Slurm array tasks, a local run): each cell is claimed by a lock file in its\n"
+      "directory, so no cell runs twice at once; the claim of a dead process is taken over.\n"
+      "Cells are numbered in the grid's canonical order (robots, methods, seeds as listed).\n"
+      "On a cluster: --launcher slurm (docs/cluster.md).",
+      {{"config", "grid YAML", true, "config/experiments/table1.yaml"},
+       {"out", "output directory", true, "runs/experiment"},
+       {"jobs", "override experiment.jobs (cells at once)", true, ""},
+       {"source", "override experiment.source (config/sources/<name>.yaml)", true, ""},
+       {"methods", "override experiment.methods (comma-separated)", true, ""},
+       {"iterations", "override experiment.iterations", true, ""},
+       {"report", "run nothing: rebuild the results and plots from the finished cells", false, ""},
+       {"no-plot", "skip scripts/plot_results.py", false, ""},
+       {"shard", "K/N: run only the cells whose index is K mod N", true, ""},
+       {"cell", "run exactly the cell with this index (what a Slurm array task runs)", true, ""},
+       {"prepare", "only record the demonstrations and evaluate the experts", false, ""},
+       {"list", "print every cell: index, robot, method, seed, state", false, ""},
+       {"status", "print finished / running (host) / failed (last error) / left, and an ETA", false, ""},
+       {"launcher", "local, or slurm: write <out>/slurm/array.sbatch and submit it", true, "local"},
+       {"max-parallel", "slurm: array tasks at once (%M; 0: no limit)", true, "0"},
+       {"partition", "slurm: --partition", true, ""},
+       {"account", "slurm: --account", true, ""},
+       {"mem", "slurm: --mem per task, e.g. 4G (docs/cluster.md has measured sizes)", true, ""},
+       {"sbatch-arg", "slurm: one more sbatch argument (repeatable), e.g. --qos=long", true, ""},
+       {"time-per-cell", "slurm: the tasks' time limit in minutes (default: estimated)", true, ""},
+       {"rates", "slurm: iteration rates for the estimate (copycat bench train --rates-out)", true,
+        "config/cluster/train_rates.yaml"},
+       {"dry-run", "slurm: write the scripts, print the sbatch commands, submit nothing", false, ""},
+       {"wait", "slurm: block until the jobs end, then build the report", false, ""},
+       {"poll", "slurm --wait: seconds between squeue polls", true, "10"}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
   const std::string config = args.Has("config") ? args.Get("config") : FindDataFile(args.Get("config"));
   experiment::ExperimentOptions o = LoadOptionsFile<experiment::ExperimentOptions>(config, "experiment");
@@ -47,36 +106,59 @@ int RunExperiment(const std::vector<std::string>& argv) {
     std::stringstream list(args.Get("methods"));
     for (std::string m; std::getline(list, m, ',');) o.methods.push_back(m);
   }
+  o.Validate();
   const std::string out = args.Get("out");
+  const std::string launcher = args.Get("launcher");
+  COPYCAT_CHECK_ARG(launcher == "local" || launcher == "slurm", "copycat experiment: --launcher '", launcher,
+                    "'; expected local or slurm");
+  int modes = 0;
+  for (const char* m : {"report", "list", "status", "prepare", "cell", "shard"}) modes += args.Has(m);
+  COPYCAT_CHECK_ARG(modes <= 1 && (launcher == "local" || modes == 0),
+                    "copycat experiment: --report, --list, --status, --prepare, --cell, --shard and "
+                    "--launcher slurm exclude each other");
+
+  if (args.Has("list") || args.Has("status")) {
+    const auto status = experiment::GridStatus(o, out);
+    std::cout << (args.Has("list") ? experiment::GridListText(status) : experiment::GridStatusText(status));
+    return 0;
+  }
+  if (launcher == "slurm") return LaunchSlurm(o, out, args);
+
+  experiment::CellSelection selection;
+  if (args.Has("shard")) selection = experiment::ParseShard(args.Get("shard"));
+  if (args.Has("cell")) {
+    selection.cell = args.GetInt("cell");
+    COPYCAT_CHECK_ARG(selection.cell >= 0, "copycat experiment: --cell is ", selection.cell,
+                      "; expected a cell index >= 0 (see --list)");
+  }
+  selection.prepare_only = args.Has("prepare");
+  selection.label = SlurmLabel();
   MakeDirs(out + "/demos");
 
   experiment::ExperimentHooks hooks;
+  hooks.demos_ready = [&](const std::string& robot, const std::string& expert, int64_t transitions,
+                          uint64_t seed) {
+    return FileExists(DemoBagPath(out, robot, expert, transitions, seed));
+  };
   hooks.demos = [&](const std::string& robot, const std::string& expert, int64_t transitions, uint64_t seed) {
-    const std::string stem = expert.substr(expert.find_last_of('/') + 1);
-    const std::string bag = Format("%s/demos/%s_%s_%lld_seed%llu.bag", out.c_str(), robot.c_str(),
-                                   stem.substr(0, stem.size() - 5).c_str(), static_cast<long long>(transitions),
-                                   static_cast<unsigned long long>(seed));
+    const std::string bag = DemoBagPath(out, robot, expert, transitions, seed);
     if (!FileExists(bag)) {
       std::cerr << "experiment: recording " << transitions << " " << robot << " transitions of " << expert
                 << " -> " << bag << std::endl;
-      copycat_ros::WriteDemoBag(bag, RecordExpertDemos(robot, expert, sim::Protocol::kPaper, transitions, seed));
+      copycat_ros::WriteDemoBag(bag,
+                                RecordExpertDemos(robot, expert, sim::Protocol::kPaper, transitions, seed));
     }
     return copycat_ros::ReadDemoBag(bag);
   };
   hooks.log = [](const std::string& line) { std::cerr << line << std::endl; };
-  const experiment::ExperimentSummary s =
-      args.Has("report") ? experiment::CollectExperiment(o, out) : experiment::RunExperiment(o, out, hooks);
-
-  if (!args.Has("no-plot")) {
-    const std::string script = DataRoot() + "/scripts/plot_results.py";
-    const std::vector<std::string> cmd = {"/usr/bin/python3", script, out + "/results.csv", out};
-    if (FileExists(script) && RunProcess(cmd) != 0) {
-      std::cerr << "experiment: plotting failed (results are written; run: " << QuoteCommand(cmd) << ")" << std::endl;
-    }
-  }
-  std::cout << experiment::ResultsMarkdown(s);
-  std::cerr << Format("experiment: %d cells run, %d already finished, %d failed -> %s\n", s.ran, s.skipped,
-                      s.failed, out.c_str());
+  const experiment::ExperimentSummary s = args.Has("report")
+                                              ? experiment::CollectExperiment(o, out)
+                                              : experiment::RunExperiment(o, out, hooks, selection);
+  if (!args.Has("no-plot")) Plot(out);
+  if (selection.cell < 0 && !selection.prepare_only) std::cout << experiment::ResultsMarkdown(s);
+  std::cerr << Format(
+      "experiment: %d cells run, %d already finished, %d failed, %d held by other processes -> %s\n", s.ran,
+      s.skipped, s.failed, s.busy, out.c_str());
   return s.failed == 0 ? 0 : 1;
 }
 

@@ -18,7 +18,7 @@ bool FileExists(const std::string& path);
 void MakeDirs(const std::string& dir);
 void MakeParentDirs(const std::string& path);
 
-// Writes `bytes` to `path` through `path`.tmp and a rename, so a reader never sees a
+// Writes `bytes` to `path` through `path`.<pid>.<n>.tmp and a rename, so a reader never sees a
 // partial file. Throws InvalidArgument naming `what` and the path on failure.
 void WriteFileAtomic(const std::string& path, const std::string& bytes, const std::string& what = "file");
 

@@ -12,6 +12,10 @@ namespace copycat {
 // status, 128 + the signal if it was killed, or -1 if it could not be started.
 int RunProcess(const std::vector<std::string>& argv);
 
+// As RunProcess, but the program's stdout is captured into `*output` (its stderr still goes to
+// this process's stderr).
+int RunProcessCapture(const std::vector<std::string>& argv, std::string* output);
+
 // The command as one line for messages, each argument quoted for a POSIX shell.
 std::string QuoteCommand(const std::vector<std::string>& argv);
 

@@ -8,7 +8,13 @@
 //   <robot>/expert.json                     the expert's averaged return and predictability
 //   <robot>/<method>/seed<k>/policy*.ckpt   the kept checkpoints of the run
 //   <robot>/<method>/seed<k>/result.json    written last: a cell with it is finished
+//   <robot>/<method>/seed<k>/claim.lock     while a process runs the cell (experiment/claim.h)
+//   <robot>/<method>/seed<k>/failed.txt     the last failure's error, until the cell finishes
+//   <robot>/prepare.lock                    while a process records the demonstrations / expert
 //   results.csv, results.json, results.md   rebuilt from every finished cell
+//
+// Processes may share the output directory (shards, Slurm array tasks, a local run beside
+// them): the claims keep any cell, and any robot's preparation, to one process at a time.
 #pragma once
 
 #include <cmath>
@@ -38,7 +44,8 @@ struct ExperimentOptions {
   bool probe = true;                 // adversary probe (needs >= 2 demonstration episodes)
   int probe_epochs = 100;
   int predictability_epochs = 300;
-  std::string dagger_config;  // for dagger_<queries> cells ("": config/online/dagger.yaml)
+  std::string dagger_config;   // for dagger_<queries> cells ("": config/online/dagger.yaml)
+  double claim_timeout = 900;  // s without a heartbeat after which another host's claim is stale
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -57,6 +64,7 @@ struct ExperimentOptions {
     v("probe_epochs", self.probe_epochs);
     v("predictability_epochs", self.predictability_epochs);
     v("dagger_config", self.dagger_config);
+    v("claim_timeout", self.claim_timeout);
   }
   void Validate() const;
   int64_t TransitionsFor(const std::string& robot) const;
@@ -106,8 +114,8 @@ struct ExpertReference {
   double return_mean = 0, return_std = 0;  // over the evaluation episodes
   double action_predictability_mse = 0;
   double action_predictability_equal_mse = 0;  // equal-sample form (eval::EqualSamplePredictability)
-  std::string source;                           // the demonstration source whose expert this is
-  std::string expert;                           // its checkpoint (experts/<robot>/<name>.ckpt)
+  std::string source;                          // the demonstration source whose expert this is
+  std::string expert;                          // its checkpoint (experts/<robot>/<name>.ckpt)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -138,9 +146,9 @@ struct CellResult {
   double train_iterations_per_s = 0;
   double train_seconds = 0;
   double cell_seconds = 0;
-  std::string source;                           // the demonstration source (experiment/source.h)
-  double action_predictability_equal_mse = 0;   // equal-sample form, over the averaged checkpoints' episodes
-  int64_t predictability_episodes = 0;          // episodes behind it (padded with more if short)
+  std::string source;                          // the demonstration source (experiment/source.h)
+  double action_predictability_equal_mse = 0;  // equal-sample form, over the averaged checkpoints' episodes
+  int64_t predictability_episodes = 0;         // episodes behind it (padded with more if short)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -172,6 +180,10 @@ struct ExperimentHooks {
   std::function<data::DemoSet(const std::string& robot, const std::string& expert, int64_t transitions,
                               uint64_t seed)>
       demos;
+  // Whether those demonstrations are already recorded (optional; without it, every process
+  // takes the robot's preparation claim before calling `demos`).
+  std::function<bool(const std::string& robot, const std::string& expert, int64_t transitions, uint64_t seed)>
+      demos_ready;
   // Progress lines (optional); called from worker threads under a lock.
   std::function<void(const std::string& line)> log;
 };
@@ -180,10 +192,54 @@ struct ExperimentSummary {
   std::vector<ExpertReference> experts;
   std::vector<CellResult> cells;         // every finished cell of the grid, in grid order
   int ran = 0, skipped = 0, failed = 0;  // cells run now / found finished / failed (logged)
+  int busy = 0;                          // cells left alone: another live process holds them
 };
 
+// One cell of the grid. Its index is its place in the canonical order (robots, then methods,
+// then seeds, each in the options' order): the same on every machine for the same options.
+struct GridCell {
+  int64_t index = 0;
+  std::string robot, method;
+  int64_t seed = 0;
+  std::string dir;  // <out>/<robot>/<method>/seed<k>
+};
+std::vector<GridCell> GridCells(const ExperimentOptions& options, const std::string& out_dir);
+// The training iterations the cell runs (a DAgger cell: its offline round and every later
+// round), for time estimates.
+int64_t CellIterations(const ExperimentOptions& options, const GridCell& cell);
+
+// Which cells of the grid a process runs.
+struct CellSelection {
+  int64_t shard = 0, shards = 1;  // the cells whose index is shard mod shards
+  int64_t cell = -1;              // >= 0: exactly this cell
+  bool prepare_only = false;      // record the demonstrations and evaluate the experts, run no cell
+  std::string label;              // written into the claims (e.g. "slurm job 12_3")
+  bool Selects(int64_t index) const { return cell >= 0 ? index == cell : index % shards == shard; }
+  void Validate(size_t grid_size) const;  // throws naming the accepted range
+};
+// "K/N" with 0 <= K < N, as --shard takes it.
+CellSelection ParseShard(const std::string& text);
+
+// Runs the selected cells that are not finished (every cell by default) and rebuilds the
+// results from every finished cell of the grid.
 ExperimentSummary RunExperiment(const ExperimentOptions& options, const std::string& out_dir,
-                                const ExperimentHooks& hooks);
+                                const ExperimentHooks& hooks, const CellSelection& selection = {});
+
+// Where each cell stands, read from the output directory alone (any mix of machines).
+enum class CellState { kFinished, kRunning, kFailed, kLeft };
+struct CellStatus {
+  GridCell cell;
+  CellState state = CellState::kLeft;
+  std::string detail;  // running: the claim's holder; failed: the last error line; left: a stale claim
+  CellResult result;   // finished: its record
+};
+std::vector<CellStatus> GridStatus(const ExperimentOptions& options, const std::string& out_dir);
+const char* CellStateName(CellState state);
+// `--list`: one line per cell, "index robot method seed state [detail]".
+std::string GridListText(const std::vector<CellStatus>& status);
+// `--status`: the counts, the running and failed cells, and an ETA from the finished cells'
+// times (per method where it has finished cells) at the number of cells running now.
+std::string GridStatusText(const std::vector<CellStatus>& status);
 
 // Reads every finished cell (and expert reference) of the grid under `out` without running
 // anything, and rewrites results.csv/json/md from them.

@@ -20,9 +20,9 @@
 namespace copycat::experiment {
 
 struct DemoSourceOptions {
-  std::string expert = "cs294";                         // experts/<robot>/<expert>.ckpt
-  data::DataSplit split = data::DataSplit::kWindow;     // window: the authors' random window split
-  int64_t record_transitions = 50000;                   // window split: record at least this many
+  std::string expert = "cs294";                      // experts/<robot>/<expert>.ckpt
+  data::DataSplit split = data::DataSplit::kWindow;  // window: the authors' random window split
+  int64_t record_transitions = 50000;                // window split: record at least this many
   data::InputNorm normalization = data::InputNorm::kScalar;
 
   template <typename Self, typename V>

@@ -1,7 +1,9 @@
 #include "copycat/common/paths.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -18,7 +20,10 @@
 namespace copycat {
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes, const std::string& what) {
-  const std::string tmp = path + ".tmp";
+  // A name of this writer's own: processes and threads that share a directory (experiment
+  // shards rebuilding results.csv, say) never write into each other's temporary file.
+  static std::atomic<uint64_t> counter{0};
+  const std::string tmp = path + "." + std::to_string(::getpid()) + "." + std::to_string(counter++) + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     COPYCAT_CHECK_ARG(out.good(), what, " '", path, "': cannot open for writing");
@@ -26,8 +31,10 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes, const st
     out.flush();
     COPYCAT_CHECK_ARG(out.good(), what, " '", path, "': write failed");
   }
-  COPYCAT_CHECK_ARG(std::rename(tmp.c_str(), path.c_str()) == 0, what, " '", path,
-                    "': cannot move the temporary file into place");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InvalidArgument(StrCat(what, " '", path, "': cannot move the temporary file into place"));
+  }
 }
 
 bool FileExists(const std::string& path) {

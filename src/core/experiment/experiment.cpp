@@ -1,12 +1,13 @@
 #include "copycat/experiment/experiment.h"
 
-#include "copycat/experiment/source.h"
-
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -21,6 +22,8 @@
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
 #include "copycat/eval/probe.h"
+#include "copycat/experiment/claim.h"
+#include "copycat/experiment/source.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -87,7 +90,8 @@ T FromJson(const std::string& text, const std::string& what) {
   return r;
 }
 
-ExpertReference EvaluateExpert(const ExperimentOptions& o, const DemoSource& source, const std::string& robot) {
+ExpertReference EvaluateExpert(const ExperimentOptions& o, const DemoSource& source,
+                               const std::string& robot) {
   const std::string path = source.ExpertPath(robot);
   const eval::Evaluation ev =
       eval::EvaluateCheckpoint(path, sim::Protocol::kPaper, o.expert_episodes, o.eval_seed, o.jobs, true);
@@ -122,8 +126,8 @@ struct Cell {
   std::string dir;
 };
 
-CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c, const data::DemoSet& demos,
-                   const ExpertReference& expert) {
+CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c,
+                   const data::DemoSet& demos, const ExpertReference& expert) {
   const double start = Now();
   int64_t queries = 0;
   const bool dagger = IsDagger(c.method, &queries);
@@ -172,8 +176,8 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.action_predictability_mse = eval::ActionPredictability(av.per_checkpoint.back(), o.predictability_epochs,
                                                            static_cast<uint64_t>(c.seed));
   int used = 0;
-  r.action_predictability_equal_mse = eval::EqualSamplePredictability(av, o.eval_seed, o.predictability_epochs,
-                                                                      static_cast<uint64_t>(c.seed), &used);
+  r.action_predictability_equal_mse = eval::EqualSamplePredictability(
+      av, o.eval_seed, o.predictability_epochs, static_cast<uint64_t>(c.seed), &used);
   r.predictability_episodes = used;
   r.source = source.name;
 
@@ -248,13 +252,15 @@ std::string ExpertComparison::ClaimsMarkdown(const std::string& bc_oh, const std
   const auto b = numbers_.find(bc_oh), f = numbers_.find(fca);
   if (b != numbers_.end()) {
     t.AddRow({"1. " + bc_oh + " is more predictable than the expert (equal-sample MSE lower)",
-              Format("%s (%.2e vs %.2e)", b->second.predictability_equal < expert_predictability_equal_ ? "yes" : "no",
+              Format("%s (%.2e vs %.2e)",
+                     b->second.predictability_equal < expert_predictability_equal_ ? "yes" : "no",
                      b->second.predictability_equal, expert_predictability_equal_)});
   }
   if (b != numbers_.end() && f != numbers_.end()) {
-    t.AddRow({"2. " + fca + " has a higher normalized return than " + bc_oh,
-              Format("%s (%.3f vs %.3f)", f->second.normalized_return > b->second.normalized_return ? "yes" : "no",
-                     f->second.normalized_return, b->second.normalized_return)});
+    t.AddRow(
+        {"2. " + fca + " has a higher normalized return than " + bc_oh,
+         Format("%s (%.3f vs %.3f)", f->second.normalized_return > b->second.normalized_return ? "yes" : "no",
+                f->second.normalized_return, b->second.normalized_return)});
   }
   return t.ToMarkdown();
 }
@@ -303,6 +309,10 @@ ExpertReference ExpertFromJson(const std::string& text, const std::string& what)
 
 ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::string& out) {
   o.Validate();
+  // One process at a time reads the cells and writes the results, so that the last to do it
+  // (after every process's own cells are written) leaves them complete.
+  MakeDirs(out);
+  const auto lock = ClaimLock::Acquire(out + "/results.lock", o.claim_timeout);
   ExperimentSummary summary;
   for (const auto& robot : o.robots) {
     const std::string path = out + "/" + robot + "/expert.json";
@@ -326,8 +336,154 @@ ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::strin
   return summary;
 }
 
+void CellSelection::Validate(size_t grid_size) const {
+  COPYCAT_CHECK_ARG(shards >= 1 && shard >= 0 && shard < shards, "experiment: shard ", shard, "/", shards,
+                    " is out of range; expected K/N with 0 <= K < N");
+  COPYCAT_CHECK_ARG(cell < static_cast<int64_t>(grid_size), "experiment: --cell ", cell,
+                    " is out of range; the grid has ", grid_size, " cells (0..", grid_size - 1, ")");
+}
+
+CellSelection ParseShard(const std::string& text) {
+  CellSelection s;
+  const auto slash = text.find('/');
+  bool ok = slash != std::string::npos && slash > 0 && slash + 1 < text.size();
+  for (size_t i = 0; ok && i < text.size(); ++i) ok = i == slash || (text[i] >= '0' && text[i] <= '9');
+  COPYCAT_CHECK_ARG(ok && text.size() < 19, "experiment: --shard '", text, "': expected K/N, e.g. 0/4");
+  s.shard = std::stoll(text.substr(0, slash));
+  s.shards = std::stoll(text.substr(slash + 1));
+  COPYCAT_CHECK_ARG(s.shards >= 1 && s.shard < s.shards, "experiment: --shard ", text,
+                    ": expected K/N with 0 <= K < N");
+  return s;
+}
+
+std::vector<GridCell> GridCells(const ExperimentOptions& o, const std::string& out) {
+  std::vector<GridCell> grid;
+  for (const auto& robot : o.robots) {
+    for (const auto& method : o.methods) {
+      for (int64_t seed : o.seeds) {
+        grid.push_back({static_cast<int64_t>(grid.size()), robot, method, seed,
+                        StrCat(out, "/", robot, "/", method, "/seed", seed)});
+      }
+    }
+  }
+  return grid;
+}
+
+int64_t CellIterations(const ExperimentOptions& o, const GridCell& c) {
+  int64_t queries = 0;
+  if (!IsDagger(c.method, &queries))
+    return il::ResolveTrainOptions(c.method, "", c.robot, o.iterations).iterations;
+  const il::DaggerOptions d = LoadOptionsFile<il::DaggerOptions>(
+      o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
+  return il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations).iterations +
+         d.rounds * d.round_iterations;
+}
+
+namespace {
+
+// A cell is finished when its result is there.
+bool Finished(const GridCell& c) { return FileExists(c.dir + "/result.json"); }
+
+std::string LastLine(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
+  const auto nl = t.find_last_of('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+}  // namespace
+
+std::vector<CellStatus> GridStatus(const ExperimentOptions& o, const std::string& out) {
+  o.Validate();
+  std::vector<CellStatus> status;
+  for (const GridCell& c : GridCells(o, out)) {
+    CellStatus st;
+    st.cell = c;
+    ClaimHolder h;
+    if (Finished(c)) {
+      st.state = CellState::kFinished;
+      const std::string path = c.dir + "/result.json";
+      st.result = CellFromJson(ReadFile(path), path);
+    } else if (ReadClaim(c.dir + "/claim.lock", &h) && !IsStale(h, o.claim_timeout)) {
+      st.state = CellState::kRunning;
+      st.detail = h.Describe();
+    } else if (FileExists(c.dir + "/failed.txt")) {
+      st.state = CellState::kFailed;
+      st.detail = LastLine(ReadFile(c.dir + "/failed.txt"));
+    } else if (FileExists(c.dir + "/claim.lock")) {
+      st.detail = "stale claim: " + h.Describe();
+    }
+    status.push_back(st);
+  }
+  return status;
+}
+
+const char* CellStateName(CellState s) {
+  switch (s) {
+    case CellState::kFinished:
+      return "finished";
+    case CellState::kRunning:
+      return "running";
+    case CellState::kFailed:
+      return "failed";
+    case CellState::kLeft:
+      return "left";
+  }
+  return "?";
+}
+
+std::string GridListText(const std::vector<CellStatus>& status) {
+  std::string text;
+  for (const auto& s : status) {
+    text += Format("%4lld  %-13s %-17s seed %-3lld %s", static_cast<long long>(s.cell.index),
+                   s.cell.robot.c_str(), s.cell.method.c_str(), static_cast<long long>(s.cell.seed),
+                   CellStateName(s.state));
+    if (s.state == CellState::kFinished) text += Format(" (%.0f s)", s.result.cell_seconds);
+    if (!s.detail.empty()) text += ": " + s.detail;
+    text += "\n";
+  }
+  return text;
+}
+
+std::string GridStatusText(const std::vector<CellStatus>& status) {
+  int count[4] = {0, 0, 0, 0};
+  std::map<std::string, std::pair<double, int>> by_method;
+  double all_seconds = 0;
+  for (const auto& s : status) {
+    ++count[static_cast<int>(s.state)];
+    if (s.state != CellState::kFinished) continue;
+    by_method[s.cell.method].first += s.result.cell_seconds;
+    ++by_method[s.cell.method].second;
+    all_seconds += s.result.cell_seconds;
+  }
+  const int finished = count[0], running = count[1], failed = count[2], left = count[3];
+  std::string text = Format("%zu cells: %d finished, %d running, %d failed, %d left\n", status.size(),
+                            finished, running, failed, left);
+  for (const auto& s : status) {
+    if (s.state != CellState::kRunning && s.state != CellState::kFailed) continue;
+    text += Format("  %s [%lld] %s %s seed %lld: %s\n", CellStateName(s.state),
+                   static_cast<long long>(s.cell.index), s.cell.robot.c_str(), s.cell.method.c_str(),
+                   static_cast<long long>(s.cell.seed), s.detail.c_str());
+  }
+  if (finished == 0) {
+    text += "ETA: unknown (no cell has finished yet)\n";
+  } else if (finished < static_cast<int>(status.size())) {
+    double seconds = 0;
+    for (const auto& s : status) {
+      if (s.state == CellState::kFinished) continue;
+      const auto it = by_method.find(s.cell.method);
+      seconds += it != by_method.end() ? it->second.first / it->second.second : all_seconds / finished;
+    }
+    const int parallel = std::max(1, running);
+    text +=
+        Format("ETA: %.1f h for the %zu unfinished cells at %d at once (from the finished cells' times)\n",
+               seconds / parallel / 3600, status.size() - finished, parallel);
+  }
+  return text;
+}
+
 ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& out,
-                                const ExperimentHooks& hooks) {
+                                const ExperimentHooks& hooks, const CellSelection& selection) {
   o.Validate();
   COPYCAT_CHECK_ARG(hooks.demos, "experiment: the demos hook is required");
   const DemoSource source = DemoSource::Load(o.source);
@@ -340,75 +496,127 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
   MakeDirs(out);
   ExperimentSummary summary;
 
-  // Per robot: the demonstrations (shared read-only by its cells) and the expert reference.
-  std::map<std::string, data::DemoSet> demos;
-  std::map<std::string, ExpertReference> experts;
+  // An output directory belongs to one demonstration source.
   for (const auto& robot : o.robots) {
     const std::string path = out + "/" + robot + "/expert.json";
-    const bool known = FileExists(path);
-    if (known) {
-      experts[robot] = ExpertFromJson(ReadFile(path), path);
-      COPYCAT_CHECK_ARG(experts[robot].source == source.name, "experiment: '", path, "' is the expert of source '",
-                        experts[robot].source, "', but this grid runs source '", source.name,
-                        "' (use another --out)");
+    if (!FileExists(path)) continue;
+    const ExpertReference e = ExpertFromJson(ReadFile(path), path);
+    COPYCAT_CHECK_ARG(e.source == source.name, "experiment: '", path, "' is the expert of source '", e.source,
+                      "', but this grid runs source '", source.name, "' (use another --out)");
+  }
+
+  // The selected cells, and those of them still to run.
+  const std::vector<GridCell> grid = GridCells(o, out);
+  selection.Validate(grid.size());
+  std::vector<GridCell> todo;
+  std::vector<std::string> robots;  // those with a cell to run (or all, to prepare them)
+  for (const GridCell& c : grid) {
+    if (!selection.Selects(c.index)) continue;
+    if (Finished(c)) {
+      ++summary.skipped;
+      continue;
     }
-    demos[robot] = hooks.demos(robot, source.ExpertPath(robot), source.RecordTransitions(o.TransitionsFor(robot)),
-                               o.demo_seed);
+    if (!selection.prepare_only) todo.push_back(c);
+    if (std::find(robots.begin(), robots.end(), c.robot) == robots.end()) robots.push_back(c.robot);
+  }
+  if (selection.prepare_only) {
+    robots = o.robots;
+    summary.skipped = 0;
+  }
+
+  // Per robot: the demonstrations (shared read-only by its cells) and the expert reference,
+  // prepared by one process at a time; the others wait for it and then read its files.
+  std::map<std::string, data::DemoSet> demos;
+  std::map<std::string, ExpertReference> experts;
+  for (const auto& robot : robots) {
+    MakeDirs(out + "/" + robot);
+    const std::string path = out + "/" + robot + "/expert.json";
+    const std::string expert_path = source.ExpertPath(robot);
+    const int64_t transitions = source.RecordTransitions(o.TransitionsFor(robot));
+    const bool ready = FileExists(path) && hooks.demos_ready &&
+                       hooks.demos_ready(robot, expert_path, transitions, o.demo_seed);
+    if (ready && selection.prepare_only) continue;
+    std::unique_ptr<ClaimLock> lock;
+    if (!ready) {
+      lock = ClaimLock::Acquire(
+          out + "/" + robot + "/prepare.lock", o.claim_timeout, selection.label,
+          [&](const std::string& line) { log(StrCat("experiment: ", robot, ": ", line)); });
+    }
+    const bool known = FileExists(path);
+    if (known) experts[robot] = ExpertFromJson(ReadFile(path), path);
+    demos[robot] = hooks.demos(robot, expert_path, transitions, o.demo_seed);
     COPYCAT_CHECK_ARG(!demos[robot].episodes.empty() && demos[robot].env.robot == robot,
                       "experiment: the demonstrations of '", robot, "' are empty or of another robot");
     if (!known) {
       log(StrCat("experiment: evaluating the ", robot, " expert of source '", source.name, "' (",
                  o.expert_episodes, " episodes)"));
       experts[robot] = EvaluateExpert(o, source, robot);
-      MakeDirs(out + "/" + robot);
       WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
     }
+    if (selection.prepare_only) demos.erase(robot);
   }
 
-  // The grid, in order; finished cells are read back, the rest run on `jobs` threads.
-  std::vector<Cell> grid, todo;
-  for (const auto& robot : o.robots) {
-    for (const auto& method : o.methods) {
-      for (int64_t seed : o.seeds) {
-        grid.push_back({robot, method, seed, StrCat(out, "/", robot, "/", method, "/seed", seed)});
-        if (!FileExists(grid.back().dir + "/result.json")) todo.push_back(grid.back());
-      }
-    }
-  }
-  summary.skipped = static_cast<int>(grid.size() - todo.size());
-  log(StrCat("experiment: ", grid.size(), " cells, ", summary.skipped, " already finished, ", todo.size(),
-             " to run on ", o.jobs, " thread(s)"));
+  const int threads_used = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
+  log(StrCat("experiment: ", grid.size(), " cells, ", summary.skipped, " of the selected already finished, ",
+             todo.size(), " to run on ", threads_used, " thread(s)"));
   std::atomic<size_t> next{0};
-  std::atomic<int> ran{0}, failed{0};
+  std::atomic<int> ran{0}, failed{0}, busy{0}, late{0};
   auto worker = [&] {
     for (size_t i = next++; i < todo.size(); i = next++) {
-      const Cell& c = todo[i];
+      const GridCell& c = todo[i];
+      const std::string name = StrCat(c.robot, " ", c.method, " seed ", c.seed, " [", c.index, "]");
       try {
-        const CellResult r = RunCell(o, source, c, demos.at(c.robot), experts.at(c.robot));
+        MakeDirs(c.dir);
+        ClaimHolder holder;
+        std::string took_over;
+        auto claim = ClaimLock::TryAcquire(c.dir + "/claim.lock", o.claim_timeout, selection.label, &holder,
+                                           &took_over);
+        if (!took_over.empty())
+          log(StrCat("experiment: ", name, ": took over a stale claim (", took_over, ")"));
+        if (!claim) {
+          ++busy;
+          log(StrCat("experiment: ", name, ": left alone, held by ", holder.Describe()));
+          continue;
+        }
+        if (Finished(c)) {  // finished by another process since the grid was read
+          ++late;
+          continue;
+        }
+        const CellResult r =
+            RunCell(o, source, {c.robot, c.method, c.seed, c.dir}, demos.at(c.robot), experts.at(c.robot));
         WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
+        std::remove((c.dir + "/failed.txt").c_str());
         ++ran;
-        log(Format(
-            "experiment: %s %s seed %lld: return %.1f (normalized %.3f), predictability %.2e, %.0f s "
-            "[%d/%zu]",
-            c.robot.c_str(), c.method.c_str(), static_cast<long long>(c.seed), r.return_mean,
-            r.normalized_return, r.action_predictability_mse, r.cell_seconds, ran.load(), todo.size()));
+        log(Format("experiment: %s: return %.1f (normalized %.3f), predictability %.2e, %.0f s [%d/%zu]",
+                   name.c_str(), r.return_mean, r.normalized_return, r.action_predictability_mse,
+                   r.cell_seconds, ran.load(), todo.size()));
       } catch (const std::exception& e) {
         ++failed;
-        log(StrCat("experiment: ", c.robot, " ", c.method, " seed ", c.seed, " FAILED: ", e.what()));
+        log(StrCat("experiment: ", name, " FAILED: ", e.what()));
+        try {
+          WriteFileAtomic(c.dir + "/failed.txt",
+                          StrCat("host ", HostName(), " pid ", ::getpid(), " at ", std::time(nullptr), "\n",
+                                 e.what(), "\n"),
+                          "cell failure record");
+        } catch (const std::exception&) {
+        }
       }
     }
   };
   std::vector<std::thread> threads;
-  for (int j = 1; j < std::min<int>(o.jobs, static_cast<int>(todo.size())); ++j) threads.emplace_back(worker);
+  for (int j = 1; j < threads_used; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
   summary.ran = ran;
   summary.failed = failed;
+  summary.busy = busy;
+  summary.skipped += late;
 
   ExperimentSummary collected = CollectExperiment(o, out);
   collected.ran = summary.ran;
   collected.skipped = summary.skipped;
   collected.failed = summary.failed;
+  collected.busy = summary.busy;
   return collected;
 }
 

@@ -309,7 +309,7 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   EXPECT_EQ(third.skipped, 3);
   EXPECT_DOUBLE_EQ(third.cells[3].return_mean, first.cells[3].return_mean);
   EXPECT_DOUBLE_EQ(third.cells[3].test_bc, first.cells[3].test_bc);
-  EXPECT_EQ(demo_calls, 3);
+  EXPECT_EQ(demo_calls, 2);  // read only by a run with a cell of the robot to do
 
   o.methods = {"bc_oh", "nope"};
   EXPECT_THROW(RunExperiment(o, out, hooks), InvalidArgument);

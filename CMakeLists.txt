@@ -161,6 +161,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(core_tests
     test/gtest_main.cpp
     test/core/layering_test.cpp
+    test/core/manifest_test.cpp
     test/core/common/options_test.cpp
     test/core/common/thread_pool_test.cpp
     test/core/sim/env_test.cpp

@@ -13,6 +13,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <!-- Every key maps to Debian packages in config/dependencies.tsv, which scripts/setup.sh
+       installs (test/core/manifest_test.cpp keeps the two in step). -->
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
@@ -33,11 +35,25 @@
   <depend>zlib</depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosbash</exec_depend>
+  <exec_depend>python3-catkin-pkg</exec_depend>
+  <!-- scripts/*.py: plots, expert import, test summary -->
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- bench/torch_peer.py, the PyTorch side of `copycat bench nn` -->
+  <exec_depend>python3-torch</exec_depend>
+  <exec_depend>openblas</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>gmock</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>catkin_lint</test_depend>
+  <!-- test/slurm: a single-node Slurm (scripts/slurm_local.sh) -->
+  <test_depend>slurm</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -6,7 +6,7 @@
   <arg name="policy" doc="the round-0 policy (trained on the demos) that starts in control"/>
   <arg name="queries" default="1000" doc="expert query budget, exactly"/>
   <arg name="dir" default="$(env PWD)/runs/dagger" doc="aggregated data and round checkpoints"/>
-  <arg name="config" default="" doc="dagger: YAML (empty: config/online/dagger.yaml)"/>
+  <arg name="config" default="" doc="optional: dagger: YAML (empty: config/online/dagger.yaml)"/>
   <arg name="seed" default="0" doc="seed of the rounds' resets and draws"/>
   <arg name="auto_rounds" default="true" doc="run every round at start (false: wait for ~run_round calls)"/>
   <include file="$(find copycat_imitation)/launch/sim.launch">

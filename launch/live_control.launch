@@ -2,7 +2,7 @@
   <!-- A policy in control of the simulator; swap policies with
        rosservice call /policy/load_policy "{path: NEW.ckpt, timeout_s: 1.0}". -->
   <arg name="robot" default="hopper" doc="robot name"/>
-  <arg name="policy" default="" doc="policy checkpoint in control at start (empty: none until load_policy)"/>
+  <arg name="policy" default="" doc="optional: policy checkpoint in control at start (empty: none until load_policy)"/>
   <arg name="mode" default="realtime" doc="realtime or lockstep"/>
   <arg name="rate_hz" default="500" doc="control rate in realtime mode"/>
   <arg name="seed" default="0" doc="simulator seed"/>

@@ -7,7 +7,7 @@
   <arg name="transitions" default="20000" doc="stop after at least this many steps (whole episodes)"/>
   <arg name="episodes" default="0" doc="or after this many episodes (0: no limit)"/>
   <arg name="out" default="demos.bag" doc="bag to write"/>
-  <arg name="expert" default="" doc="expert checkpoint (empty: experts/ROBOT/expert.ckpt)"/>
+  <arg name="expert" default="" doc="optional: expert checkpoint (empty: experts/ROBOT/expert.ckpt)"/>
   <arg name="required" default="true" doc="end the whole launch when the recorder is done"/>
   <include file="$(find copycat_imitation)/launch/sim.launch">
     <arg name="robot" value="$(arg robot)"/>

@@ -1,7 +1,7 @@
 <launch>
   <!-- sim_node alone: one robot served over topics (docs/ros.md). -->
   <arg name="robot" default="hopper" doc="robot name (hopper, walker2d, half_cheetah, ant, humanoid, reacher)"/>
-  <arg name="model" default="" doc="MJCF/URDF path replacing the robot's shipped model (empty: shipped)"/>
+  <arg name="model" default="" doc="optional: MJCF/URDF path replacing the robot's shipped model (empty: shipped)"/>
   <arg name="protocol" default="paper" doc="paper (frame skip 1, scaled reward) or gym"/>
   <arg name="mode" default="lockstep" doc="lockstep (step k+1 after the action for step k) or realtime"/>
   <arg name="rate_hz" default="500" doc="control rate in realtime mode"/>
@@ -15,7 +15,7 @@
   <arg name="auto_episodes" default="true" doc="start episodes by itself (false: only on ~reset, a client drives the run; lockstep only)"/>
   <arg name="action_source" default="" doc="optional: take only actions whose source field is this (others are refused and counted); empty: any"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority of the node (0: normal scheduling)"/>
-  <arg name="manager" default="" doc="nodelet manager to load the simulator into (empty: its own process, sim_node)"/>
+  <arg name="manager" default="" doc="optional: nodelet manager to load the simulator into (empty: its own process, sim_node)"/>
   <!-- One parameter set for both forms: the node's private namespace is sim/. -->
   <param name="sim/robot" value="$(arg robot)"/>
   <param name="sim/model" value="$(arg model)"/>

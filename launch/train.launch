@@ -2,7 +2,7 @@
   <!-- trainer_node: one offline method from a bag (the code path of `copycat train`). -->
   <arg name="method" default="fca" doc="bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib"/>
   <arg name="demos" doc="demonstration bag"/>
-  <arg name="config" default="" doc="YAML with a train: section (empty: config/methods/METHOD.yaml + per-robot D settings)"/>
+  <arg name="config" default="" doc="optional: YAML with a train: section (empty: config/methods/METHOD.yaml + per-robot D settings)"/>
   <arg name="out" default="policy.ckpt" doc="checkpoint to write (plus the kept ones for averaging)"/>
   <arg name="iterations" default="0" doc="override train.iterations (0: the config's)"/>
   <arg name="seed" default="-1" doc="override train.seed (-1: the config's)"/>

@@ -3,23 +3,27 @@
 # Idempotent and non-interactive; run as root on Debian 12.
 #   scripts/setup.sh            install packages + build (Release)
 #   scripts/setup.sh --no-build install packages only
+#   scripts/setup.sh --print-packages   list the Debian packages (from package.xml) and stop
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
 
-packages=(
-  build-essential cmake git
-  ros-base-dev ros-message-generation ros-message-runtime catkin catkin-lint
-  libroscpp-dev libnodeletlib-dev libnodeletlib-tools libnodelet-dev pluginlib-dev librosbag-dev libtf2-ros-dev libtf2-msgs-dev liburdfdom-dev
-  libsensor-msgs-dev libgeometry-msgs-dev libstd-srvs-dev libros-rosgraph-msgs-dev
-  librostest-dev python3-rostest python3-rospy python3-rosbag python3-roslaunch
-  python3-rosunit python3-std-srvs python3-rosgraph-msgs python3-genmsg python3-gencpp
-  python3-genpy python3-catkin-pkg python3-yaml python3-numpy python3-matplotlib
-  libmujoco-dev libqhull-dev libeigen3-dev libyaml-cpp-dev zlib1g-dev libgtest-dev libgmock-dev
-  python3-torch libopenblas0-pthread
-  slurm-wlm munge
-)
+# Exactly what package.xml declares, each rosdep key through config/dependencies.tsv.
+root="$(cd "$here/.." && pwd)"
+mapfile -t keys < <(sed -n 's|^ *<\([a-z_]*_\)\{0,1\}depend>\([^<]*\)</.*|\2|p' "$root/package.xml" | sort -u)
+packages=()
+for key in "${keys[@]}"; do
+  line="$(awk -F'\t' -v k="$key" '$1 == k {print $2}' "$root/config/dependencies.tsv")"
+  [[ -n "$line" ]] || { echo "setup: package.xml declares '$key', which config/dependencies.tsv does not map" >&2; exit 1; }
+  read -r -a debs <<<"$line"
+  packages+=("${debs[@]}")
+done
+mapfile -t packages < <(printf '%s\n' "${packages[@]}" | sort -u)
+if [[ "${1:-}" == "--print-packages" ]]; then
+  printf '%s\n' "${packages[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${packages[@]}"; do

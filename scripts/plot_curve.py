@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""Plots a `copycat train-expert` learning curve: mean episode return vs env steps."""
+"""Plots a learning curve: `copycat train-expert`'s mean episode return vs env steps, or
+`copycat train`'s losses (train BC, test BC, the adversary's and the KL term) vs iteration.
+    scripts/plot_curve.py CURVE.csv OUT.png"""
 import csv
 import math
 import sys
@@ -10,7 +12,32 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def plot_train(csv_path: str, png_path: str) -> int:
+    rows = list(csv.DictReader(open(csv_path)))
+    its = [int(r["iteration"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for key, label in (("bc", "train BC (batch)"), ("test_bc", "test BC"), ("adversary", "adversary (seen by E/F)"),
+                       ("kl", "KL term")):
+        # A term that is off (0: the KL term before stage 2, the adversary after it) is not drawn.
+        values = [float(r[key]) if r[key] not in ("", "nan") and float(r[key]) > 0 else math.nan for r in rows]
+        if any(v > 0 for v in values if not math.isnan(v)):
+            ax.plot(its, values, lw=1, label=label)
+    ax.set_yscale("log")
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("loss")
+    ax.set_title(csv_path)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=100)
+    return 0
+
+
 def main(csv_path: str, png_path: str) -> int:
+    with open(csv_path) as f:
+        header = f.readline()
+    if header.startswith("iteration,"):
+        return plot_train(csv_path, png_path)
     steps, returns = [], []
     with open(csv_path) as f:
         for row in csv.DictReader(f):

@@ -7,6 +7,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/experiment/source.h"
@@ -121,7 +122,10 @@ int RunTrain(const std::vector<std::string>& argv) {
        {"seed", "override train.seed", true, ""},
        {"queries", "dagger: expert queries (labelled states), exactly", true, "config/online/dagger.yaml"},
        {"learner", "dagger: the offline method it trains", true, "bc_oh"},
-       {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"}});
+       {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"},
+       {"resume", "continue the run whose state <out minus .ckpt>.state.ckpt holds (same options and bag)",
+        false, ""},
+       {"no-plot", "skip the curve PNG (scripts/plot_curve.py)", false, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
   const std::string method = args.Get("method");
@@ -141,13 +145,33 @@ int RunTrain(const std::vector<std::string>& argv) {
     }
   }
   MakeParentDirs(args.Get("out"));
-  const auto result = il::Train(demos, o, args.Get("out"), [&](const il::TrainProgress& p) {
-    const double rate = p.iteration / std::max(p.elapsed_s, 1e-9);
-    std::cerr << Format(
-        "train %s: it %lld/%lld  bc %.4f  adv %.4f  kl %.3f  test %.4f  %.0f it/s  ETA %.0f s\n",
-        method.c_str(), static_cast<long long>(p.iteration), static_cast<long long>(o.iterations), p.train.bc,
-        p.train.adversary, p.train.kl, p.test_bc, rate, (o.iterations - p.iteration) / rate);
-  });
+  int64_t start_iteration = -1;
+  const auto result = il::Train(
+      demos, o, args.Get("out"),
+      [&](const il::TrainProgress& p) {
+        if (start_iteration < 0)
+          start_iteration = p.iteration - std::min<int64_t>(p.iteration, o.report_every);
+        const double rate = (p.iteration - start_iteration) / std::max(p.elapsed_s, 1e-9);
+        std::cerr << Format(
+            "train %s: it %lld/%lld  bc %.4f  adv %.4f  kl %.3f  test %.4f  %.0f it/s  ETA %.0f s\n",
+            method.c_str(), static_cast<long long>(p.iteration), static_cast<long long>(o.iterations),
+            p.train.bc, p.train.adversary, p.train.kl, p.test_bc, rate, (o.iterations - p.iteration) / rate);
+      },
+      nullptr, args.Has("resume"));
+  const std::string curve = il::TrainCurvePath(args.Get("out"));
+  if (!args.Has("no-plot")) {
+    const std::string script = DataRoot() + "/scripts/plot_curve.py";
+    const std::string png = curve.substr(0, curve.size() - 4) + ".png";
+    const std::vector<std::string> cmd = {"/usr/bin/python3", script, curve, png};
+    if (FileExists(script) && RunProcess(cmd) != 0) {
+      std::cerr << "copycat train: plotting the curve failed (run: " << QuoteCommand(cmd) << ")\n";
+    }
+  }
+  std::cerr << "copycat train: curve " << curve << ", state " << il::TrainStatePath(args.Get("out")) << "\n";
+  if (result.first_iteration > o.iterations) {
+    std::cerr << "copycat train: the run had finished (" << o.iterations
+              << " iterations); nothing left to resume\n";
+  }
   std::cout << Format("trained %s on %s: %d train / %d test windows, test loss %.4f, %.0f it/s -> %s\n",
                       method.c_str(), demos.env.robot.c_str(), result.train_windows, result.test_windows,
                       result.final_test_bc, result.iterations_per_s, args.Get("out").c_str());
@@ -163,8 +187,8 @@ int RunPipeline(const std::vector<std::string>& argv) {
             {{"env", "robot", true, "hopper"},
              {"source", "demonstration source (config/sources/)", true, "paper"},
              {"expert", "expert checkpoint (default: the source's, experts/<robot>/<name>.ckpt)", true, ""},
-             {"transitions", "training size (windows or transitions; default: the paper's, 20000 for hopper)", true,
-              ""},
+             {"transitions", "training size (windows or transitions; default: the paper's, 20000 for hopper)",
+              true, ""},
              {"methods", "comma-separated methods", true, "bc_oh,fca"},
              {"iterations", "training iterations per method (the paper: 300000)", true, "20000"},
              {"episodes", "evaluation episodes", true, "10"},

@@ -64,11 +64,13 @@ TEST(Manifest, PackageXmlTheMapAndSetupAgree) {
   }
   std::set<std::string> expected;
   for (const auto& key : declared) {
-    EXPECT_EQ(map.count(key), 1u) << "package.xml declares '" << key << "', config/dependencies.tsv does not map it";
+    EXPECT_EQ(map.count(key), 1u) << "package.xml declares '" << key
+                                  << "', config/dependencies.tsv does not map it";
     if (map.count(key)) expected.insert(map[key].begin(), map[key].end());
   }
   for (const auto& [key, debs] : map) {
-    EXPECT_EQ(declared.count(key), 1u) << "config/dependencies.tsv maps '" << key << "', package.xml does not declare it";
+    EXPECT_EQ(declared.count(key), 1u)
+        << "config/dependencies.tsv maps '" << key << "', package.xml does not declare it";
   }
 
   int code = 0;
@@ -80,7 +82,8 @@ TEST(Manifest, PackageXmlTheMapAndSetupAgree) {
   const std::string setup = ReadAll(kRoot + "/scripts/setup.sh");
   const std::regex install("apt-get install[^\\n]*");
   std::vector<std::string> calls;
-  for (auto it = std::sregex_iterator(setup.begin(), setup.end(), install); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(setup.begin(), setup.end(), install); it != std::sregex_iterator();
+       ++it) {
     calls.push_back(it->str());
   }
   ASSERT_EQ(calls.size(), 1u);

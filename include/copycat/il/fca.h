@@ -144,6 +144,14 @@ class FcaModel {
 
   void SaveTensors(nn::Checkpoint* ckpt);
   void LoadTensors(const nn::Checkpoint& ckpt);
+  // What a training run needs besides the tensors above to continue exactly: every Adam's
+  // moments (added to / read from `ckpt`) and step count, and the model's random stream.
+  struct OptimizerSteps {
+    std::vector<int64_t> adam_steps;  // E, F, D, B
+    std::string rng;                  // Rng::SaveState
+  };
+  OptimizerSteps SaveOptimizer(nn::Checkpoint* ckpt);
+  void LoadOptimizer(const nn::Checkpoint& ckpt, const OptimizerSteps& steps);
 
  private:
   FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, bool backward, bool apply);

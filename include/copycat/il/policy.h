@@ -62,6 +62,8 @@ class Policy {
   const nn::Mat& Act(const nn::Mat& window);
 
   void Save(const std::string& path, const std::string& extra_metadata = "");
+  // What Save writes, before it is written (a training state adds to it).
+  nn::Checkpoint ToCheckpoint(const std::string& extra_metadata = "");
   // Throws InvalidArgument naming the file and the problem (see nn::Checkpoint), or a
   // checkpoint of another kind / inconsistent metadata.
   static std::unique_ptr<Policy> Load(const std::string& path);

@@ -67,12 +67,13 @@ struct TrainProgress {
 };
 
 struct TrainResult {
-  std::vector<std::string> kept;  // checkpoint paths, in iteration order (the final one last)
+  std::vector<std::string> kept;     // checkpoint paths, in iteration order (the final one last)
   std::vector<std::string> removed;  // stale numbered checkpoints of an earlier run, deleted at the start
   std::string run_id;
   double final_test_bc = 0;
   int train_windows = 0, test_windows = 0;
   double iterations_per_s = 0;
+  int64_t first_iteration = 1;  // where this call started (a resumed run: after its state)
 };
 
 // The training and test windows of `demos` under the options' split (see TrainOptions).
@@ -82,13 +83,24 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& option
 // Trains and writes `out` (the final policy) plus `<out minus .ckpt>.<iteration>.ckpt` for
 // iterations >= keep_from at every report, each with the run's id. Before the first iteration
 // it checks that `out` can be written (InvalidArgument naming the reason) and removes the
-// numbered checkpoints an earlier run left beside `out` (listed in TrainResult::removed). `progress` (optional) is called at each report.
-// With `warm_start`, that policy (its weights, optimiser state and normaliser) is trained
-// further instead of a fresh one (DAgger's rounds); it must fit the demonstrations and the
-// method.
+// numbered checkpoints an earlier run left beside `out` (listed in TrainResult::removed). `progress`
+// (optional) is called at each report. With `warm_start`, that policy (its weights, optimiser state and
+// normaliser) is trained further instead of a fresh one (DAgger's rounds); it must fit the demonstrations and
+// the method.
+//
+// At every report it also writes the training state `<out minus .ckpt>.state.ckpt` (the
+// policy, every optimiser's moments and steps, both random streams, the kept list) and
+// appends a line to the curve `<out minus .ckpt>.curve.csv` (iteration, the train loss
+// terms, test loss, learning-rate factor, it/s since the last report, elapsed s). With
+// `resume`, the run continues from that state, bit-identically to one that never stopped;
+// it must have the same options and demonstrations (InvalidArgument otherwise).
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress = nullptr,
-                  Policy* warm_start = nullptr);
+                  Policy* warm_start = nullptr, bool resume = false);
+std::string TrainStatePath(const std::string& out);
+std::string TrainCurvePath(const std::string& out);
+// `out` without its ".ckpt" (the stem of the numbered checkpoints, state and curve).
+std::string CheckpointStem(const std::string& out);
 
 // The trainer's kept checkpoints beside `out`: `<out minus .ckpt>.<iteration>.ckpt`, in
 // iteration order (`out` itself not included), whichever run wrote them.

@@ -20,8 +20,9 @@ void FcaOptions::Validate() const {
   COPYCAT_CHECK_ARG(d_noise_std >= 0, "fca.d_noise_std is ", d_noise_std, "; expected >= 0");
   COPYCAT_CHECK_ARG(stage1_fraction > 0 && stage1_fraction < 1, "fca.stage1_fraction is ", stage1_fraction,
                     "; expected in (0, 1)");
-  COPYCAT_CHECK_ARG(!(two_stage() && encoder == EncoderType::kGru),
-                    "fca.ib_recipe two_stage is for the MLP encoder; the GRU encoder trains its bottleneck jointly");
+  COPYCAT_CHECK_ARG(
+      !(two_stage() && encoder == EncoderType::kGru),
+      "fca.ib_recipe two_stage is for the MLP encoder; the GRU encoder trains its bottleneck jointly");
   adam_ef.Validate();
   adam_d.Validate();
 }
@@ -256,6 +257,22 @@ std::vector<nn::Param> FcaModel::OptimizerState() {
   for (auto& p : adam_d_.State("")) out.push_back(p);
   for (auto& p : adam_ib_.State("")) out.push_back(p);
   return out;
+}
+
+FcaModel::OptimizerSteps FcaModel::SaveOptimizer(nn::Checkpoint* ckpt) {
+  ckpt->AddAll(OptimizerState());
+  return {{adam_e_.steps(), adam_f_.steps(), adam_d_.steps(), adam_ib_.steps()}, rng_.SaveState()};
+}
+
+void FcaModel::LoadOptimizer(const nn::Checkpoint& ckpt, const OptimizerSteps& s) {
+  COPYCAT_CHECK_ARG(s.adam_steps.size() == 4, "checkpoint '", ckpt.source, "': ", s.adam_steps.size(),
+                    " optimiser step counts; expected 4 (E, F, D, B)");
+  ckpt.LoadInto(OptimizerState());
+  adam_e_.set_steps(s.adam_steps[0]);
+  adam_f_.set_steps(s.adam_steps[1]);
+  adam_d_.set_steps(s.adam_steps[2]);
+  adam_ib_.set_steps(s.adam_steps[3]);
+  COPYCAT_CHECK_ARG(rng_.RestoreState(s.rng), "checkpoint '", ckpt.source, "': bad model random state");
 }
 
 void FcaModel::SaveTensors(nn::Checkpoint* ckpt) {

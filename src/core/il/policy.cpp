@@ -44,6 +44,10 @@ const nn::Mat& Policy::Act(const nn::Mat& window) {
 }
 
 void Policy::Save(const std::string& path, const std::string& extra_metadata) {
+  ToCheckpoint(extra_metadata).Save(path);
+}
+
+nn::Checkpoint Policy::ToCheckpoint(const std::string& extra_metadata) {
   nn::Checkpoint c;
   c.kind = "policy/" + info_.method;
   YAML::Node meta;
@@ -54,7 +58,7 @@ void Policy::Save(const std::string& path, const std::string& extra_metadata) {
   model_.SaveTensors(&c);
   c.Add("norm.mean", normalizer_.mean);
   c.Add("norm.std", normalizer_.std);
-  c.Save(path);
+  return c;
 }
 
 std::unique_ptr<Policy> Policy::FromCheckpoint(const nn::Checkpoint& c) {
@@ -71,13 +75,15 @@ std::unique_ptr<Policy> Policy::FromCheckpoint(const nn::Checkpoint& c) {
   options.Validate();
   // The sizes in the metadata must fit the tensors in the file before a model of those sizes
   // is allocated (a crafted `width: 12000` would otherwise take gigabytes first).
-  const int64_t w = options.width, per_layer = options.encoder == EncoderType::kGru ? 3 : options.encoder_depth - 1;
+  const int64_t w = options.width,
+                per_layer = options.encoder == EncoderType::kGru ? 3 : options.encoder_depth - 1;
   const int64_t least = per_layer * w * w + 2 * w * options.embedding;
   COPYCAT_CHECK_ARG(least <= c.TotalValues(), "checkpoint '", c.source, "': model.width ", options.width,
                     " and embedding ", options.embedding, " need at least ", least,
                     " parameter values, but the file holds ", c.TotalValues());
   COPYCAT_CHECK_ARG(static_cast<int64_t>(info.input_dim()) * w <= c.TotalValues(), "checkpoint '", c.source,
-                    "': policy.obs_dim ", info.obs_dim, " x history ", info.history, " does not fit the file's tensors");
+                    "': policy.obs_dim ", info.obs_dim, " x history ", info.history,
+                    " does not fit the file's tensors");
   auto policy = std::make_unique<Policy>(info, options, 0);
   policy->model_.LoadTensors(c);
   policy->normalizer_.mean = c.Get("norm.mean", info.input_dim(), 1);

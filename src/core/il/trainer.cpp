@@ -28,8 +28,8 @@ double Now() {
 
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
-      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib",
-      "fca_joint", "fca_frozen_encoder"};
+      "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",        "fca", "fca_no_adversary",
+      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder"};
   return kNames;
 }
 
@@ -89,7 +89,8 @@ void TrainOptions::Validate() const {
   COPYCAT_CHECK_ARG(batch >= 2, "train.batch is ", batch, "; expected >= 2 (BatchNorm)");
   COPYCAT_CHECK_ARG(report_every >= 1, "train.report_every is ", report_every, "; expected >= 1");
   COPYCAT_CHECK_ARG(lr_gamma > 0, "train.lr_gamma is ", lr_gamma, "; expected > 0");
-  COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0, "train.train_windows and train.test_windows must be >= 0");
+  COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0,
+                    "train.train_windows and train.test_windows must be >= 0");
   COPYCAT_CHECK_ARG(!probe.two_stage() || iterations >= 2, "train.iterations is ", iterations,
                     "; the two-stage method '", method, "' needs >= 2 (one per stage)");
 }
@@ -114,6 +115,10 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& o, dat
     n_train = all.size() - n_test;
   }
   data::SplitWindows(all, static_cast<int>(n_train), static_cast<int>(n_test), o.split_seed, train, test);
+}
+
+std::string CheckpointStem(const std::string& out) {
+  return out.size() > 5 && out.substr(out.size() - 5) == ".ckpt" ? out.substr(0, out.size() - 5) : out;
 }
 
 std::vector<std::string> NumberedCheckpoints(const std::string& out) {
@@ -159,7 +164,8 @@ namespace {
 void CheckWritable(const std::string& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  COPYCAT_CHECK_ARG(!fs::is_directory(out, ec), "train: --out '", out, "' is a directory; expected a file name");
+  COPYCAT_CHECK_ARG(!fs::is_directory(out, ec), "train: --out '", out,
+                    "' is a directory; expected a file name");
   const std::string probe = out + ".write-check";
   {
     std::ofstream f(probe, std::ios::binary);
@@ -169,9 +175,36 @@ void CheckWritable(const std::string& out) {
 }
 }  // namespace
 
+namespace {
+
+const char kCurveHeader[] = "iteration,bc,kl,adversary,d,total,test_bc,lr_factor,its_per_s,elapsed_s\n";
+
+// The curve file up to and including `iteration` (a resumed run rewrites what follows).
+void TruncateCurve(const std::string& path, int64_t iteration) {
+  std::ifstream in(path);
+  std::string kept = kCurveHeader, line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    if (comma == std::string::npos) continue;
+    try {
+      if (std::stoll(line.substr(0, comma)) <= iteration) kept += line + "\n";
+    } catch (const std::exception&) {
+    }
+  }
+  WriteFileAtomic(path, kept, "training curve");
+}
+
+}  // namespace
+
+std::string TrainStatePath(const std::string& out) { return CheckpointStem(out) + ".state.ckpt"; }
+std::string TrainCurvePath(const std::string& out) { return CheckpointStem(out) + ".curve.csv"; }
+
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
-                  const std::function<void(const TrainProgress&)>& progress, Policy* warm_start) {
+                  const std::function<void(const TrainProgress&)>& progress, Policy* warm_start,
+                  bool resume) {
   options.Validate();
+  COPYCAT_CHECK_ARG(!(resume && warm_start != nullptr), "train: a resumed run cannot also be warm-started");
   FcaOptions model_options = options.model;
   ApplyMethod(options.method, &model_options);
   data::Windows train, test;
@@ -185,8 +218,47 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   info.history = options.history;
   info.obs_dim = static_cast<int>(demos.episodes[0].positions.rows());
   info.act_dim = static_cast<int>(demos.episodes[0].actions.rows());
+  const std::string state_path = TrainStatePath(out), curve_path = TrainCurvePath(out);
+  YAML::Node extra;
+  extra["train"] = SaveOptions(options);
+  extra["demos_seed"] = demos.seed;
+  extra["expert_checksum"] = demos.expert_checksum;
+
   std::unique_ptr<Policy> own;
-  if (warm_start == nullptr) {
+  TrainResult result;
+  Rng rng(MixSeed(options.seed, 17));
+  int64_t first = 1;
+  bool resumed_staged = false;
+  nn::Checkpoint state;
+  YAML::Node saved;
+  if (resume) {
+    COPYCAT_CHECK_ARG(FileExists(state_path), "train: nothing to resume: '", state_path,
+                      "' does not exist (a run writes it at every report)");
+    state = nn::Checkpoint::Load(state_path);
+    own = Policy::FromCheckpoint(state);
+    try {
+      saved = YAML::Load(state.metadata)["extra"];
+    } catch (const YAML::Exception& e) {
+      throw InvalidArgument(StrCat("train: '", state_path, "': metadata is not valid YAML: ", e.what()));
+    }
+    COPYCAT_CHECK_ARG(saved && saved["resume"] && saved["train"], "train: '", state_path,
+                      "' is not a training state (no resume block)");
+    // Compared as options (the saved text went through YAML once more).
+    const std::string saved_options =
+        EmitYaml(SaveOptions(LoadOptions<TrainOptions>(saved["train"], state_path + ": extra.train")));
+    COPYCAT_CHECK_ARG(saved_options == EmitYaml(extra["train"]), "train: '", state_path,
+                      "' is the state of a run with other options; resume with the same method, --config, "
+                      "--iterations and --seed (its options:\n",
+                      saved_options, ")");
+    COPYCAT_CHECK_ARG(saved["demos_seed"].as<uint64_t>() == demos.seed &&
+                          saved["expert_checksum"].as<std::string>() == demos.expert_checksum,
+                      "train: '", state_path,
+                      "' was trained on other demonstrations; resume with the same bag");
+    const PolicyInfo& w = own->info();
+    COPYCAT_CHECK_ARG(w.method == info.method && w.robot == info.robot && w.history == info.history &&
+                          w.obs_dim == info.obs_dim && w.act_dim == info.act_dim,
+                      "train: '", state_path, "' does not fit these demonstrations");
+  } else if (warm_start == nullptr) {
     own = std::make_unique<Policy>(info, model_options, options.seed);
     if (options.normalization == data::InputNorm::kScalar) {
       data::ScalarStatistics(train.obs, 640, MixSeed(options.seed, 23), &own->normalizer().mean,
@@ -204,14 +276,30 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
                       info.act_dim, " act)");
   }
   Policy& policy = warm_start != nullptr ? *warm_start : *own;
+  FcaModel& model = policy.model();
+  if (resume) {
+    const YAML::Node r = saved["resume"];
+    try {
+      model.LoadOptimizer(state,
+                          {r["adam_steps"].as<std::vector<int64_t>>(), r["model_rng"].as<std::string>()});
+      COPYCAT_CHECK_ARG(rng.RestoreState(r["trainer_rng"].as<std::string>()), "train: '", state_path,
+                        "': bad trainer random state");
+      first = r["iteration"].as<int64_t>() + 1;
+      result.final_test_bc = r["test_bc"] ? r["test_bc"].as<double>() : std::nan("");
+      resumed_staged = r["staged"].as<bool>();
+      result.run_id = saved["run_id"].as<std::string>();
+      for (const auto& k : r["kept"]) result.kept.push_back(k.as<std::string>());
+    } catch (const YAML::Exception& e) {
+      throw InvalidArgument(StrCat("train: '", state_path, "': bad resume block (", e.what(), ")"));
+    }
+  }
   nn::Mat train_x, test_x;
   policy.normalizer().Apply(train.obs, &train_x);
   policy.normalizer().Apply(test.obs, &test_x);
 
   // The two-stage recipe switches to stage 2 after stage1_end iterations; without explicit
   // lr_milestones each stage has its own three decays (each stage is a whole training).
-  FcaModel& model = policy.model();
-  const bool staged = model.options().two_stage() && model.stage() == 1;
+  const bool staged = resume ? resumed_staged : model.options().two_stage() && model.stage() == 1;
   const int64_t stage1_end =
       staged ? std::clamp<int64_t>(std::llround(model.options().stage1_fraction * options.iterations), 1,
                                    options.iterations - 1)
@@ -231,39 +319,42 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   const bool own_schedule2 = options.lr_milestones.empty();
 
   CheckWritable(out);
-  TrainResult result;
-  for (const auto& stale : NumberedCheckpoints(out)) {
-    std::error_code ec;
-    if (std::filesystem::remove(stale, ec)) result.removed.push_back(stale);
+  if (resume) {
+    TruncateCurve(curve_path, first - 1);
+  } else {
+    for (const auto& stale : NumberedCheckpoints(out)) {
+      std::error_code ec;
+      if (std::filesystem::remove(stale, ec)) result.removed.push_back(stale);
+    }
+    result.run_id = Format(
+        "%016llx",
+        static_cast<unsigned long long>(MixSeed(
+            options.seed, static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
+                              static_cast<uint64_t>(::getpid()))));
+    WriteFileAtomic(curve_path, kCurveHeader, "training curve");
   }
-  result.run_id = Format("%016llx", static_cast<unsigned long long>(MixSeed(
-                                        options.seed, static_cast<uint64_t>(
-                                                          std::chrono::steady_clock::now().time_since_epoch().count()) ^
-                                                          static_cast<uint64_t>(::getpid()))));
-  YAML::Node extra;
   extra["run_id"] = result.run_id;
-  extra["train"] = SaveOptions(options);
-  extra["demos_seed"] = demos.seed;
-  extra["expert_checksum"] = demos.expert_checksum;
   const std::string extra_yaml = EmitYaml(extra);
-  const std::string stem =
-      out.size() > 5 && out.substr(out.size() - 5) == ".ckpt" ? out.substr(0, out.size() - 5) : out;
+  const std::string stem = CheckpointStem(out);
 
-  Rng rng(MixSeed(options.seed, 17));
   const int b = options.batch;
   nn::Mat bx(train_x.rows(), b), ba(info.act_dim, b), bp(info.act_dim, b);
   result.train_windows = train.size();
   result.test_windows = test.size();
+  result.first_iteration = first;
   const double start = Now();
-  double last_factor = 1.0;
-  for (int64_t it = 1; it <= options.iterations; ++it) {
+  // A resumed run sets the learning rate of its first iteration; a fresh one starts at the
+  // base rate, and a warm start keeps the rate it was left with until the schedule moves.
+  double last_factor = resume ? std::nan("") : 1.0, last_report = start;
+  int64_t last_report_it = first - 1;
+  for (int64_t it = first; it <= options.iterations; ++it) {
     if (staged && it == stage1_end + 1) {
       model.BeginStage2();
       last_factor = std::nan("");
     }
     const bool in_stage2 = staged && it > stage1_end;
-    const double factor = in_stage2 && own_schedule2 ? schedule2.Factor(it - 1 - stage1_end)
-                                                     : schedule.Factor(it - 1);
+    const double factor =
+        in_stage2 && own_schedule2 ? schedule2.Factor(it - 1 - stage1_end) : schedule.Factor(it - 1);
     if (!(factor == last_factor)) {
       model.SetLearningRateFactor(factor);
       last_factor = factor;
@@ -287,17 +378,48 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       p.test_bc = test.size() > 0 ? nn::SquaredErrorLoss(model.Act(test_x), test.act) : std::nan("");
       p.elapsed_s = Now() - start;
       result.final_test_bc = p.test_bc;
-      if (progress) progress(p);
       if (it >= options.keep_from && it != options.iterations) {
         const std::string path = stem + "." + std::to_string(it) + ".ckpt";
         policy.Save(path, extra_yaml);
         result.kept.push_back(path);
       }
+      // The training state, then the curve line: a run stopped after this point resumes here.
+      {
+        YAML::Node with = YAML::Load(extra_yaml);
+        nn::Checkpoint c = policy.ToCheckpoint();
+        const FcaModel::OptimizerSteps steps = model.SaveOptimizer(&c);
+        YAML::Node r;
+        r["iteration"] = it;
+        r["trainer_rng"] = rng.SaveState();
+        r["model_rng"] = steps.rng;
+        r["adam_steps"] = steps.adam_steps;
+        r["staged"] = staged;
+        r["test_bc"] = p.test_bc;
+        for (const auto& k : result.kept) r["kept"].push_back(k);
+        with["resume"] = r;
+        YAML::Node meta = YAML::Load(c.metadata);
+        meta["extra"] = with;
+        c.metadata = EmitYaml(meta);
+        c.Save(state_path);
+      }
+      const double now = Now();
+      const double rate = static_cast<double>(it - last_report_it) / std::max(now - last_report, 1e-9);
+      last_report = now;
+      last_report_it = it;
+      {
+        std::ofstream curve(curve_path, std::ios::app);
+        curve << Format("%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.1f,%.3f\n", static_cast<long long>(it),
+                        losses.bc, losses.kl, losses.adversary, losses.d, losses.total, p.test_bc, factor,
+                        rate, p.elapsed_s);
+        COPYCAT_CHECK_ARG(curve.good(), "train: cannot append to the curve '", curve_path, "'");
+      }
+      if (progress) progress(p);
     }
   }
   policy.Save(out, extra_yaml);
-  result.kept.push_back(out);
-  result.iterations_per_s = options.iterations / (Now() - start);
+  if (result.kept.empty() || result.kept.back() != out) result.kept.push_back(out);
+  result.iterations_per_s =
+      static_cast<double>(options.iterations - first + 1) / std::max(Now() - start, 1e-9);
   return result;
 }
 

@@ -1,7 +1,6 @@
 #include "copycat/il/trainer.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdio>
@@ -164,8 +163,80 @@ TEST(Train, OneRunPerOutputAndTheOutputCheckedFirst) {
   EXPECT_EQ(eval::KeptCheckpoints(out), second.kept);
   // An output that cannot be written fails before the first iteration, leaving nothing behind.
   o.iterations = 1000000;
-  EXPECT_THROW(Train(s, o, dir), InvalidArgument);                        // a directory
+  EXPECT_THROW(Train(s, o, dir), InvalidArgument);                          // a directory
   EXPECT_THROW(Train(s, o, dir + "/no/such/dir/p.ckpt"), InvalidArgument);  // a parent that is missing
+  std::filesystem::remove_all(dir);
+}
+
+// Bytes of a file, for bit-for-bit comparisons.
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The curve's lines without the two timing columns (it/s, elapsed).
+std::vector<std::string> CurveWithoutTimes(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    for (int k = 0; k < 2; ++k) line = line.substr(0, line.find_last_of(','));
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+// Interrupted at N/2 and resumed, a run ends where the uninterrupted one ends, bit for bit:
+// every method, the two-stage one across its stage boundary included.
+TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
+  const data::DemoSet s = Synthetic(4, 40);
+  const std::string dir = ::testing::TempDir() + "/resume_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  for (const std::string method : {"bc_oh", "fca", "dropout_bc", "bc_oh_rnn", "fca_joint"}) {
+    TrainOptions o;
+    o.method = method;
+    o.model.width = 16;
+    o.model.embedding = 4;
+    o.batch = 16;
+    o.iterations = 200;
+    o.report_every = 20;
+    o.keep_from = 120;
+    const std::string whole = dir + "/whole_" + method + ".ckpt", parts = dir + "/parts_" + method + ".ckpt";
+    const TrainResult uninterrupted = Train(s, o, whole);
+    // Stopped after the report at 100 (for fca: one report before its stage 2 starts at 101).
+    struct Stop {};
+    EXPECT_THROW(Train(s, o, parts,
+                       [](const TrainProgress& p) {
+                         if (p.iteration == 100) throw Stop{};
+                       }),
+                 Stop);
+    EXPECT_FALSE(std::filesystem::exists(parts));
+    EXPECT_EQ(CurveWithoutTimes(TrainCurvePath(parts)).size(), 6u);  // header + 20..100
+    const TrainResult resumed = Train(s, o, parts, nullptr, nullptr, true);
+    EXPECT_EQ(resumed.run_id, CheckpointRunId(parts));
+    ASSERT_EQ(resumed.kept.size(), uninterrupted.kept.size()) << method;
+    for (size_t k = 0; k < resumed.kept.size(); ++k) {
+      auto a = Policy::Load(uninterrupted.kept[k]), b = Policy::Load(resumed.kept[k]);
+      const auto pa = a->model().Params(), pb = b->model().Params();
+      ASSERT_EQ(pa.size(), pb.size());
+      for (size_t i = 0; i < pa.size(); ++i) {
+        EXPECT_TRUE(*pa[i].value == *pb[i].value) << method << " " << resumed.kept[k] << " " << pa[i].name;
+      }
+    }
+    EXPECT_EQ(CurveWithoutTimes(TrainCurvePath(parts)), CurveWithoutTimes(TrainCurvePath(whole))) << method;
+    EXPECT_EQ(Bytes(TrainStatePath(parts)).size(), Bytes(TrainStatePath(whole)).size());
+  }
+  // A state is resumed only by the run that wrote it.
+  TrainOptions o;
+  o.method = "bc_oh";
+  o.model.width = 16;
+  o.model.embedding = 4;
+  o.batch = 16;
+  o.iterations = 200;
+  o.report_every = 20;
+  o.keep_from = 120;
+  o.seed = 5;
+  EXPECT_THROW(Train(s, o, dir + "/whole_bc_oh.ckpt", nullptr, nullptr, true), InvalidArgument);
+  EXPECT_THROW(Train(s, o, dir + "/never_trained.ckpt", nullptr, nullptr, true), InvalidArgument);
   std::filesystem::remove_all(dir);
 }
 
@@ -225,7 +296,7 @@ TEST(ActionPredictability, EqualSampleUsesExactlyTheBudgetAndSaysWhatIsMissing) 
   EXPECT_EQ(test_missing, 50);
   EXPECT_THROW(eval::ActionPredictabilityEqualSample(noise, o, {900, 250}), InvalidArgument);
   const double a = eval::ActionPredictabilityEqualSample(noise, o, {700, 150});
-  EXPECT_NEAR(a, 2.0 / 3.0, 0.2);  // noise stays unpredictable
+  EXPECT_NEAR(a, 2.0 / 3.0, 0.2);                                             // noise stays unpredictable
   EXPECT_EQ(a, eval::ActionPredictabilityEqualSample(noise, o, {700, 150}));  // seeded
   // More episodes than needed do not change the training budget: the same number of samples.
   std::vector<Eigen::MatrixXd> more = noise;
@@ -244,7 +315,8 @@ TEST(WindowSplit, DisjointSeededAndExactlySized) {
   for (int k = 0; k < train.size(); ++k) seen.insert({train.episode[k], train.step[k]});
   for (int k = 0; k < test.size(); ++k) EXPECT_EQ(seen.count({test.episode[k], test.step[k]}), 0u);
   // Windows of one episode land on both sides: the split is by window, not by trajectory.
-  std::set<int> train_eps(train.episode.begin(), train.episode.end()), test_eps(test.episode.begin(), test.episode.end());
+  std::set<int> train_eps(train.episode.begin(), train.episode.end()),
+      test_eps(test.episode.begin(), test.episode.end());
   int shared = 0;
   for (int e : test_eps) shared += static_cast<int>(train_eps.count(e));
   EXPECT_GT(shared, 0);

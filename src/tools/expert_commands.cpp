@@ -182,37 +182,49 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
 }
 
 int RunEvaluate(const std::vector<std::string>& argv) {
-  Args args("evaluate",
-            "Rolls a policy out (deterministic actions) and reports its return. Episode e is\n"
-            "seeded MixSeed(seed, e). Experts act on the full observation, imitation policies on\n"
-            "their observation window (edge-padded at the episode start); actions are clipped to\n"
-            "the bounds.",
-            {{"policy", "checkpoint (expert/trpo or policy/*)", true, ""},
-             {"env", "robot (must match the policy)", true, ""},
-             {"protocol", "gym or paper", true, "paper"},
-             {"episodes", "number of episodes", true, "50"},
-             {"seed", "random seed", true, "0"},
-             {"threads", "worker threads", true, "2"},
-             {"predictability",
-              "also report action predictability (paper Tables 2 and 4), today's form and the equal-sample one "
-              "(8,000 + 2,000 samples)",
-              false, ""},
-             {"average",
-              "average over the checkpoints the trainer kept (<stem>.<iteration>.ckpt, the paper's "
-              "280k..300k); predictability is of the final one",
-              false, ""},
-             {"json", "print one JSON object instead of a table", false, ""}});
+  Args args(
+      "evaluate",
+      "Rolls a policy out (deterministic actions) and reports its return. Episode e is\n"
+      "seeded MixSeed(seed, e). Experts act on the full observation, imitation policies on\n"
+      "their observation window (edge-padded at the episode start); actions are clipped to\n"
+      "the bounds.",
+      {{"policy", "checkpoint (expert/trpo or policy/*)", true, ""},
+       {"env", "robot (must match the policy)", true, ""},
+       {"protocol", "gym or paper", true, "paper"},
+       {"episodes", "number of episodes", true, "50"},
+       {"seed", "random seed", true, "0"},
+       {"threads", "worker threads", true, "2"},
+       {"predictability",
+        "also report action predictability (paper Tables 2 and 4), today's form and the equal-sample one "
+        "(8,000 + 2,000 samples)",
+        false, ""},
+       {"average",
+        "average over the checkpoints the trainer kept (<stem>.<iteration>.ckpt, the paper's "
+        "280k..300k); predictability is of the final one",
+        false, ""},
+       {"json", "print one JSON object instead of a table", false, ""},
+       {"trace",
+        "write the (final) policy's rollouts to this CSV, one row per step: episode, step, the "
+        "joint-position observation, the action, reward, done (scripts/plot_trace.py draws them)",
+        true, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
+  const bool record = args.Has("predictability") || args.Has("trace");
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const std::vector<std::string> paths =
       args.Has("average") ? eval::KeptCheckpoints(path) : std::vector<std::string>{path};
-  const eval::AveragedEvaluation averaged = eval::EvaluateAveraged(
-      paths, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"), episodes, seed,
-      static_cast<int>(args.GetInt("threads")), args.Has("predictability"));
+  const eval::AveragedEvaluation averaged =
+      eval::EvaluateAveraged(paths, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
+                             episodes, seed, static_cast<int>(args.GetInt("threads")), record);
   const eval::Evaluation& ev = averaged.per_checkpoint.back();
+  if (args.Has("trace")) {
+    const std::string trace = args.Get("trace");
+    MakeParentDirs(trace);
+    WriteFileAtomic(trace, eval::TraceCsv(ev), "trace");
+    std::cerr << "copycat evaluate: trace of " << ev.episodes.size() << " episodes -> " << trace << "\n";
+  }
   const std::string& robot = ev.robot;
   const double predictability =
       args.Has("predictability") ? eval::ActionPredictability(ev, 300, seed) : std::nan("");
@@ -246,7 +258,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   } else {
     Table t({"policy", "robot", "protocol", "episodes", "checkpoints",
              paths.size() > 1 ? "return mean ± std over checkpoints" : "return mean ± std", "min..max",
-             "mean length", "forward speed (m/s)", "action predictability MSE", "equal-sample predictability MSE"});
+             "mean length", "forward speed (m/s)", "action predictability MSE",
+             "equal-sample predictability MSE"});
     t.AddRow({path, robot, args.Get("protocol"), std::to_string(episodes), std::to_string(paths.size()),
               Format("%.1f ± %.1f", s.mean, s.std), Format("%.1f..%.1f", s.min, s.max),
               Format("%.0f", s.mean_length),
@@ -268,7 +281,8 @@ int RunImportExpert(const std::vector<std::string>& argv) {
             {{"weights", "the YAML file with the weights", true, ""},
              {"out", "the expert checkpoint to write", true, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
-  COPYCAT_CHECK_ARG(args.Has("weights") && args.Has("out"), "copycat import-expert: --weights and --out are required");
+  COPYCAT_CHECK_ARG(args.Has("weights") && args.Has("out"),
+                    "copycat import-expert: --weights and --out are required");
   rl::ImportCs294Expert(args.Get("weights"), args.Get("out"));
   std::cerr << "import-expert: wrote " << args.Get("out") << "\n";
   return 0;

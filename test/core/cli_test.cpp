@@ -1,20 +1,18 @@
 // The `copycat` executable end to end: exit codes, stdout/stderr separation, messages.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <sys/resource.h>
-#include <unistd.h>
-
-#include <cstring>
 
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
@@ -60,9 +58,10 @@ TEST(Cli, AnOutputPathIsNeverShellText) {
   const std::string config = parent + "/grid.yaml";
   std::ofstream(config) << "experiment: {source: smooth, robots: [hopper], methods: [bc_oh], seeds: [0]}\n";
   // Quotes, spaces, $() and a newline: a shell would run the touch commands.
-  const std::string out = parent + "/x'; touch " + parent + "/INJECTED; echo '$(touch " + parent +
-                          "/INJECTED2) a\nb";
-  const CliRun r = Copycat("experiment --config " + ShellQuote(config) + " --out " + ShellQuote(out) + " --report");
+  const std::string out =
+      parent + "/x'; touch " + parent + "/INJECTED; echo '$(touch " + parent + "/INJECTED2) a\nb";
+  const CliRun r =
+      Copycat("experiment --config " + ShellQuote(config) + " --out " + ShellQuote(out) + " --report");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(Exists(out + "/results.csv")) << r.err;  // written where it was asked, name and all
   EXPECT_FALSE(Exists(parent + "/INJECTED"));
@@ -150,7 +149,8 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   for (const char* bad : {"0", "-5"}) {
     const CliRun r = Copycat(std::string("pipeline --iterations ") + bad);
     EXPECT_EQ(r.code, 1) << bad;
-    EXPECT_NE(r.err.find(std::string("--iterations is ") + bad + "; expected an integer >= 1"), std::string::npos)
+    EXPECT_NE(r.err.find(std::string("--iterations is ") + bad + "; expected an integer >= 1"),
+              std::string::npos)
         << r.err;
   }
   const CliRun e = Copycat("evaluate --policy x.ckpt --episodes 0");
@@ -243,6 +243,32 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_EQ(j["episodes"].as<int>(), 2);
   EXPECT_TRUE(std::isfinite(j["mean_forward_speed"].as<double>())) << r.out;
   EXPECT_TRUE(std::isfinite(j["action_predictability_mse"].as<double>())) << r.out;
+  // The training run left its curve (and its PNG) beside the policy.
+  std::ifstream curve(dir + "/p.curve.csv");
+  std::string header;
+  std::getline(curve, header);
+  EXPECT_EQ(header, "iteration,bc,kl,adversary,d,total,test_bc,lr_factor,its_per_s,elapsed_s");
+  EXPECT_TRUE(Exists(dir + "/p.curve.png"));
+  // The trace: one row per step of each episode, its rewards summing to the returns.
+  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --json --trace " + dir + "/trace.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const YAML::Node traced = YAML::Load(r.out);
+  std::ifstream trace(dir + "/trace.csv");
+  std::getline(trace, header);
+  EXPECT_EQ(header, "episode,step,obs_0,obs_1,obs_2,obs_3,obs_4,act_0,act_1,act_2,reward,done");
+  int steps = 0, dones = 0;
+  double reward = 0;
+  for (std::string line; std::getline(trace, line); ++steps) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 12u) << line;
+    reward += std::stod(f[10]);
+    dones += f[11] == "1";
+  }
+  EXPECT_EQ(dones, 2);
+  EXPECT_NEAR(steps, 2 * traced["mean_length"].as<double>(), 1e-9);
+  EXPECT_NEAR(reward, 2 * traced["mean_return"].as<double>(), 1e-6 * std::abs(reward) + 1e-6);
   // Reacher does not travel: null, not a bare nan.
   r = Copycat("evaluate --policy " + std::string(COPYCAT_SOURCE_DIR) +
               "/experts/reacher/expert.ckpt --episodes 1 --json");

@@ -50,6 +50,10 @@ struct AveragedEvaluation {
 AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
                                     int episodes, uint64_t seed, int threads, bool record_actions = false);
 
+// An evaluation's recorded episodes as CSV, one row per step: episode, step, obs_0.. (the
+// joint-position observation before the step), act_0.., reward, done (1 on the last step).
+std::string TraceCsv(const Evaluation& evaluation);
+
 // The checkpoints a training run kept for averaging: the trainer's `<stem>.<iteration>.ckpt`
 // siblings of `final_path` in iteration order, then `final_path`. Throws if it is missing.
 std::vector<std::string> KeptCheckpoints(const std::string& final_path);
@@ -62,13 +66,13 @@ double ActionPredictability(const Evaluation& ev, int epochs = 300, uint64_t see
 // `evaluations` (e.g. the 5 averaged checkpoints' episodes, or the expert's 50); while they hold
 // too few samples, 20 more paper-protocol episodes of `pad_with` (episode seeds
 // MixSeed(pad_seed, k)) are added, up to 2000 episodes. `episodes_used` (optional) gets the count.
-double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations, const std::string& pad_with,
-                                 uint64_t pad_seed, int epochs, uint64_t seed,
+double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations,
+                                 const std::string& pad_with, uint64_t pad_seed, int epochs, uint64_t seed,
                                  const EqualSampleBudget& budget = {}, int* episodes_used = nullptr);
 // The forms every caller uses: the episodes of all averaged checkpoints (padded from the last
 // one), or of one evaluation of `path`; padding episodes seeded apart from `eval_seed`'s.
-double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t eval_seed, int epochs, uint64_t seed,
-                                 int* episodes_used = nullptr);
+double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t eval_seed, int epochs,
+                                 uint64_t seed, int* episodes_used = nullptr);
 double EqualSamplePredictability(const Evaluation& evaluation, const std::string& path, uint64_t eval_seed,
                                  int epochs, uint64_t seed);
 

@@ -25,7 +25,11 @@ struct EpisodeResult {
   int length = 0;
   bool terminated = false;
   double forward_speed = 0;  // m/s along the robot's forward axis over the episode (NaN: Reacher)
-  Eigen::MatrixXd actions;  // act_dim x length: what the actor output, when recorded
+  Eigen::MatrixXd actions;   // act_dim x length: what the actor output, when recorded
+  // Also when recorded: the joint-position observation before each step (obs_dim x length,
+  // the paper's observation, whatever the actor sees) and each step's reward.
+  Eigen::MatrixXd observations;
+  Eigen::VectorXd rewards;
 };
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes, uint64_t seed, int threads,

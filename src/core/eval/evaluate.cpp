@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "copycat/common/check.h"
+#include "copycat/common/table.h"
 #include "copycat/eval/predictability.h"
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
@@ -137,13 +138,14 @@ double ActionPredictability(const Evaluation& ev, int epochs, uint64_t seed) {
   return ActionPredictabilityMse(actions, po);
 }
 
-double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations, const std::string& pad_with,
-                                 uint64_t pad_seed, int epochs, uint64_t seed, const EqualSampleBudget& budget,
-                                 int* episodes_used) {
+double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluations,
+                                 const std::string& pad_with, uint64_t pad_seed, int epochs, uint64_t seed,
+                                 const EqualSampleBudget& budget, int* episodes_used) {
   std::vector<Eigen::MatrixXd> actions;
   for (const Evaluation* ev : evaluations) {
     for (const auto& e : ev->episodes) {
-      COPYCAT_CHECK_ARG(e.actions.cols() == e.length, "action predictability: the evaluation did not record actions");
+      COPYCAT_CHECK_ARG(e.actions.cols() == e.length,
+                        "action predictability: the evaluation did not record actions");
       actions.push_back(e.actions);
     }
   }
@@ -162,12 +164,12 @@ double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluatio
   return ActionPredictabilityEqualSample(actions, po, budget);
 }
 
-double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t eval_seed, int epochs, uint64_t seed,
-                                 int* episodes_used) {
+double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t eval_seed, int epochs,
+                                 uint64_t seed, int* episodes_used) {
   std::vector<const Evaluation*> evaluations;
   for (const auto& e : averaged.per_checkpoint) evaluations.push_back(&e);
-  return EqualSamplePredictability(evaluations, averaged.paths.back(), MixSeed(eval_seed, 77), epochs, seed, {},
-                                   episodes_used);
+  return EqualSamplePredictability(evaluations, averaged.paths.back(), MixSeed(eval_seed, 77), epochs, seed,
+                                   {}, episodes_used);
 }
 
 double EqualSamplePredictability(const Evaluation& evaluation, const std::string& path, uint64_t eval_seed,
@@ -203,6 +205,26 @@ std::vector<std::string> KeptCheckpoints(const std::string& final_path) {
     if (run.empty() || il::CheckpointRunId(p) == run) out.push_back(p);
   }
   out.push_back(final_path);
+  return out;
+}
+
+std::string TraceCsv(const Evaluation& ev) {
+  COPYCAT_CHECK_ARG(!ev.episodes.empty() && ev.episodes[0].observations.cols() == ev.episodes[0].length,
+                    "trace: the evaluation recorded no steps (run it with record_actions)");
+  const Eigen::Index obs_dim = ev.episodes[0].observations.rows(), act_dim = ev.episodes[0].actions.rows();
+  std::string out = "episode,step";
+  for (Eigen::Index i = 0; i < obs_dim; ++i) out += Format(",obs_%lld", static_cast<long long>(i));
+  for (Eigen::Index i = 0; i < act_dim; ++i) out += Format(",act_%lld", static_cast<long long>(i));
+  out += ",reward,done\n";
+  for (size_t e = 0; e < ev.episodes.size(); ++e) {
+    const EpisodeResult& r = ev.episodes[e];
+    for (int t = 0; t < r.length; ++t) {
+      out += Format("%zu,%d", e, t);
+      for (Eigen::Index i = 0; i < obs_dim; ++i) out += Format(",%.9g", r.observations(i, t));
+      for (Eigen::Index i = 0; i < act_dim; ++i) out += Format(",%.9g", r.actions(i, t));
+      out += Format(",%.9g,%d\n", r.rewards(t), t + 1 == r.length ? 1 : 0);
+    }
+  }
   return out;
 }
 

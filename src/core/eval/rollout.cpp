@@ -21,19 +21,31 @@ std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episo
       actor->BeginEpisode(env);
       const double start_x = env.task().ForwardPosition(*env.model(), *env.data());
       EpisodeResult& r = results[e];
-      if (record_actions) r.actions.resize(env.action_dim(), env.timing().max_episode_steps);
+      const int max_steps = env.timing().max_episode_steps;
+      if (record_actions) {
+        r.actions.resize(env.action_dim(), max_steps);
+        r.observations.resize(static_cast<Eigen::Index>(env.Observe(sim::ObsMode::kPositions).size()),
+                              max_steps);
+        r.rewards.resize(max_steps);
+      }
       for (;;) {
+        if (record_actions) env.Observe(sim::ObsMode::kPositions, r.observations.col(r.length).data());
         actor->Act(env, action.data());
         if (record_actions)
           r.actions.col(r.length) = Eigen::Map<const Eigen::VectorXd>(action.data(), env.action_dim());
         const sim::StepResult s = env.Step(action);
+        if (record_actions) r.rewards(r.length) = s.reward;
         r.episode_return += s.reward;
         ++r.length;
         if (s.done()) {
           r.terminated = s.terminated;
           r.forward_speed = (env.task().ForwardPosition(*env.model(), *env.data()) - start_x) /
                             (r.length * env.timing().dt_s);
-          if (record_actions) r.actions.conservativeResize(Eigen::NoChange, r.length);
+          if (record_actions) {
+            r.actions.conservativeResize(Eigen::NoChange, r.length);
+            r.observations.conservativeResize(Eigen::NoChange, r.length);
+            r.rewards.conservativeResize(r.length);
+          }
           break;
         }
       }

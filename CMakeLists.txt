@@ -80,6 +80,7 @@ add_library(copycat_core
   src/core/common/json.cpp
   src/core/common/subprocess.cpp
   src/core/common/paths.cpp
+  src/core/common/progress.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
   src/core/data/demonstrations.cpp
@@ -163,6 +164,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/layering_test.cpp
     test/core/manifest_test.cpp
     test/core/common/options_test.cpp
+    test/core/common/progress_test.cpp
     test/core/common/thread_pool_test.cpp
     test/core/sim/env_test.cpp
     test/core/sim/gym_semantics_test.cpp

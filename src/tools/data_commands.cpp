@@ -1,5 +1,6 @@
 // `copycat record`: expert demonstrations into a bag (the same bag the recorder node writes).
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "cli_args.h"
@@ -7,6 +8,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/progress.h"
 #include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
@@ -36,7 +38,10 @@ data::DemoSet RecordExpertDemos(const std::string& robot, const std::string& exp
   env.robot = robot;
   env.protocol = protocol;
   env.clip_actions = true;
-  data::DemoSet set = data::Record(env, *expert, transitions, seed);
+  Progress progress("record " + robot, static_cast<double>(transitions), "transitions");
+  data::DemoSet set = data::Record(env, *expert, transitions, seed,
+                                   [&](int64_t done) { progress.Set(static_cast<double>(done)); });
+  progress.Finish();
   set.expert_checksum = expert->checksum();
   set.expert_path = expert_path;
   return set;
@@ -145,19 +150,20 @@ int RunTrain(const std::vector<std::string>& argv) {
     }
   }
   MakeParentDirs(args.Get("out"));
-  int64_t start_iteration = -1;
+  // The progress line (iterations, rate, ETA); the losses are in the curve CSV.
+  std::unique_ptr<Progress> progress;
   const auto result = il::Train(
       demos, o, args.Get("out"),
       [&](const il::TrainProgress& p) {
-        if (start_iteration < 0)
-          start_iteration = p.iteration - std::min<int64_t>(p.iteration, o.report_every);
-        const double rate = (p.iteration - start_iteration) / std::max(p.elapsed_s, 1e-9);
-        std::cerr << Format(
-            "train %s: it %lld/%lld  bc %.4f  adv %.4f  kl %.3f  test %.4f  %.0f it/s  ETA %.0f s\n",
-            method.c_str(), static_cast<long long>(p.iteration), static_cast<long long>(o.iterations),
-            p.train.bc, p.train.adversary, p.train.kl, p.test_bc, rate, (o.iterations - p.iteration) / rate);
+        if (!progress) {  // a resumed run counts from where it resumed
+          progress =
+              std::make_unique<Progress>("train " + method, static_cast<double>(o.iterations), "iterations");
+          progress->Resume(static_cast<double>(p.iteration - std::min<int64_t>(p.iteration, o.report_every)));
+        }
+        progress->Set(static_cast<double>(p.iteration));
       },
       nullptr, args.Has("resume"));
+  if (progress) progress->Finish();
   const std::string curve = il::TrainCurvePath(args.Get("out"));
   if (!args.Has("no-plot")) {
     const std::string script = DataRoot() + "/scripts/plot_curve.py";

@@ -14,6 +14,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/json.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/progress.h"
 #include "copycat/common/rng.h"
 #include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
@@ -215,9 +216,11 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
   const std::vector<std::string> paths =
       args.Has("average") ? eval::KeptCheckpoints(path) : std::vector<std::string>{path};
+  Progress progress("evaluate " + path, static_cast<double>(episodes) * paths.size(), "episodes");
   const eval::AveragedEvaluation averaged =
       eval::EvaluateAveraged(paths, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
-                             episodes, seed, static_cast<int>(args.GetInt("threads")), record);
+                             episodes, seed, static_cast<int>(args.GetInt("threads")), record, &progress);
+  progress.Finish();
   const eval::Evaluation& ev = averaged.per_checkpoint.back();
   if (args.Has("trace")) {
     const std::string trace = args.Get("trace");

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,9 @@ class FullStatePolicy {
 
 // Rolls `policy` out from episode seeds MixSeed(seed, e) until at least `transitions`
 // steps are recorded (whole episodes only).
-DemoSet Record(const sim::EnvOptions& env, FullStatePolicy& policy, int64_t transitions, uint64_t seed);
+// `progress` (optional) hears the transitions recorded so far after each episode.
+DemoSet Record(const sim::EnvOptions& env, FullStatePolicy& policy, int64_t transitions, uint64_t seed,
+               const std::function<void(int64_t transitions)>& progress = nullptr);
 
 // The first whole episodes of `set` that hold at least `transitions` steps (all of them if it
 // holds fewer): what Record(..., transitions, seed) would have recorded with the same seed.

@@ -24,8 +24,9 @@ struct Evaluation {
 
 // Throws InvalidArgument for a checkpoint of another kind (naming it).
 // With record_actions, every episode keeps the actions the policy output.
+// `progress` (optional) counts the finished episodes.
 Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
-                              int threads, bool record_actions = false);
+                              int threads, bool record_actions = false, Progress* progress = nullptr);
 
 // The deterministic return of an in-memory expert policy (e.g. the one TRPO is training),
 // actions clipped to the bounds. Single-threaded: the policy object is shared.
@@ -48,7 +49,8 @@ struct AveragedEvaluation {
   double std_over_checkpoints = 0;
 };
 AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
-                                    int episodes, uint64_t seed, int threads, bool record_actions = false);
+                                    int episodes, uint64_t seed, int threads, bool record_actions = false,
+                                    Progress* progress = nullptr);
 
 // An evaluation's recorded episodes as CSV, one row per step: episode, step, obs_0.. (the
 // joint-position observation before the step), act_0.., reward, done (1 on the last step).

@@ -10,6 +10,10 @@
 
 #include "copycat/sim/env.h"
 
+namespace copycat {
+class Progress;
+}
+
 namespace copycat::eval {
 
 // Acts on one environment step by step; one instance per worker thread.
@@ -34,7 +38,7 @@ struct EpisodeResult {
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& env, int episodes, uint64_t seed, int threads,
                                        const std::function<std::unique_ptr<Actor>()>& make_actor,
-                                       bool record_actions = false);
+                                       bool record_actions = false, Progress* progress = nullptr);
 
 struct ReturnStats {
   double mean = 0, std = 0, min = 0, max = 0, mean_length = 0;

@@ -42,7 +42,8 @@ std::string Metadata(const DemoSet& set) {
   return EmitYaml(meta);
 }
 
-DemoSet Record(const sim::EnvOptions& options, FullStatePolicy& policy, int64_t transitions, uint64_t seed) {
+DemoSet Record(const sim::EnvOptions& options, FullStatePolicy& policy, int64_t transitions, uint64_t seed,
+               const std::function<void(int64_t)>& progress) {
   COPYCAT_CHECK_ARG(transitions >= 1, "record: transitions is ", transitions, "; expected >= 1");
   sim::Env env(options);
   DemoSet set;
@@ -81,6 +82,7 @@ DemoSet Record(const sim::EnvOptions& options, FullStatePolicy& policy, int64_t 
     ep.actions.conservativeResize(nu, len);
     ep.rewards.conservativeResize(len);
     set.episodes.push_back(std::move(ep));
+    if (progress) progress(set.transitions());
   }
   return set;
 }

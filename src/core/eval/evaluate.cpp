@@ -102,7 +102,7 @@ std::unique_ptr<Actor> MakeActor(const std::string& path) {
 }
 
 Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
-                              int threads, bool record_actions) {
+                              int threads, bool record_actions, Progress* progress) {
   COPYCAT_CHECK_ARG(episodes >= 1, "evaluate: episodes is ", episodes, "; expected >= 1");
   const nn::Checkpoint c = nn::Checkpoint::Load(path);
   Evaluation ev;
@@ -119,7 +119,7 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
   env.protocol = protocol;
   env.clip_actions = true;
   ev.episodes = RunEpisodes(
-      env, episodes, seed, threads, [&] { return MakeActor(path); }, record_actions);
+      env, episodes, seed, threads, [&] { return MakeActor(path); }, record_actions, progress);
   ev.stats = Summarize(ev.episodes);
   return ev;
 }
@@ -178,13 +178,15 @@ double EqualSamplePredictability(const Evaluation& evaluation, const std::string
 }
 
 AveragedEvaluation EvaluateAveraged(const std::vector<std::string>& paths, sim::Protocol protocol,
-                                    int episodes, uint64_t seed, int threads, bool record_actions) {
+                                    int episodes, uint64_t seed, int threads, bool record_actions,
+                                    Progress* progress) {
   COPYCAT_CHECK_ARG(!paths.empty(), "evaluate: no checkpoint to average");
   AveragedEvaluation out;
   out.paths = paths;
   double sum = 0, sum_sq = 0;
   for (const auto& p : paths) {
-    out.per_checkpoint.push_back(EvaluateCheckpoint(p, protocol, episodes, seed, threads, record_actions));
+    out.per_checkpoint.push_back(
+        EvaluateCheckpoint(p, protocol, episodes, seed, threads, record_actions, progress));
     const double m = out.per_checkpoint.back().stats.mean;
     sum += m;
     sum_sq += m * m;

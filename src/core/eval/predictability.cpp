@@ -71,7 +71,8 @@ void EqualSampleShortfall(const std::vector<Eigen::MatrixXd>& episodes, const Pr
     *test_missing = budget.test_samples;
     return;
   }
-  const data::Split split = data::SplitByTrajectory(static_cast<int>(episodes.size()), o.test_fraction, o.seed);
+  const data::Split split =
+      data::SplitByTrajectory(static_cast<int>(episodes.size()), o.test_fraction, o.seed);
   *train_missing = std::max(0, budget.train_samples - SampleCount(episodes, split.train));
   *test_missing = std::max(0, budget.test_samples - SampleCount(episodes, split.test));
 }
@@ -83,9 +84,11 @@ double ActionPredictabilityEqualSample(const std::vector<Eigen::MatrixXd>& episo
   int train_missing = 0, test_missing = 0;
   EqualSampleShortfall(episodes, o, budget, &train_missing, &test_missing);
   COPYCAT_CHECK_ARG(train_missing == 0 && test_missing == 0, "action predictability: ", episodes.size(),
-                    " episodes lack ", train_missing, " training and ", test_missing, " test samples for the ",
-                    budget.train_samples, " + ", budget.test_samples, " equal-sample budget");
-  const data::Split split = data::SplitByTrajectory(static_cast<int>(episodes.size()), o.test_fraction, o.seed);
+                    " episodes lack ", train_missing, " training and ", test_missing,
+                    " test samples for the ", budget.train_samples, " + ", budget.test_samples,
+                    " equal-sample budget");
+  const data::Split split =
+      data::SplitByTrajectory(static_cast<int>(episodes.size()), o.test_fraction, o.seed);
   nn::Mat x, y, tx, ty;
   Samples(episodes, split.train, o.lags, &x, &y);
   Samples(episodes, split.test, o.lags, &tx, &ty);

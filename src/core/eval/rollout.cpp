@@ -2,13 +2,14 @@
 
 #include <cmath>
 
+#include "copycat/common/progress.h"
 #include "copycat/common/thread_pool.h"
 
 namespace copycat::eval {
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episodes, uint64_t seed,
                                        int threads, const std::function<std::unique_ptr<Actor>()>& make_actor,
-                                       bool record_actions) {
+                                       bool record_actions, Progress* progress) {
   std::vector<EpisodeResult> results(episodes);
   const sim::SharedMjModel model = sim::LoadEnvModel(options);
   ThreadPool pool(threads);
@@ -49,6 +50,7 @@ std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episo
           break;
         }
       }
+      if (progress != nullptr) progress->Add(1);
     }
   });
   return results;

@@ -560,7 +560,8 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
   log(StrCat("experiment: ", grid.size(), " cells, ", summary.skipped, " of the selected already finished, ",
              todo.size(), " to run on ", threads_used, " thread(s)"));
   std::atomic<size_t> next{0};
-  std::atomic<int> ran{0}, failed{0}, busy{0}, late{0};
+  std::atomic<int> ran{0}, failed{0}, busy{0}, late{0}, ended{0};
+  const double started = Now();
   auto worker = [&] {
     for (size_t i = next++; i < todo.size(); i = next++) {
       const GridCell& c = todo[i];
@@ -587,11 +588,16 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
         WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
         std::remove((c.dir + "/failed.txt").c_str());
         ++ran;
-        log(Format("experiment: %s: return %.1f (normalized %.3f), predictability %.2e, %.0f s [%d/%zu]",
-                   name.c_str(), r.return_mean, r.normalized_return, r.action_predictability_mse,
-                   r.cell_seconds, ran.load(), todo.size()));
+        const int done = ++ended;
+        const double eta =
+            (Now() - started) / done * static_cast<double>(todo.size() - static_cast<size_t>(done));
+        log(Format(
+            "experiment: %s: return %.1f (normalized %.3f), predictability %.2e, %.0f s [%d/%zu, ETA %.1f h]",
+            name.c_str(), r.return_mean, r.normalized_return, r.action_predictability_mse, r.cell_seconds,
+            done, todo.size(), eta / 3600));
       } catch (const std::exception& e) {
         ++failed;
+        ++ended;
         log(StrCat("experiment: ", name, " FAILED: ", e.what()));
         try {
           WriteFileAtomic(c.dir + "/failed.txt",

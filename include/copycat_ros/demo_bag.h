@@ -60,11 +60,18 @@ void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set);
 struct BagReadReport {
   int64_t messages = 0;
   int dropped_unfinished_episodes = 0;  // an episode without its final step (recorder stopped)
+  int dropped_late_episodes = 0;        // raw bags: an episode the recording joined after its step 0
 };
 
 // Reads a demonstration bag. Throws copycat::InvalidArgument naming the bag and the
 // problem (not a bag, unindexed/truncated: run `rosbag reindex`, missing metadata,
 // inconsistent sizes, a step missing one of its four messages).
-copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report = nullptr);
+//
+// With `raw_env`, the bag is a plain `rosbag record` of the package's topics (under any
+// namespace; matched by message type): it needs no metadata (the robot is `raw_env`'s), an
+// episode the recording joined late or left early is dropped and counted, and a step missing
+// inside an episode (a message the recording lost) is refused, naming episode and step.
+copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report = nullptr,
+                                   const copycat::sim::EnvOptions* raw_env = nullptr);
 
 }  // namespace copycat_ros

@@ -89,7 +89,8 @@ void DemoBagWriter::Close(const std::string& metadata_yaml) {
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
     std::remove(partial_.c_str());
-    throw InvalidArgument(StrCat("bag '", path_, "': cannot move the finished bag into place: ", std::strerror(err)));
+    throw InvalidArgument(
+        StrCat("bag '", path_, "': cannot move the finished bag into place: ", std::strerror(err)));
   }
 }
 
@@ -193,8 +194,8 @@ void CheckInnerRecords(const std::string& path, const std::string& data, uint64_
   size_t i = 0;
   while (i < data.size()) {
     auto fail = [&](const char* what) {
-      throw InvalidArgument(StrCat("bag '", path, "': the chunk at offset ", chunk_at, " holds a record at ", i,
-                                   " whose ", what, "; not a valid bag"));
+      throw InvalidArgument(StrCat("bag '", path, "': the chunk at offset ", chunk_at, " holds a record at ",
+                                   i, " whose ", what, "; not a valid bag"));
     };
     starts->insert(static_cast<uint32_t>(i));
     if (data.size() - i < 4) fail("header length runs past the chunk");
@@ -226,7 +227,8 @@ void CheckBagFraming(const std::string& path) {
   const std::string magic = "#ROSBAG V2.0\n";
   std::string head(magic.size(), '\0');
   in.seekg(0);
-  if (!in.read(head.data(), static_cast<std::streamsize>(head.size())) || head != magic) return;  // rosbag's error
+  if (!in.read(head.data(), static_cast<std::streamsize>(head.size())) || head != magic)
+    return;  // rosbag's error
   uint64_t pos = magic.size(), index_pos = 0;
   constexpr uint32_t kMaxHeader = 16u << 20;
   std::set<uint64_t> records, chunks, chunk_refs;
@@ -234,8 +236,8 @@ void CheckBagFraming(const std::string& path) {
   bool first = true, last_chunk_checked = false;
   while (pos < size) {
     auto fail = [&](const std::string& what) {
-      throw InvalidArgument(StrCat("bag '", path, "': the record at offset ", pos, " ", what,
-                                   " (file size ", size, "); not a valid bag"));
+      throw InvalidArgument(StrCat("bag '", path, "': the record at offset ", pos, " ", what, " (file size ",
+                                   size, "); not a valid bag"));
     };
     records.insert(pos);
     char len[4];
@@ -255,7 +257,7 @@ void CheckBagFraming(const std::string& path) {
       first = false;
       if (op != 0x03 || !Field(fields, "index_pos", &index_pos)) fail("is not a bag header");
       if (index_pos == 0) return;  // unindexed: rosbag says so and how to fix it
-    } else if (op == 0x05) {  // a chunk
+    } else if (op == 0x05) {       // a chunk
       std::string compression;
       compression = fields.count("compression") ? fields["compression"] : "";
       uint32_t unpacked = 0;
@@ -293,7 +295,8 @@ void CheckBagFraming(const std::string& path) {
   auto fail_at_end = [&](const std::string& what) {
     throw InvalidArgument(StrCat("bag '", path, "': ", what, "; not a valid bag"));
   };
-  if (!records.count(index_pos)) fail_at_end(StrCat("the header's index_pos ", index_pos, " is not a record"));
+  if (!records.count(index_pos))
+    fail_at_end(StrCat("the header's index_pos ", index_pos, " is not a record"));
   for (uint64_t c : chunk_refs) {
     if (!chunks.count(c)) fail_at_end(StrCat("a chunk info points at offset ", c, ", which is not a chunk"));
   }
@@ -305,15 +308,16 @@ void CheckBagFraming(const std::string& path) {
 // float64[] (and Action's string source); their lengths are checked against the message's
 // own size here, before it is deserialized. (A layout change to msg/*.msg must follow here;
 // the round-trip tests would catch a mismatch.)
-void CheckStepMessage(const std::string& path, const rosbag::MessageInstance& m, bool has_array, bool has_string) {
+void CheckStepMessage(const std::string& path, const rosbag::MessageInstance& m, bool has_array,
+                      bool has_string) {
   const uint32_t size = m.size();
   std::vector<uint8_t> buf(size);
   ros::serialization::OStream os(buf.data(), size);
   m.write(os);
   size_t i = 0;
   auto fail = [&](const char* what) {
-    throw InvalidArgument(StrCat("bag '", path, "': a ", m.getTopic(), " message's ", what,
-                                 " runs past its ", size, " bytes; not a valid bag"));
+    throw InvalidArgument(StrCat("bag '", path, "': a ", m.getTopic(), " message's ", what, " runs past its ",
+                                 size, " bytes; not a valid bag"));
   };
   auto need = [&](uint64_t n, const char* what) {
     if (n > size - i) fail(what);
@@ -334,7 +338,8 @@ void CheckStepMessage(const std::string& path, const rosbag::MessageInstance& m,
 
 }  // namespace
 
-copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report) {
+copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report,
+                                   const copycat::sim::EnvOptions* raw_env) {
   CheckBagFraming(path);
   rosbag::Bag bag;
   try {
@@ -373,7 +378,7 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
         CheckStepMessage(path, m, false, false);
       }
       const std::string& topic = m.getTopic();
-      if (topic == kMetadataTopic) {
+      if (topic == kMetadataTopic && raw_env == nullptr) {
         auto s = m.instantiate<std_msgs::String>();
         if (!s) continue;
         const YAML::Node meta = YAML::Load(s->data);
@@ -414,8 +419,13 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(StrCat("bag '", path, "': metadata is not valid YAML: ", e.what()));
   }
+  if (raw_env != nullptr) {
+    set.env = *raw_env;
+    have_meta = true;
+  }
   COPYCAT_CHECK_ARG(have_meta, "bag '", path, "': no ", kMetadataTopic,
-                    " message; not a copycat demonstration bag");
+                    " message; not a copycat demonstration bag (a plain `rosbag record` of the topics: "
+                    "copycat import-bag)");
   const copycat::sim::Env probe(set.env);
   const int np = probe.obs_dim(copycat::sim::ObsMode::kPositions),
             nf = probe.obs_dim(copycat::sim::ObsMode::kFull);
@@ -428,8 +438,17 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
       ++r.dropped_unfinished_episodes;
       continue;
     }
-    COPYCAT_CHECK_ARG(records.rbegin()->first + 1 == n, "bag '", path, "': episode ", episode,
-                      " has gaps: ", n, " steps but the last is step ", records.rbegin()->first);
+    if (raw_env != nullptr && records.begin()->first != 0) {
+      ++r.dropped_late_episodes;
+      continue;
+    }
+    if (records.rbegin()->first + 1 != n) {
+      uint32_t missing = 0;
+      while (records.count(missing)) ++missing;
+      throw InvalidArgument(StrCat("bag '", path, "': episode ", episode, " has gaps: step ", missing,
+                                   " is missing (", n, " steps, the last is step ", records.rbegin()->first,
+                                   "); a recording that drops messages needs larger queues (docs/ros.md)"));
+    }
     copycat::data::Episode ep;
     ep.positions.resize(np, n);
     ep.full.resize(nf, n);
@@ -450,8 +469,8 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
       const uint32_t ep_index = episode, step_index = t;  // (a lambda cannot capture structured bindings)
       auto finite = [&](const std::vector<double>& v, const char* topic) {
         for (size_t i = 0; i < v.size(); ++i) {
-          COPYCAT_CHECK_ARG(std::isfinite(v[i]), "bag '", path, "': ", topic, " of episode ", ep_index, " step ",
-                            step_index, " holds a non-finite value (", v[i], ") at element ", i);
+          COPYCAT_CHECK_ARG(std::isfinite(v[i]), "bag '", path, "': ", topic, " of episode ", ep_index,
+                            " step ", step_index, " holds a non-finite value (", v[i], ") at element ", i);
         }
       };
       finite(s.positions, "observation");

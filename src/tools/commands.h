@@ -13,6 +13,7 @@ int RunTrainExpert(const std::vector<std::string>& args);
 int RunEvaluate(const std::vector<std::string>& args);
 int RunImportExpert(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
+int RunImportBag(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
 int RunPipeline(const std::vector<std::string>& args);
 int RunExperiment(const std::vector<std::string>& args);

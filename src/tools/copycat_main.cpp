@@ -23,6 +23,8 @@ const Command kCommands[] = {
     {"import-expert", "turn an expert trained elsewhere (CS294 weights as YAML) into an expert checkpoint",
      &copycat::cli::RunImportExpert},
     {"record", "record expert demonstrations into a bag", &copycat::cli::RunRecord},
+    {"import-bag", "turn a `rosbag record` of the package's topics into a demonstration bag",
+     &copycat::cli::RunImportBag},
     {"train", "train an offline imitation method from a demonstration bag", &copycat::cli::RunTrain},
     {"pipeline", "record -> train -> evaluate on one robot, in-process; prints the comparison",
      &copycat::cli::RunPipeline},

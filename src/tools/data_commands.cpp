@@ -109,6 +109,47 @@ int TrainDagger(const Args& args, const data::DemoSet& demos) {
 
 }  // namespace
 
+int RunImportBag(const std::vector<std::string>& argv) {
+  Args args(
+      "import-bag",
+      "Turns a plain `rosbag record` of the package's topics (observation, full_state, action,\n"
+      "step_info, under any namespace) into a demonstration bag that `copycat train` takes.\n"
+      "Episodes the recording joined late or left early are dropped and counted; a step\n"
+      "missing inside an episode (a message the recording lost) is refused.",
+      {{"in", "the rosbag record bag", true, ""},
+       {"env", "robot the topics came from", true, ""},
+       {"protocol", "paper or gym: the protocol the sim ran", true, "paper"},
+       {"expert", "the expert that acted (provenance: its path and checksum go into the metadata)", true, ""},
+       {"out", "demonstration bag to write", true, "demos.bag"}});
+  if (!args.ParseOrPrintHelp(argv)) return 0;
+  COPYCAT_CHECK_ARG(args.Has("in") && args.Has("env"), "copycat import-bag: --in and --env are required");
+  sim::EnvOptions env;
+  env.robot = args.Get("env");
+  env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
+  env.clip_actions = true;
+  sim::Env probe(env);  // an unknown robot is named here
+  copycat_ros::BagReadReport report;
+  data::DemoSet set = copycat_ros::ReadDemoBag(args.Get("in"), &report, &env);
+  COPYCAT_CHECK_ARG(!set.episodes.empty(), "copycat import-bag: '", args.Get("in"),
+                    "' holds no complete episode (", report.dropped_unfinished_episodes, " unfinished, ",
+                    report.dropped_late_episodes, " joined late)");
+  if (args.Has("expert")) {
+    auto expert = rl::Expert::Load(args.Get("expert"));
+    COPYCAT_CHECK_ARG(expert->robot() == env.robot, "copycat import-bag: expert '", args.Get("expert"),
+                      "' is for '", expert->robot(), "', the topics for '", env.robot, "'");
+    set.expert_checksum = expert->checksum();
+    set.expert_path = args.Get("expert");
+  }
+  copycat_ros::WriteDemoBag(args.Get("out"), set);
+  std::cout << Format(
+      "imported %s: %zu episodes, %lld transitions (dropped %d unfinished, %d joined late; %lld "
+      "messages read) -> %s\n",
+      env.robot.c_str(), set.episodes.size(), static_cast<long long>(set.transitions()),
+      report.dropped_unfinished_episodes, report.dropped_late_episodes,
+      static_cast<long long>(report.messages), args.Get("out").c_str());
+  return 0;
+}
+
 int RunTrain(const std::vector<std::string>& argv) {
   Args args(
       "train",

@@ -3,23 +3,22 @@
 #include "copycat_ros/demo_bag.h"
 
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <topic_tools/shape_shifter.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iterator>
 #include <limits>
-#include <topic_tools/shape_shifter.h>
-
-#include <cstdio>
-#include <fstream>
 
 #include "copycat/common/check.h"
+#include "copycat_ros/conversions.h"
 
 namespace copycat_ros {
 namespace {
@@ -142,7 +141,7 @@ TEST(DemoBag, AFullDiskLeavesThePreviousBagUntouchedWithOneLineError) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status)) << "the writer died of a signal";
   EXPECT_EQ(WEXITSTATUS(status), 3) << "0: no error; 4: an unclear message; 5: another exception";
-  EXPECT_EQ(FileBytes(path), before);  // byte-identical
+  EXPECT_EQ(FileBytes(path), before);                     // byte-identical
   EXPECT_FALSE(std::ifstream(path + ".partial").good());  // and no fragment left
   std::remove(path.c_str());
 }
@@ -214,7 +213,8 @@ TEST(DemoBag, NonFiniteValuesAreRefusedNamingTopicEpisodeAndStep) {
     ReadDemoBag(path);
     FAIL() << "a NaN action was read";
   } catch (const copycat::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("action of episode 0 step 7 holds a non-finite value"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("action of episode 0 step 7 holds a non-finite value"),
+              std::string::npos)
         << e.what();
   }
   set = SmallSet(4);
@@ -249,6 +249,64 @@ TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
   ASSERT_EQ(back.episodes.size(), 1u);
   EXPECT_EQ(back.episodes[0].actions, set.episodes[0].actions);
   std::remove(path.c_str());
+}
+
+// A plain `rosbag record` of namespaced topics: no metadata, an episode joined late, one left
+// early; import keeps the complete ones exactly, and a lost message inside one is refused.
+void WriteRaw(rosbag::Bag& bag, uint32_t episode, const copycat::data::Episode& ep, int from, int to,
+              int skip = -1) {
+  for (int t = from; t < to; ++t) {
+    if (t == skip) continue;
+    const ros::Time stamp(1.0 + 0.002 * (episode * 1000 + t));
+    auto v = [](const Eigen::VectorXd& x) { return std::vector<double>(x.data(), x.data() + x.size()); };
+    bag.write("/sim/observation", stamp, ObservationMsg(episode, t, v(ep.positions.col(t)), stamp));
+    bag.write("/sim/full_state", stamp, FullStateMsg(episode, t, v(ep.full.col(t)), stamp));
+    bag.write("/sim/action", stamp, ActionMsg(episode, t, v(ep.actions.col(t)), stamp));
+    const bool last = t + 1 == ep.length();
+    bag.write(
+        "/sim/step_info", stamp,
+        StepInfoMsg(episode, t + 1, ep.rewards[t], last && ep.terminated, last && !ep.terminated, stamp));
+  }
+}
+
+TEST(DemoBag, ARosbagRecordOfTheTopicsImportsItsCompleteEpisodes) {
+  const DemoSet set = SmallSet(7);
+  ASSERT_GE(set.episodes.size(), 3u);
+  const std::string path = Temp("raw_record.bag");
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    WriteRaw(bag, 4, set.episodes[0], 10, set.episodes[0].length());  // joined late
+    WriteRaw(bag, 5, set.episodes[1], 0, set.episodes[1].length());
+    WriteRaw(bag, 6, set.episodes[2], 0, set.episodes[2].length());
+    WriteRaw(bag, 7, set.episodes[0], 0, 20);  // left early
+  }
+  EXPECT_THROW(ReadDemoBag(path), copycat::InvalidArgument);  // not a demonstration bag as it is
+  BagReadReport report;
+  const DemoSet back = ReadDemoBag(path, &report, &set.env);
+  EXPECT_EQ(report.dropped_late_episodes, 1);
+  EXPECT_EQ(report.dropped_unfinished_episodes, 1);
+  ASSERT_EQ(back.episodes.size(), 2u);
+  EXPECT_EQ(back.episodes[0].actions, set.episodes[1].actions);
+  EXPECT_EQ(back.episodes[1].positions, set.episodes[2].positions);
+  EXPECT_EQ(back.episodes[1].rewards, set.episodes[2].rewards);
+  EXPECT_EQ(back.env.robot, "hopper");
+  // Written as a demonstration bag, it reads back as one.
+  WriteDemoBag(Temp("imported.bag"), back);
+  EXPECT_EQ(ReadDemoBag(Temp("imported.bag")).episodes[1].actions, set.episodes[2].actions);
+
+  const std::string gap = Temp("raw_gap.bag");
+  {
+    rosbag::Bag bag(gap, rosbag::bagmode::Write);
+    WriteRaw(bag, 0, set.episodes[1], 0, set.episodes[1].length(), /*skip=*/5);
+  }
+  try {
+    ReadDemoBag(gap, nullptr, &set.env);
+    ADD_FAILURE() << "a gap was accepted";
+  } catch (const copycat::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("episode 0 has gaps: step 5 is missing"), std::string::npos)
+        << e.what();
+  }
+  for (const auto& p : {path, gap, Temp("imported.bag")}) std::remove(p.c_str());
 }
 
 TEST(DemoBag, AnotherMessageVersionIsNamedNotCalledMissing) {

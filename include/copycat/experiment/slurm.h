@@ -63,8 +63,6 @@ SlurmPlan PlanSlurm(const ExperimentOptions& options, const std::vector<CellStat
 
 // "D-HH:MM:SS", rounded up to the minute.
 std::string SlurmTimeLimit(double minutes);
-// One argument quoted for bash (single quotes).
-std::string ShellQuote(const std::string& arg);
 // The job id in `sbatch --parsable`'s output ("123" or "123;cluster"); throws if there is none.
 std::string ParseSbatchJobId(const std::string& output);
 

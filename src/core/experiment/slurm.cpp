@@ -7,6 +7,7 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 
 namespace copycat::experiment {
@@ -110,12 +111,6 @@ std::string SlurmTimeLimit(double minutes) {
   return Format("%lld-%02lld:%02lld:00", m / 1440, (m / 60) % 24, m % 60);
 }
 
-std::string ShellQuote(const std::string& arg) {
-  std::string out = "'";
-  for (char ch : arg) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
 std::string ParseSbatchJobId(const std::string& output) {
   std::string id;
   for (char ch : output) {
@@ -165,8 +160,8 @@ SlurmPlan PlanSlurm(const ExperimentOptions& o, const std::vector<CellStatus>& s
   if (!s.account.empty()) directives += "#SBATCH --account=" + s.account + "\n";
   if (!s.mem.empty()) directives += "#SBATCH --mem=" + s.mem + "\n";
   for (const auto& e : s.extra) directives += "#SBATCH " + e + "\n";
-  const std::string run = StrCat(ShellQuote(s.copycat), " experiment --config ", ShellQuote(s.config),
-                                 " --out ", ShellQuote(s.out), " --no-plot");
+  const std::string run = StrCat(QuoteCommand({s.copycat}), " experiment --config ", QuoteCommand({s.config}),
+                                 " --out ", QuoteCommand({s.out}), " --no-plot");
 
   std::string table;
   plan.cells_table = "task\tcell\trobot\tmethod\tseed\n";

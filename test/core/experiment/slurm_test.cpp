@@ -45,7 +45,6 @@ TEST(Slurm, TimeLimitsAndQuoting) {
   EXPECT_EQ(SlurmTimeLimit(90.2), "0-01:31:00");
   EXPECT_EQ(SlurmTimeLimit(1441), "1-00:01:00");
   EXPECT_THROW(SlurmTimeLimit(0), InvalidArgument);
-  EXPECT_EQ(ShellQuote("a b'c"), "'a b'\\''c'");
   EXPECT_EQ(ParseSbatchJobId("123\n"), "123");
   EXPECT_EQ(ParseSbatchJobId("77;cluster\n"), "77");
   EXPECT_THROW(ParseSbatchJobId("sbatch: error\n"), InvalidArgument);

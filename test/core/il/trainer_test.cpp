@@ -185,6 +185,19 @@ std::vector<std::string> CurveWithoutTimes(const std::string& path) {
   return lines;
 }
 
+// 200 small iterations, a report every 20, checkpoints kept from 120.
+TrainOptions ResumeOptions(const std::string& method) {
+  TrainOptions o;
+  o.method = method;
+  o.model.width = 16;
+  o.model.embedding = 4;
+  o.batch = 16;
+  o.iterations = 200;
+  o.report_every = 20;
+  o.keep_from = 120;
+  return o;
+}
+
 // Interrupted at N/2 and resumed, a run ends where the uninterrupted one ends, bit for bit:
 // every method, the two-stage one across its stage boundary included.
 TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
@@ -192,14 +205,7 @@ TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
   const std::string dir = ::testing::TempDir() + "/resume_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   for (const std::string method : {"bc_oh", "fca", "dropout_bc", "bc_oh_rnn", "fca_joint"}) {
-    TrainOptions o;
-    o.method = method;
-    o.model.width = 16;
-    o.model.embedding = 4;
-    o.batch = 16;
-    o.iterations = 200;
-    o.report_every = 20;
-    o.keep_from = 120;
+    const TrainOptions o = ResumeOptions(method);
     const std::string whole = dir + "/whole_" + method + ".ckpt", parts = dir + "/parts_" + method + ".ckpt";
     const TrainResult uninterrupted = Train(s, o, whole);
     // Stopped after the report at 100 (for fca: one report before its stage 2 starts at 101).
@@ -226,14 +232,7 @@ TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
     EXPECT_EQ(Bytes(TrainStatePath(parts)).size(), Bytes(TrainStatePath(whole)).size());
   }
   // A state is resumed only by the run that wrote it.
-  TrainOptions o;
-  o.method = "bc_oh";
-  o.model.width = 16;
-  o.model.embedding = 4;
-  o.batch = 16;
-  o.iterations = 200;
-  o.report_every = 20;
-  o.keep_from = 120;
+  TrainOptions o = ResumeOptions("bc_oh");
   o.seed = 5;
   EXPECT_THROW(Train(s, o, dir + "/whole_bc_oh.ckpt", nullptr, nullptr, true), InvalidArgument);
   EXPECT_THROW(Train(s, o, dir + "/never_trained.ckpt", nullptr, nullptr, true), InvalidArgument);

@@ -390,22 +390,21 @@ class SimNodeImpl : public SimNode {
     if (std::chrono::duration<double>(now - last_status_).count() >= status_period_s_) PublishStatus();
   }
 
+  // Every URDF link, the joints' virtual links included, so robot_description resolves on tf.
   void PublishTf(const ros::Time& stamp) {
-    const mjModel* m = env_->model();
-    const mjData* d = env_->data();
     std::vector<geometry_msgs::TransformStamped> tfs;
-    for (int b = 1; b < m->nbody; ++b) {
+    for (const sim::LinkPose& link : sim::UrdfLinkPoses(*env_->model(), *env_->data())) {
       geometry_msgs::TransformStamped t;
       t.header.stamp = stamp;
       t.header.frame_id = "world";
-      t.child_frame_id = sim::BodyFrameName(*m, b);
-      t.transform.translation.x = d->xpos[3 * b];
-      t.transform.translation.y = d->xpos[3 * b + 1];
-      t.transform.translation.z = d->xpos[3 * b + 2];
-      t.transform.rotation.w = d->xquat[4 * b];
-      t.transform.rotation.x = d->xquat[4 * b + 1];
-      t.transform.rotation.y = d->xquat[4 * b + 2];
-      t.transform.rotation.z = d->xquat[4 * b + 3];
+      t.child_frame_id = link.name;
+      t.transform.translation.x = link.pos[0];
+      t.transform.translation.y = link.pos[1];
+      t.transform.translation.z = link.pos[2];
+      t.transform.rotation.w = link.quat[0];
+      t.transform.rotation.x = link.quat[1];
+      t.transform.rotation.y = link.quat[2];
+      t.transform.rotation.z = link.quat[3];
       tfs.push_back(t);
     }
     tf_.sendTransform(tfs);
@@ -495,7 +494,7 @@ class SimNodeImpl : public SimNode {
 
   std::mutex mutex_;
   bool paused_ = false, have_action_ = false;
-  bool auto_episodes_ = true;   // false: episodes start only on ~reset (a client drives the run)
+  bool auto_episodes_ = true;    // false: episodes start only on ~reset (a client drives the run)
   bool episode_active_ = false;  // an episode is running (its observation is out)
   bool started_any_ = false;
   std::string action_source_;  // non-empty: only actions whose `source` is this are taken

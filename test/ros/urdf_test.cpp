@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "copycat/common/paths.h"
@@ -46,6 +49,94 @@ TEST_P(UrdfTest, ParsesAndMatchesTheModel) {
     ASSERT_TRUE(link->inertial != nullptr);
     EXPECT_NEAR(link->inertial->mass, m.body_mass[b], 1e-8);
   }
+}
+
+// A rigid transform for the URDF's forward kinematics.
+struct Frame {
+  double pos[3] = {0, 0, 0};
+  double quat[4] = {1, 0, 0, 0};
+};
+Frame Compose(const Frame& a, const Frame& b) {
+  Frame c;
+  mju_rotVecQuat(c.pos, b.pos, a.quat);
+  mju_addTo3(c.pos, a.pos);
+  mju_mulQuat(c.quat, a.quat, b.quat);
+  return c;
+}
+Frame FromPose(const urdf::Pose& p) {
+  Frame f;
+  f.pos[0] = p.position.x, f.pos[1] = p.position.y, f.pos[2] = p.position.z;
+  f.quat[0] = p.rotation.w, f.quat[1] = p.rotation.x, f.quat[2] = p.rotation.y, f.quat[3] = p.rotation.z;
+  return f;
+}
+
+// The URDF's own forward kinematics at a random state (joint values: MuJoCo's raw qpos) puts
+// every link where UrdfLinkPoses (sim_node's tf) says, bodies and virtual joint links alike.
+TEST_P(UrdfTest, EveryLinkOnTfWhereTheUrdfPutsIt) {
+  copycat::sim::EnvOptions options;
+  options.robot = GetParam();
+  copycat::sim::Env env(options);
+  env.Reset(7);
+  const mjModel& m = *env.model();
+  std::unique_ptr<mjData, void (*)(mjData*)> data(mj_makeData(&m), mj_deleteData);
+  mjData* d = data.get();
+  mju_copy(d->qpos, env.data()->qpos, m.nq);
+  // A state away from the reset one: every joint moved (free joints keep their qpos).
+  for (int j = 0; j < m.njnt; ++j) {
+    if (m.jnt_type[j] == mjJNT_HINGE || m.jnt_type[j] == mjJNT_SLIDE)
+      d->qpos[m.jnt_qposadr[j]] += 0.3 + 0.1 * j;
+  }
+  mj_kinematics(&m, d);
+  const auto poses = copycat::sim::UrdfLinkPoses(m, *d);
+  std::map<std::string, const copycat::sim::LinkPose*> by_name;
+  for (const auto& p : poses) by_name[p.name] = &p;
+
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(copycat::FindDataFile(env.spec().urdf_file));
+  ASSERT_TRUE(urdf != nullptr);
+  std::vector<urdf::LinkSharedPtr> links;
+  urdf->getLinks(links);
+  int checked = 0;
+  for (const auto& link : links) {
+    if (link->name == "world") continue;
+    const auto it = by_name.find(link->name);
+    ASSERT_NE(it, by_name.end()) << "link " << link->name << " is not on tf";
+    // Walk up to the world (or to a floating joint, whose child is the body's own pose).
+    std::vector<urdf::JointSharedPtr> chain;
+    Frame root;
+    for (urdf::LinkConstSharedPtr l = link; l->parent_joint != nullptr; l = l->getParent()) {
+      if (l->parent_joint->type == urdf::Joint::FLOATING) {
+        const auto base = by_name.at(l->name);
+        mju_copy3(root.pos, base->pos);
+        mju_copy4(root.quat, base->quat);
+        break;
+      }
+      chain.push_back(l->parent_joint);
+    }
+    Frame f = root;
+    for (auto j = chain.rbegin(); j != chain.rend(); ++j) {
+      f = Compose(f, FromPose((*j)->parent_to_joint_origin_transform));
+      if ((*j)->type == urdf::Joint::FIXED) continue;
+      const int id = mj_name2id(&m, mjOBJ_JOINT, (*j)->name.c_str());
+      ASSERT_GE(id, 0) << (*j)->name;
+      const double q = d->qpos[m.jnt_qposadr[id]];
+      const double axis[3] = {(*j)->axis.x, (*j)->axis.y, (*j)->axis.z};
+      Frame motion;
+      if ((*j)->type == urdf::Joint::PRISMATIC) {
+        mju_scl3(motion.pos, axis, q);
+      } else {
+        mju_axisAngle2Quat(motion.quat, axis, q);
+      }
+      f = Compose(f, motion);
+    }
+    const auto* tf = it->second;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(tf->pos[k], f.pos[k], 1e-9) << link->name << " pos " << k;
+    // q and -q are the same rotation.
+    const double dot =
+        tf->quat[0] * f.quat[0] + tf->quat[1] * f.quat[1] + tf->quat[2] * f.quat[2] + tf->quat[3] * f.quat[3];
+    EXPECT_NEAR(std::abs(dot), 1.0, 1e-9) << link->name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(poses.size()));  // and nothing on tf that the URDF lacks
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRobots, UrdfTest,

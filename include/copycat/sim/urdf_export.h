@@ -12,6 +12,7 @@
 #include <mujoco/mujoco.h>
 
 #include <string>
+#include <vector>
 
 namespace copycat::sim {
 
@@ -19,5 +20,16 @@ namespace copycat::sim {
 std::string BodyFrameName(const mjModel& m, int body);
 
 std::string ExportUrdf(const mjModel& m, const std::string& robot_name);
+
+// A frame of the URDF in the world: a body, or a joint's virtual link.
+struct LinkPose {
+  std::string name;
+  double pos[3];
+  double quat[4];  // w, x, y, z
+};
+// The world poses of every URDF link at the state in `d` (after mj_kinematics): each body's
+// (d.xpos/xquat) and each virtual link "<body>__<joint>" (the frame after that joint's motion,
+// at its anchor; a free joint's link is the body itself). What sim_node puts on tf.
+std::vector<LinkPose> UrdfLinkPoses(const mjModel& m, const mjData& d);
 
 }  // namespace copycat::sim

@@ -141,4 +141,59 @@ std::string ExportUrdf(const mjModel& m, const std::string& robot_name) {
   return out.str();
 }
 
+std::vector<LinkPose> UrdfLinkPoses(const mjModel& m, const mjData& d) {
+  std::vector<LinkPose> poses;
+  for (int b = 1; b < m.nbody; ++b) {
+    const std::string body = BodyFrameName(m, b);
+    // MuJoCo's kinematics, joint by joint: the frame starts at the body's model pose in its
+    // parent and moves with each joint (slides along, hinges about the anchor, by qpos - qpos0).
+    const int parent = m.body_parentid[b];
+    double pos[3], quat[4];
+    mju_rotVecQuat(pos, m.body_pos + 3 * b, d.xquat + 4 * parent);
+    mju_addTo3(pos, d.xpos + 3 * parent);
+    mju_mulQuat(quat, d.xquat + 4 * parent, m.body_quat + 4 * b);
+    for (int j = m.body_jntadr[b]; j < m.body_jntadr[b] + m.body_jntnum[b]; ++j) {
+      const char* jname = mj_id2name(&m, mjOBJ_JOINT, j);
+      LinkPose link;
+      link.name = body + "__" + (jname != nullptr ? jname : "joint" + std::to_string(j));
+      const int type = m.jnt_type[j];
+      if (type == mjJNT_FREE || type == mjJNT_BALL) {
+        mju_copy3(pos, d.xpos + 3 * b);  // the joint sets the body's pose itself
+        mju_copy4(quat, d.xquat + 4 * b);
+        mju_copy3(link.pos, pos);
+        mju_copy4(link.quat, quat);
+        poses.push_back(link);
+        continue;
+      }
+      double anchor[3], axis[3];
+      mju_rotVecQuat(anchor, m.jnt_pos + 3 * j, quat);
+      mju_addTo3(anchor, pos);
+      mju_rotVecQuat(axis, m.jnt_axis + 3 * j, quat);
+      const int adr = m.jnt_qposadr[j];
+      const double q = d.qpos[adr] - m.qpos0[adr];
+      if (type == mjJNT_SLIDE) {
+        mju_addToScl3(pos, axis, q);
+        mju_addToScl3(anchor, axis, q);
+      } else {  // hinge: rotate the frame about the anchor
+        double rot[4], offset[3], turned[3], q_new[4];
+        mju_axisAngle2Quat(rot, axis, q);
+        mju_sub3(offset, pos, anchor);
+        mju_rotVecQuat(turned, offset, rot);
+        mju_add3(pos, anchor, turned);
+        mju_mulQuat(q_new, rot, quat);
+        mju_copy4(quat, q_new);
+      }
+      mju_copy3(link.pos, anchor);
+      mju_copy4(link.quat, quat);
+      poses.push_back(link);
+    }
+    LinkPose self;
+    self.name = body;
+    mju_copy3(self.pos, d.xpos + 3 * b);
+    mju_copy4(self.quat, d.xquat + 4 * b);
+    poses.push_back(self);
+  }
+  return poses;
+}
+
 }  // namespace copycat::sim

@@ -34,13 +34,15 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(graph_tests ${PROJECT_SOURCE_DIR}/test/ros/record_graph.test
                     ${PROJECT_SOURCE_DIR}/test/ros/graph_test.cpp)
-  target_link_libraries(graph_tests copycat_ros ${catkin_LIBRARIES})
+  target_include_directories(graph_tests SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
+  target_link_libraries(graph_tests copycat_ros ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
   add_dependencies(graph_tests sim_node expert_node policy_node demo_recorder dagger_node copycat_nodelets)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/hot_swap.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client_seeds.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/dagger.test DEPENDENCIES graph_tests dagger_node)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/tf_links.test DEPENDENCIES graph_tests sim_node)
 endif()
 
 # The nodes: thin entry points over core and the glue above.

@@ -12,8 +12,11 @@
 #include <std_srvs/Trigger.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <topic_tools/shape_shifter.h>
 #include <unistd.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <cstdio>
 #include <ctime>
@@ -22,6 +25,7 @@
 #include <mutex>
 #include <set>
 
+#include "copycat/common/paths.h"
 #include "copycat/common/rng.h"
 #include "copycat/data/demonstrations.h"
 #include "copycat/il/dagger.h"
@@ -29,6 +33,7 @@
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
 #include "copycat_imitation/Action.h"
+#include "copycat_imitation/FullState.h"
 #include "copycat_imitation/LoadPolicy.h"
 #include "copycat_imitation/Observation.h"
 #include "copycat_imitation/QueryExpert.h"
@@ -216,7 +221,8 @@ TEST(RecordGraph, RecorderStoppedBySigintKeepsItsFinishedEpisodes) {
       const std::string topic = payload[1][i][0];
       for (int j = 0; j < payload[1][i][1].size(); ++j) {
         if (std::string(payload[1][i][1][j]) == "/sigint_recorder" &&
-            (topic == "/observation" || topic == "/full_state" || topic == "/action" || topic == "/step_info")) {
+            (topic == "/observation" || topic == "/full_state" || topic == "/action" ||
+             topic == "/step_info")) {
           ++topics;
         }
       }
@@ -507,6 +513,51 @@ TEST(DaggerGraph, TwoRoundsSwapThePolicyAndGrowTheDataByTheQueries) {
 }
 
 }  // namespace
+
+// Every link of the robot's URDF (bodies and the joints' virtual links) resolves on tf from
+// `world` at the stamp of the sim's first observation: robot_description can be shown as is.
+TEST(TfLinks, EveryUrdfLinkResolvesFromWorldAtTheFirstObservation) {
+  ros::NodeHandle nh;
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  std::mutex mutex;
+  ros::Time first;
+  const boost::function<void(const copycat_imitation::Observation::ConstPtr&)> on_observation =
+      [&](const copycat_imitation::Observation::ConstPtr& o) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first.isZero()) first = o->header.stamp;
+      };
+  const boost::function<void(const copycat_imitation::FullState::ConstPtr&)> on_full =
+      [](const copycat_imitation::FullState::ConstPtr&) {};
+  auto sub = nh.subscribe<copycat_imitation::Observation>("observation", 10, on_observation);
+  auto full = nh.subscribe<copycat_imitation::FullState>("full_state", 10, on_full);
+  // Lock-step starts once an action publisher is there too (none is sent: step 0 is enough).
+  ros::Publisher action = nh.advertise<copycat_imitation::Action>("action", 1);
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(60);
+  for (;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!first.isZero()) break;
+    }
+    ASSERT_LT(ros::WallTime::now(), until) << "no observation from the sim";
+    ros::WallDuration(0.05).sleep();
+  }
+  const std::string robot = Param("robot", "hopper");
+  const std::string path = copycat::FindDataFile("models/urdf/" + robot + ".urdf");
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(path);
+  ASSERT_TRUE(urdf != nullptr) << path;
+  std::vector<urdf::LinkSharedPtr> links;
+  urdf->getLinks(links);
+  int resolved = 0;
+  for (const auto& link : links) {
+    if (link->name == "world") continue;
+    std::string error;
+    EXPECT_TRUE(buffer.canTransform("world", link->name, first, ros::Duration(30), &error))
+        << link->name << ": " << error;
+    ++resolved;
+  }
+  EXPECT_GE(resolved, 7);  // hopper: 4 bodies and its 3 root-joint links at least
+}
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);

@@ -7,7 +7,7 @@
   <arg name="rate_hz" default="500" doc="control rate in realtime mode"/>
   <arg name="seed" default="0" doc="episode e is seeded MixSeed(seed, e)"/>
   <arg name="action_timeout_s" default="1.0" doc="lockstep: report a missing action after this long"/>
-  <arg name="publish_tf" default="true" doc="broadcast the bodies' world poses on tf"/>
+  <arg name="publish_tf" default="true" doc="broadcast every URDF link's world pose on tf (bodies and the joints' virtual links)"/>
   <arg name="publish_joint_states" default="true" doc="publish sensor_msgs/JointState on joint_states"/>
   <arg name="wait_for_subscribers" default="1" doc="start when observation+full_state have this many subscribers"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>

@@ -11,7 +11,8 @@
   <arg name="in_process" default="true"
        doc="sim and policy as nodelets in one manager (control_manager): the policy acts inside the simulator's publish, no socket in the loop; false: two processes over TCP"/>
   <arg name="start_paused" default="false" doc="start the simulator paused (the first observation waits for sim/pause false)"/>
-  <arg name="publish_tf" default="true" doc="broadcast the bodies' poses on tf"/>
+  <arg name="publish_tf" default="true" doc="broadcast every URDF link's pose on tf"/>
+  <arg name="clock" default="$(eval arg('mode') == 'lockstep')" doc="lockstep: the sim publishes /clock and the graph uses sim time (default in lockstep)"/>
   <arg name="publish_joint_states" default="true" doc="publish joint_states"/>
   <arg name="manager" value="$(eval 'control_manager' if str(in_process).lower() == 'true' else '')"/>
   <node if="$(arg in_process)" name="control_manager" pkg="nodelet" type="nodelet" args="manager" output="screen"/>
@@ -25,6 +26,7 @@
     <arg name="start_paused" value="$(arg start_paused)"/>
     <arg name="publish_tf" value="$(arg publish_tf)"/>
     <arg name="publish_joint_states" value="$(arg publish_joint_states)"/>
+    <arg name="clock" value="$(arg clock)"/>
   </include>
   <param name="policy/policy" value="$(arg policy)"/>
   <param name="policy/robot" value="$(arg robot)"/>

@@ -7,6 +7,7 @@
   <arg name="rate_hz" default="500" doc="control rate in realtime mode"/>
   <arg name="seed" default="0" doc="episode e is seeded MixSeed(seed, e)"/>
   <arg name="action_timeout_s" default="1.0" doc="lockstep: report a missing action after this long"/>
+  <arg name="clock" default="$(eval arg('mode') == 'lockstep')" doc="lockstep: publish /clock and set /use_sim_time for the graph (default in lockstep; a graph with several sims gives it to one of them at most)"/>
   <arg name="publish_tf" default="true" doc="broadcast every URDF link's world pose on tf (bodies and the joints' virtual links)"/>
   <arg name="publish_joint_states" default="true" doc="publish sensor_msgs/JointState on joint_states"/>
   <arg name="wait_for_subscribers" default="1" doc="start when observation+full_state have this many subscribers"/>
@@ -25,6 +26,8 @@
   <param name="sim/seed" value="$(arg seed)"/>
   <param name="sim/action_timeout_s" value="$(arg action_timeout_s)"/>
   <param name="sim/publish_tf" value="$(arg publish_tf)"/>
+  <param name="sim/publish_clock" value="$(arg clock)"/>
+  <param name="/use_sim_time" value="$(arg clock)"/>
   <param name="sim/publish_joint_states" value="$(arg publish_joint_states)"/>
   <param name="sim/wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
   <param name="sim/max_episodes" value="$(arg max_episodes)"/>

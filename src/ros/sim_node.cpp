@@ -104,6 +104,8 @@ class SimNodeImpl : public SimNode {
     publish_tf_ = p.Get("publish_tf", true);
     publish_joint_states_ = p.Get("publish_joint_states", true);
     publish_clock_ = p.Get("publish_clock", false);
+    COPYCAT_CHECK_ARG(!(realtime_ && publish_clock_),
+                      "~publish_clock needs ~mode lockstep (in real time the stamps are wall time)");
     paused_ = p.Get("start_paused", false);
     auto_episodes_ = p.Get("auto_episodes", true);
     action_source_ = p.Get<std::string>("action_source", "");
@@ -360,7 +362,10 @@ class SimNodeImpl : public SimNode {
     return true;
   }
 
+  // The stamp of everything published: in lock-step the simulated time (what /clock carries
+  // for use_sim_time), in real time the wall clock.
   ros::Time SimTime() const {
+    if (realtime_) return ros::Time::now();
     return ros::Time(static_cast<double>(status_.steps_total) * env_->timing().dt_s + 1e-9);
   }
 

@@ -515,7 +515,8 @@ TEST(DaggerGraph, TwoRoundsSwapThePolicyAndGrowTheDataByTheQueries) {
 }  // namespace
 
 // Every link of the robot's URDF (bodies and the joints' virtual links) resolves on tf from
-// `world` at the stamp of the sim's first observation: robot_description can be shown as is.
+// `world` at the stamp of the sim's first observation and at now(): robot_description can be
+// shown as is, in lock-step (sim time) and in real time (wall time).
 TEST(TfLinks, EveryUrdfLinkResolvesFromWorldAtTheFirstObservation) {
   ros::NodeHandle nh;
   tf2_ros::Buffer buffer;
@@ -557,6 +558,17 @@ TEST(TfLinks, EveryUrdfLinkResolvesFromWorldAtTheFirstObservation) {
     ++resolved;
   }
   EXPECT_GE(resolved, 7);  // hopper: 4 bodies and its 3 root-joint links at least
+  // And at ros::Time::now(): in lock-step the graph runs on the sim's /clock, in real time on
+  // the wall clock, and the stamps follow, so a lookup at now() neither extrapolates nor fails.
+  const bool lockstep = Param("mode", "lockstep") == "lockstep";
+  EXPECT_EQ(ros::Time::isSimTime(), lockstep);
+  if (lockstep) ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30)));
+  for (const auto& link : links) {
+    if (link->name == "world") continue;
+    std::string error;
+    EXPECT_TRUE(buffer.canTransform("world", link->name, ros::Time::now(), ros::Duration(30), &error))
+        << link->name << " at now(): " << error;
+  }
 }
 
 int main(int argc, char** argv) {

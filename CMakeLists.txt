@@ -63,7 +63,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES copycat_core copycat_ros
+  LIBRARIES copycat_core copycat_render copycat_ros
   CATKIN_DEPENDS geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3
@@ -139,13 +139,25 @@ target_compile_definitions(copycat_core PRIVATE
   COPYCAT_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"
   COPYCAT_VERSION="${copycat_imitation_VERSION}")
 
+# Rendering: ROS-free, but its own library so only what renders links EGL (headless OpenGL;
+# MuJoCo loads the GL entry points through it).
+find_library(EGL_LIBRARY EGL REQUIRED)
+find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
+add_library(copycat_render
+  src/core/render/offscreen_gl.cpp
+  src/core/render/rollout_renderer.cpp
+  src/core/render/video.cpp
+)
+target_include_directories(copycat_render SYSTEM PRIVATE ${EGL_INCLUDE_DIR})
+target_link_libraries(copycat_render PUBLIC copycat_core PRIVATE ${EGL_LIBRARY})
+
 # ROS glue and nodes: their own directory, the only one that sees catkin's include dirs.
 add_subdirectory(src/ros)
 
 # The `copycat` command (entry point: may use the ROS glue, e.g. for bags).
 add_subdirectory(src/tools)
 
-install(TARGETS copycat_core copycat_ros
+install(TARGETS copycat_core copycat_render copycat_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -214,6 +226,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(cli_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>"
                                               COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_tests copycat)
+
+  # Headless rendering (EGL on Mesa's llvmpipe without a GPU), ffmpeg and `copycat render`.
+  catkin_add_gtest(render_tests test/gtest_main.cpp test/core/render/render_test.cpp)
+  target_link_libraries(render_tests copycat_render)
+  target_compile_definitions(render_tests PRIVATE COPYCAT_CLI="$<TARGET_FILE:copycat>"
+                                                 COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(render_tests copycat)
 
   # The grid on a real single-node Slurm (scripts/slurm_local.sh; needs root) and in shards.
   catkin_add_gtest(slurm_tests test/gtest_main.cpp test/slurm/slurm_grid_test.cpp TIMEOUT 1200)

@@ -33,6 +33,8 @@
   <depend>urdfdom</depend>
   <depend>mujoco</depend>
   <depend>zlib</depend>
+  <!-- src/core/render: MuJoCo's renderer on a headless EGL context (Mesa's llvmpipe without a GPU) -->
+  <depend>libegl-dev</depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>roslaunch</exec_depend>
@@ -45,6 +47,11 @@
   <!-- bench/torch_peer.py, the PyTorch side of `copycat bench nn` -->
   <exec_depend>python3-torch</exec_depend>
   <exec_depend>openblas</exec_depend>
+  <!-- `copycat render`: the MP4 encoder -->
+  <exec_depend>ffmpeg</exec_depend>
+  <!-- launch/view.launch -->
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
@@ -54,6 +61,8 @@
   <test_depend>catkin_lint</test_depend>
   <!-- test/slurm: a single-node Slurm (scripts/slurm_local.sh) -->
   <test_depend>slurm</test_depend>
+  <!-- test/ros/view: RViz on a virtual X server -->
+  <test_depend>xvfb</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -9,6 +9,7 @@ add_executable(copycat
   data_commands.cpp
   envs_command.cpp
   experiment_command.cpp
+  render_command.cpp
   slurm_launcher.cpp
   expert_commands.cpp
   ${PROJECT_SOURCE_DIR}/bench/env_bench.cpp
@@ -18,5 +19,5 @@ add_executable(copycat
   ${PROJECT_SOURCE_DIR}/bench/trpo_bench.cpp
 )
 target_include_directories(copycat PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench)
-target_link_libraries(copycat PRIVATE copycat_core copycat_ros ${catkin_LIBRARIES})
+target_link_libraries(copycat PRIVATE copycat_core copycat_render copycat_ros ${catkin_LIBRARIES})
 add_dependencies(copycat ${PROJECT_NAME}_generate_messages_cpp)

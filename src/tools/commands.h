@@ -17,5 +17,6 @@ int RunImportBag(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
 int RunPipeline(const std::vector<std::string>& args);
 int RunExperiment(const std::vector<std::string>& args);
+int RunRender(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

@@ -31,6 +31,7 @@ const Command kCommands[] = {
     {"experiment", "a robot x method x seed grid: train, evaluate, tables (resumable)",
      &copycat::cli::RunExperiment},
     {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
+    {"render", "tiled MP4 (or PNG frames) of policies' rollouts, headless", &copycat::cli::RunRender},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };
 

@@ -78,6 +78,10 @@ double EqualSamplePredictability(const AveragedEvaluation& averaged, uint64_t ev
 double EqualSamplePredictability(const Evaluation& evaluation, const std::string& path, uint64_t eval_seed,
                                  int epochs, uint64_t seed);
 
+// The robot a checkpoint acts on, and its kind ("expert/trpo" or "policy/<method>"). Throws
+// InvalidArgument for a checkpoint of another kind (naming it).
+std::string CheckpointRobot(const std::string& path, std::string* kind = nullptr);
+
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);
 

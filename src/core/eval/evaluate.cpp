@@ -101,19 +101,20 @@ std::unique_ptr<Actor> MakeActor(const std::string& path) {
                                "'; expected an expert (expert/trpo) or an imitation policy (policy/*)"));
 }
 
+std::string CheckpointRobot(const std::string& path, std::string* kind) {
+  const nn::Checkpoint c = nn::Checkpoint::Load(path);
+  if (kind != nullptr) *kind = c.kind;
+  if (c.kind == "expert/trpo") return rl::Expert::Load(path)->robot();
+  COPYCAT_CHECK_ARG(c.kind.rfind("policy/", 0) == 0, "checkpoint '", path, "' holds '", c.kind,
+                    "'; expected an expert (expert/trpo) or an imitation policy (policy/*)");
+  return il::Policy::FromCheckpoint(c)->info().robot;
+}
+
 Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, int episodes, uint64_t seed,
                               int threads, bool record_actions, Progress* progress) {
   COPYCAT_CHECK_ARG(episodes >= 1, "evaluate: episodes is ", episodes, "; expected >= 1");
-  const nn::Checkpoint c = nn::Checkpoint::Load(path);
   Evaluation ev;
-  ev.kind = c.kind;
-  if (c.kind == "expert/trpo") {
-    ev.robot = rl::Expert::Load(path)->robot();
-  } else {
-    COPYCAT_CHECK_ARG(c.kind.rfind("policy/", 0) == 0, "checkpoint '", path, "' holds '", c.kind,
-                      "'; expected an expert (expert/trpo) or an imitation policy (policy/*)");
-    ev.robot = il::Policy::FromCheckpoint(c)->info().robot;
-  }
+  ev.robot = CheckpointRobot(path, &ev.kind);
   sim::EnvOptions env;
   env.robot = ev.robot;
   env.protocol = protocol;

@@ -9,6 +9,7 @@
   <arg name="action_timeout_s" default="1.0" doc="lockstep: report a missing action after this long"/>
   <arg name="clock" default="$(eval arg('mode') == 'lockstep')" doc="lockstep: publish /clock and set /use_sim_time for the graph (default in lockstep; a graph with several sims gives it to one of them at most)"/>
   <arg name="publish_tf" default="true" doc="broadcast every URDF link's world pose on tf (bodies and the joints' virtual links)"/>
+  <arg name="tf_links" default="all" doc="all: every URDF link from world; floating: only the links after a free joint (robot_state_publisher on joint_states does the rest, as in view.launch)"/>
   <arg name="publish_joint_states" default="true" doc="publish sensor_msgs/JointState on joint_states"/>
   <arg name="wait_for_subscribers" default="1" doc="start when observation+full_state have this many subscribers"/>
   <arg name="max_episodes" default="0" doc="stop after this many episodes (0: never)"/>
@@ -26,6 +27,7 @@
   <param name="sim/seed" value="$(arg seed)"/>
   <param name="sim/action_timeout_s" value="$(arg action_timeout_s)"/>
   <param name="sim/publish_tf" value="$(arg publish_tf)"/>
+  <param name="sim/tf_links" value="$(arg tf_links)"/>
   <param name="sim/publish_clock" value="$(arg clock)"/>
   <param name="/use_sim_time" value="$(arg clock)"/>
   <param name="sim/publish_joint_states" value="$(arg publish_joint_states)"/>

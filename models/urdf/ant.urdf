@@ -8,6 +8,11 @@
       <mass value="0.327249235"/>
       <inertia ixx="0.00818123087" ixy="0" ixz="0" iyy="0.00818123087" iyz="0" izz="0.00818123087"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.25"/></geometry>
+      <material name="torso_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="torso__root"/>
   <joint name="root" type="floating">
@@ -26,6 +31,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="0.1 0.1 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="aux_1_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.2 0.2 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_1_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_1_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <joint name="front_left_leg__fixed" type="fixed">
     <parent link="torso"/>
@@ -38,6 +58,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="0.1 0.1 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="left_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.2 0.2 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="left_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="left_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="aux_1__hip_1"/>
   <joint name="hip_1" type="revolute">
@@ -58,6 +93,21 @@
       <mass value="0.0675922045"/>
       <inertia ixx="0.00267479066" ixy="0" ixz="0" iyy="0.00267479066" iyz="0" izz="0.000209432141"/>
     </inertial>
+    <visual>
+      <origin xyz="0.2 0.2 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.565685425"/></geometry>
+      <material name="left_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.4 0.4 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="left_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 -0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="left_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="body4__ankle_1"/>
   <joint name="ankle_1" type="revolute">
@@ -78,6 +128,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.1 0.1 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="aux_2_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.2 0.2 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_2_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_2_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <joint name="front_right_leg__fixed" type="fixed">
     <parent link="torso"/>
@@ -90,6 +155,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.1 0.1 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="right_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.2 0.2 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="right_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="right_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="aux_2__hip_2"/>
   <joint name="hip_2" type="revolute">
@@ -110,6 +190,21 @@
       <mass value="0.0675922045"/>
       <inertia ixx="0.00267479066" ixy="0" ixz="0" iyy="0.00267479066" iyz="0" izz="0.000209432141"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.2 0.2 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.565685425"/></geometry>
+      <material name="right_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.4 0.4 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="right_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="right_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="body7__ankle_2"/>
   <joint name="ankle_2" type="revolute">
@@ -130,6 +225,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.1 -0.1 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="aux_3_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.2 -0.2 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_3_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_3_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <joint name="back_leg__fixed" type="fixed">
     <parent link="torso"/>
@@ -142,6 +252,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.1 -0.1 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="back_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.2 -0.2 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="back_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="back_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="aux_3__hip_3"/>
   <joint name="hip_3" type="revolute">
@@ -162,6 +287,21 @@
       <mass value="0.0675922045"/>
       <inertia ixx="0.00267479066" ixy="0" ixz="0" iyy="0.00267479066" iyz="0" izz="0.000209432141"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.2 -0.2 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.565685425"/></geometry>
+      <material name="third_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.4 -0.4 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="third_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-1.57079633 0.785398163 -0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="third_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="body10__ankle_3"/>
   <joint name="ankle_3" type="revolute">
@@ -182,6 +322,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="0.1 -0.1 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="aux_4_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.2 -0.2 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_4_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="aux_4_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <joint name="right_back_leg__fixed" type="fixed">
     <parent link="torso"/>
@@ -194,6 +349,21 @@
       <mass value="0.0391577537"/>
       <inertia ixx="0.000567966083" ixy="0" ixz="0" iyy="0.000567966083" iyz="0" izz="0.000118441898"/>
     </inertial>
+    <visual>
+      <origin xyz="0.1 -0.1 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.282842712"/></geometry>
+      <material name="rightback_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.2 -0.2 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="rightback_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="rightback_leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="aux_4__hip_4"/>
   <joint name="hip_4" type="revolute">
@@ -214,6 +384,21 @@
       <mass value="0.0675922045"/>
       <inertia ixx="0.00267479066" ixy="0" ixz="0" iyy="0.00267479066" iyz="0" izz="0.000209432141"/>
     </inertial>
+    <visual>
+      <origin xyz="0.2 -0.2 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><cylinder radius="0.08" length="0.565685425"/></geometry>
+      <material name="fourth_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.4 -0.4 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="fourth_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-1.57079633 -0.785398163 0.785398163"/>
+      <geometry><sphere radius="0.08"/></geometry>
+      <material name="fourth_ankle_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="body13__ankle_4"/>
   <joint name="ankle_4" type="revolute">

@@ -8,6 +8,36 @@
       <mass value="6.25020921"/>
       <inertia ixx="0.897117688" ixy="0" ixz="0" iyy="0.885655452" iyz="0" izz="0.0179609234"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 -1.57079633 0"/>
+      <geometry><cylinder radius="0.046" length="1"/></geometry>
+      <material name="torso"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.5 0 0" rpy="0 -1.57079633 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="torso"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.5 0 0" rpy="0 -1.57079633 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="torso"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.6 0 0.1" rpy="0 0.87 0"/>
+      <geometry><cylinder radius="0.046" length="0.3"/></geometry>
+      <material name="head"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.485350659 0 0.00327601791" rpy="0 0.87 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="head"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.714649341 0 0.196723982" rpy="0 0.87 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="head"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="torso__rootx"/>
   <joint name="rootx" type="prismatic">
@@ -43,6 +73,21 @@
       <mass value="1.54351464"/>
       <inertia ixx="0.0168443396" ixy="0" ixz="0" iyy="0.0168443396" iyz="0" izz="0.00157602159"/>
     </inertial>
+    <visual>
+      <origin xyz="0.1 0 -0.13" rpy="3.14159265 0.658407346 3.14159265"/>
+      <geometry><cylinder radius="0.046" length="0.29"/></geometry>
+      <material name="bthigh"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0112806058 0 -0.0153096818" rpy="3.14159265 0.658407346 3.14159265"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="bthigh"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.188719394 0 -0.244690318" rpy="3.14159265 0.658407346 3.14159265"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="bthigh"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="bthigh__bthigh"/>
   <joint name="bthigh" type="revolute">
@@ -63,6 +108,21 @@
       <mass value="1.5874477"/>
       <inertia ixx="0.0182674191" ixy="0" ixz="0" iyy="0.0182674191" iyz="0" izz="0.00162250276"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.14 0 -0.07" rpy="3.14159265 -1.11159265 3.14159265"/>
+      <geometry><cylinder radius="0.046" length="0.3"/></geometry>
+      <material name="bshin"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.00553913883 0 -0.00351483765" rpy="3.14159265 -1.11159265 3.14159265"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="bshin"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.274460861 0 -0.136485162" rpy="3.14159265 -1.11159265 3.14159265"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="bshin"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
   </link>
   <link name="bshin__bshin"/>
   <joint name="bshin" type="revolute">
@@ -83,6 +143,21 @@
       <mass value="1.09539749"/>
       <inertia ixx="0.00635242326" ixy="0" ixz="0" iyy="0.00635242326" iyz="0" izz="0.00110191364"/>
     </inertial>
+    <visual>
+      <origin xyz="0.03 0 -0.097" rpy="0 -0.27 0"/>
+      <geometry><cylinder radius="0.046" length="0.188"/></geometry>
+      <material name="bfoot"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.055072755 0 -0.187594464" rpy="0 -0.27 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="bfoot"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.00492724495 0 -0.00640553574" rpy="0 -0.27 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="bfoot"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
   </link>
   <link name="bfoot__bfoot"/>
   <joint name="bfoot" type="revolute">
@@ -103,6 +178,21 @@
       <mass value="1.43807531"/>
       <inertia ixx="0.0137396433" ixy="0" ixz="0" iyy="0.0137396433" iyz="0" izz="0.00146446678"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.07 0 -0.12" rpy="0 0.52 0"/>
+      <geometry><cylinder radius="0.046" length="0.266"/></geometry>
+      <material name="fthigh"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.136085058 0 -0.235419951" rpy="0 0.52 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="fthigh"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.00391494167 0 -0.0045800491" rpy="0 0.52 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="fthigh"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="fthigh__fthigh"/>
   <joint name="fthigh" type="revolute">
@@ -123,6 +213,21 @@
       <mass value="1.20083682"/>
       <inertia ixx="0.00822210862" ixy="0" ixz="0" iyy="0.00822210862" iyz="0" izz="0.00121346845"/>
     </inertial>
+    <visual>
+      <origin xyz="0.065 0 -0.09" rpy="0 -0.6 0"/>
+      <geometry><cylinder radius="0.046" length="0.212"/></geometry>
+      <material name="fshin"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.124852102 0 -0.177485575" rpy="0 -0.6 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="fshin"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.00514789782 0 -0.00251442482" rpy="0 -0.6 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="fshin"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
   </link>
   <link name="fshin__fshin"/>
   <joint name="fshin" type="revolute">
@@ -143,6 +248,21 @@
       <mass value="0.884518828"/>
       <inertia ixx="0.00352910946" ixy="0" ixz="0" iyy="0.00352910946" iyz="0" izz="0.000878804017"/>
     </inertial>
+    <visual>
+      <origin xyz="0.045 0 -0.07" rpy="0 -0.6 0"/>
+      <geometry><cylinder radius="0.046" length="0.14"/></geometry>
+      <material name="ffoot"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0845249731 0 -0.127773493" rpy="0 -0.6 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="ffoot"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.00547502686 0 -0.012226507" rpy="0 -0.6 0"/>
+      <geometry><sphere radius="0.046"/></geometry>
+      <material name="ffoot"><color rgba="0.9 0.6 0.6 1"/></material>
+    </visual>
   </link>
   <link name="ffoot__ffoot"/>
   <joint name="ffoot" type="revolute">

@@ -8,6 +8,21 @@
       <mass value="3.66519143"/>
       <inertia ixx="0.0692459381" ixy="0" ixz="0" iyy="0.0692459381" iyz="0" izz="0.00445058959"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.05" length="0.4"/></geometry>
+      <material name="torso_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05"/></geometry>
+      <material name="torso_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.2" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05"/></geometry>
+      <material name="torso_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="torso__rootx"/>
   <joint name="rootx" type="prismatic">
@@ -43,6 +58,21 @@
       <mass value="4.05789051"/>
       <inertia ixx="0.0932987568" ixy="0" ixz="0" iyy="0.0932987568" iyz="0" izz="0.00494146344"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.05" length="0.45"/></geometry>
+      <material name="thigh_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.45" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05"/></geometry>
+      <material name="thigh_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05"/></geometry>
+      <material name="thigh_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="thigh__thigh_joint"/>
   <joint name="thigh_joint" type="revolute">
@@ -63,6 +93,21 @@
       <mass value="2.7813567"/>
       <inertia ixx="0.0723025402" ixy="0" ixz="0" iyy="0.0723025402" iyz="0" izz="0.00218219215"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.5"/></geometry>
+      <material name="leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.25" rpy="0 0 0"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.25" rpy="0 0 0"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="leg_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="leg__leg_joint"/>
   <joint name="leg_joint" type="revolute">
@@ -83,6 +128,21 @@
       <mass value="5.31557477"/>
       <inertia ixx="0.103523081" ixy="0" ixz="0" iyy="0.103523081" iyz="0" izz="0.00924231426"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.065 0 0.1" rpy="0 -1.57079633 0"/>
+      <geometry><cylinder radius="0.06" length="0.39"/></geometry>
+      <material name="foot_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.13 0 0.1" rpy="0 -1.57079633 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="foot_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.26 0 0.1" rpy="0 -1.57079633 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="foot_geom"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="foot__foot_joint"/>
   <joint name="foot_joint" type="revolute">

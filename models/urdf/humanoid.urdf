@@ -8,6 +8,41 @@
       <mass value="8.90746237"/>
       <inertia ixx="0.173241525" ixy="0" ixz="0" iyy="0.154010141" iyz="0" izz="0.0411191549"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.14"/></geometry>
+      <material name="torso1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.07 0" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.07"/></geometry>
+      <material name="torso1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.07 0" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.07"/></geometry>
+      <material name="torso1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.19" rpy="0 0 0"/>
+      <geometry><sphere radius="0.09"/></geometry>
+      <material name="head"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.01 0 -0.12" rpy="1.57079633 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.12"/></geometry>
+      <material name="uwaist"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.01 0.06 -0.12" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="uwaist"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.01 -0.06 -0.12" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="uwaist"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="torso__root"/>
   <joint name="root" type="floating">
@@ -26,6 +61,21 @@
       <mass value="2.26194671"/>
       <inertia ixx="0.00985303987" ixy="0" ixz="0" iyy="0.00985303987" iyz="0" izz="0.00374578375"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.57079633 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.12"/></geometry>
+      <material name="lwaist"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.06 0" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="lwaist"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.06 0" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="lwaist"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="lwaist__abdomen_z"/>
   <joint name="abdomen_z" type="revolute">
@@ -54,6 +104,21 @@
       <mass value="6.61619413"/>
       <inertia ixx="0.0523179792" ixy="0" ixz="0" iyy="0.0523179792" iyz="0" izz="0.0243221475"/>
     </inertial>
+    <visual>
+      <origin xyz="-0.02 0 0" rpy="1.57079633 0 0"/>
+      <geometry><cylinder radius="0.09" length="0.14"/></geometry>
+      <material name="butt"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.02 0.07 0" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.09"/></geometry>
+      <material name="butt"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.02 -0.07 0" rpy="1.57079633 0 0"/>
+      <geometry><sphere radius="0.09"/></geometry>
+      <material name="butt"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="pelvis__abdomen_x"/>
   <joint name="abdomen_x" type="revolute">
@@ -74,6 +139,21 @@
       <mass value="4.75175093"/>
       <inertia ixx="0.0749516539" ixy="0" ixz="0" iyy="0.0749516539" iyz="0" izz="0.00822743135"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0.005 -0.17" rpy="0.0294032882 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.340147027"/></geometry>
+      <material name="right_thigh1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.01 -0.34" rpy="0.0294032882 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="right_thigh1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.0294032882 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="right_thigh1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="right_thigh__right_hip_x"/>
   <joint name="right_hip_x" type="revolute">
@@ -110,6 +190,21 @@
       <mass value="2.75569617"/>
       <inertia ixx="0.0326080155" ixy="0" ixz="0" iyy="0.0326080155" iyz="0" izz="0.00318989029"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.15" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.049" length="0.3"/></geometry>
+      <material name="right_shin1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.3" rpy="0 0 0"/>
+      <geometry><sphere radius="0.049"/></geometry>
+      <material name="right_shin1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.049"/></geometry>
+      <material name="right_shin1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="right_shin__right_knee"/>
   <joint name="right_knee" type="revolute">
@@ -130,6 +225,11 @@
       <mass value="1.76714587"/>
       <inertia ixx="0.0039760782" ixy="0" ixz="0" iyy="0.0039760782" iyz="0" izz="0.0039760782"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.075"/></geometry>
+      <material name="right_foot"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <joint name="right_foot__fixed" type="fixed">
     <parent link="right_shin"/>
@@ -142,6 +242,21 @@
       <mass value="4.75175093"/>
       <inertia ixx="0.0749516539" ixy="0" ixz="0" iyy="0.0749516539" iyz="0" izz="0.00822743135"/>
     </inertial>
+    <visual>
+      <origin xyz="0 -0.005 -0.17" rpy="-0.0294032882 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.340147027"/></geometry>
+      <material name="left_thigh1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.01 -0.34" rpy="-0.0294032882 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="left_thigh1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-0.0294032882 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="left_thigh1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="left_thigh__left_hip_x"/>
   <joint name="left_hip_x" type="revolute">
@@ -178,6 +293,21 @@
       <mass value="2.75569617"/>
       <inertia ixx="0.0326080155" ixy="0" ixz="0" iyy="0.0326080155" iyz="0" izz="0.00318989029"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.15" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.049" length="0.3"/></geometry>
+      <material name="left_shin1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.3" rpy="0 0 0"/>
+      <geometry><sphere radius="0.049"/></geometry>
+      <material name="left_shin1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.049"/></geometry>
+      <material name="left_shin1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="left_shin__left_knee"/>
   <joint name="left_knee" type="revolute">
@@ -198,6 +328,11 @@
       <mass value="1.76714587"/>
       <inertia ixx="0.0039760782" ixy="0" ixz="0" iyy="0.0039760782" iyz="0" izz="0.0039760782"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.075"/></geometry>
+      <material name="left_foot"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <joint name="left_foot__fixed" type="fixed">
     <parent link="left_shin"/>
@@ -210,6 +345,21 @@
       <mass value="1.66108048"/>
       <inertia ixx="0.0159055424" ixy="0" ixz="0" iyy="0.0159055424" iyz="0" izz="0.00128597118"/>
     </inertial>
+    <visual>
+      <origin xyz="0.08 -0.08 -0.08" rpy="-0.785398163 -0.615479709 0.261799388"/>
+      <geometry><cylinder radius="0.04" length="0.277128129"/></geometry>
+      <material name="right_uarm1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.16 -0.16 -0.16" rpy="-0.785398163 -0.615479709 0.261799388"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="right_uarm1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="-0.785398163 -0.615479709 0.261799388"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="right_uarm1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="right_upper_arm__right_shoulder1"/>
   <joint name="right_shoulder1" type="revolute">
@@ -238,6 +388,26 @@
       <mass value="1.22954019"/>
       <inertia ixx="0.0136672283" ixy="0" ixz="0" iyy="0.0136672283" iyz="0" izz="0.000621561082"/>
     </inertial>
+    <visual>
+      <origin xyz="0.09 0.09 0.09" rpy="2.35619449 -0.615479709 -1.30899694"/>
+      <geometry><cylinder radius="0.031" length="0.277128129"/></geometry>
+      <material name="right_larm"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.17 0.17 0.17" rpy="2.35619449 -0.615479709 -1.30899694"/>
+      <geometry><sphere radius="0.031"/></geometry>
+      <material name="right_larm"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.01 0.01 0.01" rpy="2.35619449 -0.615479709 -1.30899694"/>
+      <geometry><sphere radius="0.031"/></geometry>
+      <material name="right_larm"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.18 0.18 0.18" rpy="0 0 0"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="right_hand"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="right_lower_arm__right_elbow"/>
   <joint name="right_elbow" type="revolute">
@@ -258,6 +428,21 @@
       <mass value="1.66108048"/>
       <inertia ixx="0.0159055424" ixy="0" ixz="0" iyy="0.0159055424" iyz="0" izz="0.00128597118"/>
     </inertial>
+    <visual>
+      <origin xyz="0.08 0.08 -0.08" rpy="0.785398163 -0.615479709 -0.261799388"/>
+      <geometry><cylinder radius="0.04" length="0.277128129"/></geometry>
+      <material name="left_uarm1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.16 0.16 -0.16" rpy="0.785398163 -0.615479709 -0.261799388"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="left_uarm1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.785398163 -0.615479709 -0.261799388"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="left_uarm1"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="left_upper_arm__left_shoulder1"/>
   <joint name="left_shoulder1" type="revolute">
@@ -286,6 +471,26 @@
       <mass value="1.22954019"/>
       <inertia ixx="0.0136672283" ixy="0" ixz="0" iyy="0.0136672283" iyz="0" izz="0.000621561082"/>
     </inertial>
+    <visual>
+      <origin xyz="0.09 -0.09 0.09" rpy="-2.35619449 -0.615479709 1.30899694"/>
+      <geometry><cylinder radius="0.031" length="0.277128129"/></geometry>
+      <material name="left_larm"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.17 -0.17 0.17" rpy="-2.35619449 -0.615479709 1.30899694"/>
+      <geometry><sphere radius="0.031"/></geometry>
+      <material name="left_larm"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.01 -0.01 0.01" rpy="-2.35619449 -0.615479709 1.30899694"/>
+      <geometry><sphere radius="0.031"/></geometry>
+      <material name="left_larm"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.18 -0.18 0.18" rpy="0 0 0"/>
+      <geometry><sphere radius="0.04"/></geometry>
+      <material name="left_hand"><color rgba="0.8 0.6 0.4 1"/></material>
+    </visual>
   </link>
   <link name="left_lower_arm__left_elbow"/>
   <joint name="left_elbow" type="revolute">

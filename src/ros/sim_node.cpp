@@ -102,6 +102,11 @@ class SimNodeImpl : public SimNode {
     timeout_s_ = p.Get("action_timeout_s", 1.0);
     seed_ = static_cast<uint64_t>(p.Get("seed", 0));
     publish_tf_ = p.Get("publish_tf", true);
+    const std::string tf_links = p.Get<std::string>("tf_links", "all");
+    COPYCAT_CHECK_ARG(tf_links == "all" || tf_links == "floating", "~tf_links is '", tf_links,
+                      "'; expected all (every URDF link from world) or floating (only the links after a free "
+                      "joint, for robot_state_publisher to do the rest)");
+    tf_floating_only_ = tf_links == "floating";
     publish_joint_states_ = p.Get("publish_joint_states", true);
     publish_clock_ = p.Get("publish_clock", false);
     COPYCAT_CHECK_ARG(!(realtime_ && publish_clock_),
@@ -395,13 +400,23 @@ class SimNodeImpl : public SimNode {
     if (std::chrono::duration<double>(now - last_status_).count() >= status_period_s_) PublishStatus();
   }
 
-  // Every URDF link, the joints' virtual links included, so robot_description resolves on tf.
+  // Every URDF link from world, the joints' virtual links included, so robot_description
+  // resolves on tf; or (~tf_links floating) only the links robot_state_publisher cannot make.
   void PublishTf(const ros::Time& stamp) {
+    std::vector<sim::ParentedPose> poses;
+    if (tf_floating_only_) {
+      poses = sim::FloatingLinkPoses(*env_->model(), *env_->data());
+      if (poses.empty()) return;
+    } else {
+      for (const sim::LinkPose& link : sim::UrdfLinkPoses(*env_->model(), *env_->data())) {
+        poses.push_back({"world", link});
+      }
+    }
     std::vector<geometry_msgs::TransformStamped> tfs;
-    for (const sim::LinkPose& link : sim::UrdfLinkPoses(*env_->model(), *env_->data())) {
+    for (const auto& [parent, link] : poses) {
       geometry_msgs::TransformStamped t;
       t.header.stamp = stamp;
-      t.header.frame_id = "world";
+      t.header.frame_id = parent;
       t.child_frame_id = link.name;
       t.transform.translation.x = link.pos[0];
       t.transform.translation.y = link.pos[1];
@@ -489,6 +504,7 @@ class SimNodeImpl : public SimNode {
   ros::NodeHandle pnh_;
   std::unique_ptr<sim::Env> env_;
   int nu_ = 0;
+  bool tf_floating_only_ = false;
   bool realtime_ = false, publish_tf_ = true, publish_joint_states_ = true, publish_clock_ = false;
   double rate_hz_ = 500, timeout_s_ = 1, status_period_s_ = 0.1;
   uint64_t seed_ = 0;

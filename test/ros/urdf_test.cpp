@@ -139,6 +139,60 @@ TEST_P(UrdfTest, EveryLinkOnTfWhereTheUrdfPutsIt) {
   EXPECT_EQ(checked, static_cast<int>(poses.size()));  // and nothing on tf that the URDF lacks
 }
 
+// Every geom RViz can draw has a visual on its body's link, where MuJoCo puts the geom: a
+// capsule as a cylinder at its centre with a sphere on each end, in the geom's colour.
+TEST_P(UrdfTest, VisualsSitOnTheGeoms) {
+  copycat::sim::EnvOptions options;
+  options.robot = GetParam();
+  copycat::sim::Env env(options);
+  env.Reset(3);
+  const mjModel& m = *env.model();
+  const mjData& d = *env.data();
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(copycat::FindDataFile(env.spec().urdf_file));
+  ASSERT_TRUE(urdf != nullptr);
+  int drawn = 0;
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (m.geom_type[g] == mjGEOM_PLANE) continue;
+    const int b = m.geom_bodyid[g];
+    const auto link = urdf->getLink(copycat::sim::BodyFrameName(m, b));
+    ASSERT_TRUE(link != nullptr);
+    Frame body;
+    mju_copy3(body.pos, d.xpos + 3 * b);
+    mju_copy4(body.quat, d.xquat + 4 * b);
+    // The visual at the geom's centre (a cylinder for a capsule).
+    const urdf::VisualSharedPtr* found = nullptr;
+    for (const auto& v : link->visual_array) {
+      const Frame at = Compose(body, FromPose(v->origin));
+      if (mju_dist3(at.pos, d.geom_xpos + 3 * g) < 1e-9 && (found == nullptr)) found = &v;
+    }
+    ASSERT_NE(found, nullptr) << "no visual at geom " << g << " of " << link->name;
+    const urdf::Visual& v = **found;
+    const double* size = m.geom_size + 3 * g;
+    if (m.geom_type[g] == mjGEOM_CAPSULE || m.geom_type[g] == mjGEOM_CYLINDER) {
+      ASSERT_EQ(v.geometry->type, urdf::Geometry::CYLINDER) << link->name;
+      const auto& c = static_cast<const urdf::Cylinder&>(*v.geometry);
+      EXPECT_NEAR(c.radius, size[0], 1e-9);
+      EXPECT_NEAR(c.length, 2 * size[1], 1e-9);
+      // The cylinder's axis is the geom's z axis (to the 9 digits the URDF's rpy is written with).
+      const Frame at = Compose(body, FromPose(v.origin));
+      double z[9];
+      mju_quat2Mat(z, at.quat);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(z[3 * k + 2], d.geom_xmat[9 * g + 3 * k + 2], 1e-7) << link->name;
+    } else if (m.geom_type[g] == mjGEOM_BOX) {
+      ASSERT_EQ(v.geometry->type, urdf::Geometry::BOX);
+      EXPECT_NEAR(static_cast<const urdf::Box&>(*v.geometry).dim.x, 2 * size[0], 1e-9);
+    } else if (m.geom_type[g] == mjGEOM_SPHERE) {
+      ASSERT_EQ(v.geometry->type, urdf::Geometry::SPHERE);
+      EXPECT_NEAR(static_cast<const urdf::Sphere&>(*v.geometry).radius, size[0], 1e-9);
+    }
+    ASSERT_TRUE(v.material != nullptr);
+    EXPECT_NEAR(v.material->color.r, m.geom_rgba[4 * g], 1e-6) << link->name;
+    ++drawn;
+  }
+  EXPECT_GE(drawn, 4) << "hopper has 4 body geoms; every robot at least that many";
+}
+
 INSTANTIATE_TEST_SUITE_P(AllRobots, UrdfTest,
                          ::testing::Values("hopper", "walker2d", "half_cheetah", "ant", "humanoid",
                                            "reacher"));

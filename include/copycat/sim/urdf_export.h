@@ -6,7 +6,9 @@
 // revolute/continuous/prismatic joint about its MuJoCo anchor (virtual links "<body>__<joint>"
 // chain several joints of one body); a free joint becomes a floating joint from "world".
 // Joint values are MuJoCo's raw qpos (joint origins absorb `ref`). Inertials come from the
-// compiled model; no visual or collision geometry is emitted.
+// compiled model. Each body's geoms become <visual> elements in their colours, so RViz draws
+// the robot (URDF has no capsule: a cylinder with a sphere on each end); no collision
+// geometry is emitted.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -31,5 +33,14 @@ struct LinkPose {
 // (d.xpos/xquat) and each virtual link "<body>__<joint>" (the frame after that joint's motion,
 // at its anchor; a free joint's link is the body itself). What sim_node puts on tf.
 std::vector<LinkPose> UrdfLinkPoses(const mjModel& m, const mjData& d);
+
+// The links robot_state_publisher cannot compute from joint_states, those after a free or
+// ball joint, each as a pose relative to its URDF parent link (`parent`). With these on tf
+// and robot_state_publisher on sim_node's joint_states, every link resolves.
+struct ParentedPose {
+  std::string parent;
+  LinkPose link;
+};
+std::vector<ParentedPose> FloatingLinkPoses(const mjModel& m, const mjData& d);
 
 }  // namespace copycat::sim

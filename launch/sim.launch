@@ -5,6 +5,7 @@
   <arg name="protocol" default="paper" doc="paper (frame skip 1, scaled reward) or gym"/>
   <arg name="mode" default="lockstep" doc="lockstep (step k+1 after the action for step k) or realtime"/>
   <arg name="rate_hz" default="500" doc="control rate in realtime mode"/>
+  <arg name="max_rate_hz" default="0" doc="lockstep: step at most this often (0: as fast as the actions come); pace a run that plain rosbag record captures (docs/ros.md)"/>
   <arg name="seed" default="0" doc="episode e is seeded MixSeed(seed, e)"/>
   <arg name="action_timeout_s" default="1.0" doc="lockstep: report a missing action after this long"/>
   <arg name="clock" default="$(eval arg('mode') == 'lockstep')" doc="lockstep: publish /clock and set /use_sim_time for the graph (default in lockstep; a graph with several sims gives it to one of them at most)"/>
@@ -24,6 +25,7 @@
   <param name="sim/protocol" value="$(arg protocol)"/>
   <param name="sim/mode" value="$(arg mode)"/>
   <param name="sim/rate_hz" value="$(arg rate_hz)"/>
+  <param name="sim/max_rate_hz" value="$(arg max_rate_hz)"/>
   <param name="sim/seed" value="$(arg seed)"/>
   <param name="sim/action_timeout_s" value="$(arg action_timeout_s)"/>
   <param name="sim/publish_tf" value="$(arg publish_tf)"/>

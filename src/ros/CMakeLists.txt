@@ -46,6 +46,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/tf_links_realtime.test DEPENDENCIES graph_tests sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/view_tf.test DEPENDENCIES graph_tests sim_node expert_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/view_rviz.test DEPENDENCIES sim_node expert_node)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rosbag_record.test DEPENDENCIES sim_node expert_node copycat)
 endif()
 
 # The nodes: thin entry points over core and the glue above.

@@ -100,6 +100,9 @@ class SimNodeImpl : public SimNode {
     rate_hz_ = p.Get("rate_hz", 500.0);
     COPYCAT_CHECK_ARG(rate_hz_ > 0, "~rate_hz is ", rate_hz_, "; expected > 0");
     timeout_s_ = p.Get("action_timeout_s", 1.0);
+    max_rate_hz_ = p.Get("max_rate_hz", 0.0);
+    COPYCAT_CHECK_ARG(max_rate_hz_ >= 0 && !(realtime_ && max_rate_hz_ > 0), "~max_rate_hz is ", max_rate_hz_,
+                      "; expected >= 0, and 0 in realtime mode (~rate_hz sets that rate)");
     seed_ = static_cast<uint64_t>(p.Get("seed", 0));
     publish_tf_ = p.Get("publish_tf", true);
     const std::string tf_links = p.Get<std::string>("tf_links", "all");
@@ -450,6 +453,19 @@ class SimNodeImpl : public SimNode {
     while (Running()) {
       TakeInbox();
       if (have_action_ && episode_active_ && MayStep()) {
+        // ~max_rate_hz: no faster than that, so a recorder that cannot push back (rosbag
+        // record's subscriber queue holds 100 messages per topic) keeps up.
+        if (max_rate_hz_ > 0) {
+          const auto now = std::chrono::steady_clock::now();
+          if (now < next_step_at_) {
+            lock.unlock();
+            std::this_thread::sleep_until(next_step_at_);
+            lock.lock();
+            continue;
+          }
+          next_step_at_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(1.0 / max_rate_hz_));
+        }
         const std::vector<double> a = action_;
         if (!StepWith(a)) break;
         waited_since = std::chrono::steady_clock::now();
@@ -506,7 +522,8 @@ class SimNodeImpl : public SimNode {
   int nu_ = 0;
   bool tf_floating_only_ = false;
   bool realtime_ = false, publish_tf_ = true, publish_joint_states_ = true, publish_clock_ = false;
-  double rate_hz_ = 500, timeout_s_ = 1, status_period_s_ = 0.1;
+  double rate_hz_ = 500, timeout_s_ = 1, status_period_s_ = 0.1, max_rate_hz_ = 0;
+  std::chrono::steady_clock::time_point next_step_at_{};
   uint64_t seed_ = 0;
   int max_episodes_ = 0, wait_for_subscribers_ = 1;
   std::string mode_;

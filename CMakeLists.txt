@@ -97,6 +97,7 @@ add_library(copycat_core
   src/core/experiment/source.cpp
   src/core/il/dagger.cpp
   src/core/il/fca.cpp
+  src/core/il/keyframe.cpp
   src/core/il/policy.cpp
   src/core/il/trainer.cpp
   src/core/nn/adam.cpp
@@ -188,6 +189,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(core_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp test/core/il/experiment_test.cpp
+                   test/core/il/successors_test.cpp
                    test/core/il/dagger_test.cpp test/core/experiment/claim_test.cpp test/core/experiment/slurm_test.cpp)
   target_link_libraries(il_tests copycat_core)
   # The fuzz targets' corpus, replayed (no libFuzzer needed; scripts/fuzz.sh fuzzes them).

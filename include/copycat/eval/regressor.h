@@ -21,7 +21,9 @@ struct RegressorOptions {
 // x: in x N, y: out x N (train); tx, ty the test set. Returns the test squared error
 // (summed over the output dims, averaged over the test samples). Throws InvalidArgument for
 // mismatched sizes or fewer than 2 training / 1 test samples.
+// With `predict_x`, the fitted network's predictions for its columns go to `predictions`.
 double FitRegressorTestMse(const nn::Mat& x, const nn::Mat& y, const nn::Mat& tx, const nn::Mat& ty,
-                           const RegressorOptions& options);
+                           const RegressorOptions& options, const nn::Mat* predict_x = nullptr,
+                           nn::Mat* predictions = nullptr);
 
 }  // namespace copycat::eval

@@ -106,13 +106,17 @@ class FcaModel {
   // in_dim = history x observation size; the window is oldest first.
   FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t seed, int history = 1);
 
-  // One iteration; obs: in_dim x B, act and prev_act: act_dim x B.
-  FcaLosses TrainStep(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act);
+  // One iteration; obs: in_dim x B, act and prev_act: act_dim x B. `weights` (1 x B,
+  // optional) weights each sample's BC loss (keyframe weighting): mean_b w_b l_b.
+  FcaLosses TrainStep(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act,
+                      const nn::Mat* weights = nullptr);
   // The same forward/backward without optimiser steps: afterwards D's gradients are those
   // of its loss and E's/F's those of the objective (for gradient checks).
-  FcaLosses ComputeGradients(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act);
+  FcaLosses ComputeGradients(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act,
+                             const nn::Mat* weights = nullptr);
   // The objective V and D's loss at the current parameters (training-mode forward).
-  FcaLosses Evaluate(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act);
+  FcaLosses Evaluate(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act,
+                     const nn::Mat* weights = nullptr);
 
   // Deterministic action (evaluation mode: running BN statistics, e = mu).
   const nn::Mat& Act(const nn::Mat& obs);
@@ -154,7 +158,8 @@ class FcaModel {
   void LoadOptimizer(const nn::Checkpoint& ckpt, const OptimizerSteps& steps);
 
  private:
-  FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, bool backward, bool apply);
+  FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, const nn::Mat* weights,
+                bool backward, bool apply);
   void FillAdversaryInput(const nn::Mat& mu, const nn::Mat& act, bool noisy);
   const nn::Mat& Masked(const nn::Mat& obs);
 

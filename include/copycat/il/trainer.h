@@ -11,6 +11,7 @@
 
 #include "copycat/data/demonstrations.h"
 #include "copycat/data/windows.h"
+#include "copycat/il/keyframe.h"
 #include "copycat/il/policy.h"
 
 namespace copycat::il {
@@ -36,6 +37,7 @@ struct TrainOptions {
   int64_t report_every = 5000;  // test loss and progress
   int64_t keep_from = 280000;   // save a checkpoint every report_every from here on
   uint64_t seed = 0;
+  KeyframeOptions keyframe;  // method keyframe: the sample weights
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -55,6 +57,7 @@ struct TrainOptions {
     v("report_every", self.report_every);
     v("keep_from", self.keep_from);
     v("seed", self.seed);
+    v("keyframe", self.keyframe);
   }
   void Validate() const;
 };

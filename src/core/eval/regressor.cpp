@@ -13,7 +13,7 @@
 namespace copycat::eval {
 
 double FitRegressorTestMse(const nn::Mat& x, const nn::Mat& y, const nn::Mat& tx, const nn::Mat& ty,
-                           const RegressorOptions& o) {
+                           const RegressorOptions& o, const nn::Mat* predict_x, nn::Mat* predictions) {
   COPYCAT_CHECK_ARG(
       x.cols() == y.cols() && tx.cols() == ty.cols() && x.rows() == tx.rows() && y.rows() == ty.rows(),
       "regressor: inconsistent sizes (train ", x.rows(), "x", x.cols(), " -> ", y.rows(), "x", y.cols(),
@@ -51,7 +51,13 @@ double FitRegressorTestMse(const nn::Mat& x, const nn::Mat& y, const nn::Mat& tx
       adam.Step();
     }
   }
-  return nn::SquaredErrorLoss(mlp.Forward(tx, nn::Mode::kEval), ty);
+  const double test_mse = nn::SquaredErrorLoss(mlp.Forward(tx, nn::Mode::kEval), ty);
+  if (predict_x != nullptr && predictions != nullptr) {
+    COPYCAT_CHECK_ARG(predict_x->rows() == x.rows(), "regressor: inputs to predict have ", predict_x->rows(),
+                      " rows; expected ", x.rows());
+    *predictions = mlp.Forward(*predict_x, nn::Mode::kEval);
+  }
+  return test_mse;
 }
 
 }  // namespace copycat::eval

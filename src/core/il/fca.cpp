@@ -125,7 +125,8 @@ void FcaModel::FillAdversaryInput(const Mat& mu, const Mat& act, bool noisy) {
   if (options_.target_conditioned) d_in_.bottomRows(act_dim_) = act;
 }
 
-FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, bool backward, bool apply) {
+FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, const Mat* weights,
+                        bool backward, bool apply) {
   COPYCAT_CHECK_ARG(obs.rows() == in_dim_, "fca: observation window has ", obs.rows(), " rows; expected ",
                     in_dim_);
   COPYCAT_CHECK_ARG(act.rows() == act_dim_ && prev_act.rows() == act_dim_ && act.cols() == obs.cols() &&
@@ -162,7 +163,9 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, boo
 
   // E/F step: descend bc + lambda KL - alpha * adversary loss.
   const Mat& pred = f_.Forward(*emb, Mode::kTrain);
-  out.bc = nn::SquaredErrorLoss(pred, act, backward ? &grad_f_ : nullptr);
+  out.bc = weights != nullptr
+               ? nn::WeightedSquaredErrorLoss(pred, act, *weights, backward ? &grad_f_ : nullptr)
+               : nn::SquaredErrorLoss(pred, act, backward ? &grad_f_ : nullptr);
   const Mat* dmu_extra = nullptr;
   if (use_d) {
     FillAdversaryInput(*mu, act, /*noisy=*/false);
@@ -211,16 +214,17 @@ void FcaModel::BeginStage2() {
   SetLearningRateFactor(lr_factor);
 }
 
-FcaLosses FcaModel::TrainStep(const Mat& obs, const Mat& act, const Mat& prev_act) {
-  return Run(obs, act, prev_act, true, true);
+FcaLosses FcaModel::TrainStep(const Mat& obs, const Mat& act, const Mat& prev_act, const Mat* weights) {
+  return Run(obs, act, prev_act, weights, true, true);
 }
 
-FcaLosses FcaModel::ComputeGradients(const Mat& obs, const Mat& act, const Mat& prev_act) {
-  return Run(obs, act, prev_act, true, false);
+FcaLosses FcaModel::ComputeGradients(const Mat& obs, const Mat& act, const Mat& prev_act,
+                                     const Mat* weights) {
+  return Run(obs, act, prev_act, weights, true, false);
 }
 
-FcaLosses FcaModel::Evaluate(const Mat& obs, const Mat& act, const Mat& prev_act) {
-  return Run(obs, act, prev_act, false, false);
+FcaLosses FcaModel::Evaluate(const Mat& obs, const Mat& act, const Mat& prev_act, const Mat* weights) {
+  return Run(obs, act, prev_act, weights, false, false);
 }
 
 const Mat& FcaModel::Embed(const Mat& obs) {

@@ -28,13 +28,14 @@ double Now() {
 
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
-      "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",        "fca", "fca_no_adversary",
-      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder"};
+      "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",         "fca",     "fca_no_adversary",
+      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe"};
   return kNames;
 }
 
 void ApplyMethod(const std::string& m, FcaOptions* o) {
-  const bool bc = m == "bc_so" || m == "bc_oh" || m == "bc_oh_rnn" || m == "dropout_bc";
+  // keyframe: BC-OH with per-sample weights (the trainer computes them, il/keyframe.h).
+  const bool bc = m == "bc_so" || m == "bc_oh" || m == "bc_oh_rnn" || m == "dropout_bc" || m == "keyframe";
   if (bc) {
     o->bottleneck = false;
     o->adversary = false;
@@ -91,6 +92,7 @@ void TrainOptions::Validate() const {
   COPYCAT_CHECK_ARG(lr_gamma > 0, "train.lr_gamma is ", lr_gamma, "; expected > 0");
   COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0,
                     "train.train_windows and train.test_windows must be >= 0");
+  if (method == "keyframe") keyframe.Validate();
   COPYCAT_CHECK_ARG(!probe.two_stage() || iterations >= 2, "train.iterations is ", iterations,
                     "; the two-stage method '", method, "' needs >= 2 (one per stage)");
 }
@@ -337,8 +339,18 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   const std::string extra_yaml = EmitYaml(extra);
   const std::string stem = CheckpointStem(out);
 
+  // Keyframe weighting: every training window's APE, and (threshold rule) its weight.
+  std::vector<double> ape, sample_weight, batch_ape;
+  const bool keyframe = options.method == "keyframe";
+  if (keyframe) {
+    ape = ActionPredictionErrors(demos, train, options.keyframe);
+    if (options.keyframe.weighting == KeyframeWeighting::kThreshold) {
+      sample_weight = ThresholdWeights(ape, options.keyframe.top_fraction, options.keyframe.upweight);
+    }
+  }
   const int b = options.batch;
-  nn::Mat bx(train_x.rows(), b), ba(info.act_dim, b), bp(info.act_dim, b);
+  nn::Mat bx(train_x.rows(), b), ba(info.act_dim, b), bp(info.act_dim, b), bw(1, b);
+  batch_ape.resize(b);
   result.train_windows = train.size();
   result.test_windows = test.size();
   result.first_iteration = first;
@@ -364,8 +376,13 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       bx.col(j) = train_x.col(k);
       ba.col(j) = train.act.col(k);
       bp.col(j) = train.prev_act.col(k);
+      if (keyframe) {
+        batch_ape[j] = ape[k];
+        if (!sample_weight.empty()) bw(0, j) = static_cast<nn::Scalar>(sample_weight[k]);
+      }
     }
-    const FcaLosses losses = model.TrainStep(bx, ba, bp);
+    if (keyframe && sample_weight.empty()) SoftmaxBatchWeights(batch_ape, options.keyframe.temperature, &bw);
+    const FcaLosses losses = model.TrainStep(bx, ba, bp, keyframe ? &bw : nullptr);
     if (!std::isfinite(losses.total) || !std::isfinite(losses.d)) {
       throw FailedPrecondition(StrCat("train: the loss is not finite at iteration ", it, " (bc ", losses.bc,
                                       ", kl ", losses.kl, ", adversary ", losses.adversary, ", D ", losses.d,

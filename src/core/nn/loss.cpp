@@ -21,6 +21,22 @@ double SquaredErrorLoss(const Mat& pred, const Mat& target, Mat* grad, double sc
   return (pred - target).squaredNorm() / b;
 }
 
+double WeightedSquaredErrorLoss(const Mat& pred, const Mat& target, const Mat& weights, Mat* grad,
+                                double scale) {
+  COPYCAT_CHECK_ARG(pred.rows() == target.rows() && pred.cols() == target.cols() && weights.rows() == 1 &&
+                        weights.cols() == pred.cols(),
+                    "weighted squared error: prediction is ", pred.rows(), "x", pred.cols(), ", target is ",
+                    target.rows(), "x", target.cols(), ", weights ", weights.rows(), "x", weights.cols());
+  const double b = static_cast<double>(pred.cols());
+  if (grad == nullptr) return ((pred - target).colwise().squaredNorm().array() * weights.array()).sum() / b;
+  EnsureShape(*grad, pred.rows(), pred.cols());
+  *grad = pred - target;
+  const double loss = (grad->colwise().squaredNorm().array() * weights.array()).sum() / b;
+  for (Eigen::Index j = 0; j < grad->cols(); ++j)
+    grad->col(j) *= static_cast<Scalar>(2.0 * scale / b) * weights(0, j);
+  return loss;
+}
+
 void GaussianLogLikelihood(const Mat& mean, const Mat& log_std, const Mat& actions, Mat* out) {
   constexpr double kLog2Pi = 1.8378770664093453;
   const Eigen::Index k = mean.rows();

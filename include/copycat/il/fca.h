@@ -66,6 +66,10 @@ struct FcaOptions {
   IbRecipe ib_recipe = IbRecipe::kJoint;    // see IbRecipe (the method configs choose)
   double stage1_fraction = 0.5;             // two_stage: share of the iterations in stage 1
   bool stage2_frozen_encoder = false;       // two_stage: E fixed (evaluation mode) in stage 2
+  // RAP (Chuang et al. 2022): E is the memory branch over the whole window, trained only to
+  // predict a_t - a_{t-1} through a residual head R; a policy-branch encoder P sees o_t alone,
+  // and F acts on [stopgrad(E(window)); P(o_t)]. No bottleneck, no adversary.
+  bool residual_branches = false;
   nn::AdamOptions adam_ef{2e-4, 0.5, 0.999, 1e-8};
   nn::AdamOptions adam_d{4e-4, 0.5, 0.999, 1e-8};
 
@@ -86,6 +90,7 @@ struct FcaOptions {
     v("ib_recipe", self.ib_recipe);
     v("stage1_fraction", self.stage1_fraction);
     v("stage2_frozen_encoder", self.stage2_frozen_encoder);
+    v("residual_branches", self.residual_branches);
     v("adam_ef", self.adam_ef);
     v("adam_d", self.adam_d);
   }
@@ -97,7 +102,7 @@ struct FcaLosses {
   double bc = 0;         // L(F(e), a_t)
   double kl = 0;         // KL term (unweighted)
   double adversary = 0;  // L(D(mu, a_t), a_{t-1}) seen by E/F
-  double d = 0;          // D's own loss in its step
+  double d = 0;          // D's own loss in its step (RAP: the residual head's L(R(m), a_t - a_{t-1}))
   double total = 0;      // the objective: bc + lambda kl - alpha adversary
 };
 
@@ -140,7 +145,10 @@ class FcaModel {
   nn::Mlp& decoder() { return f_; }
   nn::Mlp& adversary_net() { return d_; }
   nn::Mlp& bottleneck_module() { return ib_; }
-  // Trainable parameters named "E.*", "F.*", "B.*" (two-stage), "D.*" and BatchNorm buffers.
+  nn::Mlp& residual_head() { return r_; }
+  nn::Mlp& policy_branch() { return p_; }
+  // Trainable parameters named "E.*", "F.*", "B.*" (two-stage), "D.*", "R.*" and "P.*" (RAP)
+  // and BatchNorm buffers.
   std::vector<nn::Param> Params();
   std::vector<nn::Param> Buffers();
   std::vector<nn::Param> OptimizerState();
@@ -151,7 +159,7 @@ class FcaModel {
   // What a training run needs besides the tensors above to continue exactly: every Adam's
   // moments (added to / read from `ckpt`) and step count, and the model's random stream.
   struct OptimizerSteps {
-    std::vector<int64_t> adam_steps;  // E, F, D, B
+    std::vector<int64_t> adam_steps;  // E, F, D, B, R, P
     std::string rng;                  // Rng::SaveState
   };
   OptimizerSteps SaveOptimizer(nn::Checkpoint* ckpt);
@@ -160,17 +168,21 @@ class FcaModel {
  private:
   FcaLosses Run(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act, const nn::Mat* weights,
                 bool backward, bool apply);
+  FcaLosses RunResidualBranches(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act,
+                                const nn::Mat* weights, bool backward, bool apply);
+  const nn::Mat& CurrentObservation(const nn::Mat& obs);
   void FillAdversaryInput(const nn::Mat& mu, const nn::Mat& act, bool noisy);
   const nn::Mat& Masked(const nn::Mat& obs);
 
   int in_dim_, act_dim_, history_;
   FcaOptions options_;
   Rng rng_;
-  nn::Mlp e_, f_, d_, ib_;
+  nn::Mlp e_, f_, d_, ib_, r_, p_;
   nn::GaussianBottleneck bottleneck_;
-  nn::Adam adam_e_, adam_f_, adam_d_, adam_ib_;
+  nn::Adam adam_e_, adam_f_, adam_d_, adam_ib_, adam_r_, adam_p_;
   int stage_ = 1;
-  nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_, stage_tensor_;
+  nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_, stage_tensor_, residual_, grad_r_, current_,
+      f_in_;
 };
 
 }  // namespace copycat::il

@@ -21,6 +21,11 @@ void FcaOptions::Validate() const {
   COPYCAT_CHECK_ARG(stage1_fraction > 0 && stage1_fraction < 1, "fca.stage1_fraction is ", stage1_fraction,
                     "; expected in (0, 1)");
   COPYCAT_CHECK_ARG(
+      !residual_branches ||
+          (!bottleneck && !adversary && encoder == EncoderType::kMlp && !mask_history && input_dropout == 0),
+      "fca.residual_branches (RAP) has its own two branches: it takes no bottleneck, adversary, "
+      "GRU encoder, history mask or input dropout");
+  COPYCAT_CHECK_ARG(
       !(two_stage() && encoder == EncoderType::kGru),
       "fca.ib_recipe two_stage is for the MLP encoder; the GRU encoder trains its bottleneck jointly");
   adam_ef.Validate();
@@ -77,13 +82,23 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       options_((options.Validate(), options)),
       rng_(seed),
       e_(EncoderLayers(options, in_dim, history), in_dim, rng_),
-      f_(nn::HeadSpecs(options.width, act_dim), options.embedding, rng_),
+      f_(nn::HeadSpecs(options.width, act_dim), options.embedding * (options.residual_branches ? 2 : 1),
+         rng_),
       d_(nn::HeadSpecs(options.width, act_dim), AdversaryInput(options, act_dim), rng_),
       bottleneck_(options.embedding),
       adam_e_(e_.Params("E."), options.adam_ef),
       adam_f_(f_.Params("F."), options.adam_ef),
       adam_d_(d_.Params("D."), options.adam_d),
-      adam_ib_({}, options.adam_ef) {
+      adam_ib_({}, options.adam_ef),
+      adam_r_({}, options.adam_ef),
+      adam_p_({}, options.adam_ef) {
+  if (options_.residual_branches) {
+    r_ = nn::Mlp(nn::HeadSpecs(options_.width, act_dim), options_.embedding, rng_);
+    p_ = nn::Mlp(nn::EncoderSpecs(options_.width, options_.encoder_depth, options_.embedding),
+                 in_dim / history, rng_);
+    adam_r_ = nn::Adam(r_.Params("R."), options_.adam_ef);
+    adam_p_ = nn::Adam(p_.Params("P."), options_.adam_ef);
+  }
   if (options_.two_stage()) {
     ib_ = nn::Mlp(BottleneckModuleLayers(options_), options_.embedding, rng_);
     // mu = e_t and log var = 0 at the start of stage 2: F first sees what it was trained on.
@@ -95,14 +110,61 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
   }
   COPYCAT_CHECK_ARG(act_dim >= 1, "fca: action size is ", act_dim, "; expected >= 1");
   // BatchNorm weights ~ N(1, 0.02), as the authors initialise them.
-  for (size_t i = 0; i < e_.num_layers(); ++i) {
-    if (e_.layer(i).spec().type != nn::LayerType::kBatchNorm) continue;
-    std::vector<nn::Param> bn;
-    e_.layer(i).CollectParams("", &bn);
-    Mat& gamma = *bn[0].value;
-    for (Eigen::Index k = 0; k < gamma.size(); ++k)
-      gamma.data()[k] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
+  for (nn::Mlp* net : {&e_, &p_}) {
+    for (size_t i = 0; i < net->num_layers(); ++i) {
+      if (net->layer(i).spec().type != nn::LayerType::kBatchNorm) continue;
+      std::vector<nn::Param> bn;
+      net->layer(i).CollectParams("", &bn);
+      Mat& gamma = *bn[0].value;
+      for (Eigen::Index k = 0; k < gamma.size(); ++k)
+        gamma.data()[k] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
+    }
   }
+}
+
+const Mat& FcaModel::CurrentObservation(const Mat& obs) {
+  const Eigen::Index d = in_dim_ / history_;
+  nn::EnsureShape(current_, d, obs.cols());
+  current_ = obs.bottomRows(d);
+  return current_;
+}
+
+// RAP: the memory branch E and its residual head R learn a_t - a_{t-1}; the policy branch P
+// and F learn a_t from [E's output, detached; P(o_t)]. Two independent updates on one batch.
+FcaLosses FcaModel::RunResidualBranches(const Mat& obs, const Mat& act, const Mat& prev_act,
+                                        const Mat* weights, bool backward, bool apply) {
+  const Eigen::Index b = obs.cols();
+  const int k = options_.embedding;
+  FcaLosses out;
+  const Mat& m = e_.Forward(obs, Mode::kTrain);
+  nn::EnsureShape(f_in_, 2 * k, b);
+  f_in_.topRows(k) = m;  // a copy: nothing F learns flows back into E (the stop-gradient)
+  nn::EnsureShape(residual_, act_dim_, b);
+  residual_ = act - prev_act;
+  out.d = nn::SquaredErrorLoss(r_.Forward(m, Mode::kTrain), residual_, backward ? &grad_r_ : nullptr);
+  if (backward) {
+    e_.Backward(r_.Backward(grad_r_, /*need_input_grad=*/true, /*need_param_grads=*/true), false, true);
+    if (apply) {
+      adam_r_.Step();
+      adam_e_.Step();
+    }
+  }
+  f_in_.bottomRows(k) = p_.Forward(CurrentObservation(obs), Mode::kTrain);
+  const Mat& pred = f_.Forward(f_in_, Mode::kTrain);
+  out.bc = weights != nullptr
+               ? nn::WeightedSquaredErrorLoss(pred, act, *weights, backward ? &grad_f_ : nullptr)
+               : nn::SquaredErrorLoss(pred, act, backward ? &grad_f_ : nullptr);
+  out.total = out.bc + out.d;
+  if (!backward) return out;
+  const Mat& dz = f_.Backward(grad_f_, /*need_input_grad=*/true, /*need_param_grads=*/true);
+  nn::EnsureShape(dh_, k, b);
+  dh_ = dz.bottomRows(k);
+  p_.Backward(dh_, false, true);
+  if (apply) {
+    adam_f_.Step();
+    adam_p_.Step();
+  }
+  return out;
 }
 
 const Mat& FcaModel::Masked(const Mat& obs) {
@@ -132,6 +194,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, con
   COPYCAT_CHECK_ARG(act.rows() == act_dim_ && prev_act.rows() == act_dim_ && act.cols() == obs.cols() &&
                         prev_act.cols() == obs.cols(),
                     "fca: actions must be ", act_dim_, "x", obs.cols());
+  if (options_.residual_branches) return RunResidualBranches(obs, act, prev_act, weights, backward, apply);
   const bool stage2 = stage_ == 2;
   const bool joint_ib = options_.bottleneck && !options_.two_stage();
   const bool use_d = options_.adversary && !stage2;
@@ -234,48 +297,71 @@ const Mat& FcaModel::Embed(const Mat& obs) {
   return bottleneck_.mu();
 }
 
-const Mat& FcaModel::Act(const Mat& obs) { return f_.Forward(Embed(obs), Mode::kEval); }
+const Mat& FcaModel::Act(const Mat& obs) {
+  if (options_.residual_branches) {
+    const int k = options_.embedding;
+    nn::EnsureShape(f_in_, 2 * k, obs.cols());
+    f_in_.topRows(k) = e_.Forward(obs, Mode::kEval);
+    f_in_.bottomRows(k) = p_.Forward(CurrentObservation(obs), Mode::kEval);
+    return f_.Forward(f_in_, Mode::kEval);
+  }
+  return f_.Forward(Embed(obs), Mode::kEval);
+}
 
 void FcaModel::SetLearningRateFactor(double factor) {
   adam_e_.set_lr(options_.adam_ef.lr * factor);
   adam_f_.set_lr(options_.adam_ef.lr * factor);
   adam_d_.set_lr(options_.adam_d.lr * factor);
   adam_ib_.set_lr(options_.adam_ef.lr * factor);
+  adam_r_.set_lr(options_.adam_ef.lr * factor);
+  adam_p_.set_lr(options_.adam_ef.lr * factor);
 }
 
 std::vector<nn::Param> FcaModel::Params() {
   std::vector<nn::Param> out = e_.Params("E.");
   for (auto& p : f_.Params("F.")) out.push_back(p);
   for (auto& p : ib_.Params("B.")) out.push_back(p);
+  for (auto& p : r_.Params("R.")) out.push_back(p);
+  for (auto& p : p_.Params("P.")) out.push_back(p);
   if (options_.adversary) {
     for (auto& p : d_.Params("D.")) out.push_back(p);
   }
   return out;
 }
 
-std::vector<nn::Param> FcaModel::Buffers() { return e_.Buffers("E."); }
+std::vector<nn::Param> FcaModel::Buffers() {
+  std::vector<nn::Param> out = e_.Buffers("E.");
+  for (auto& p : p_.Buffers("P.")) out.push_back(p);
+  return out;
+}
 
 std::vector<nn::Param> FcaModel::OptimizerState() {
   std::vector<nn::Param> out = adam_e_.State("");
   for (auto& p : adam_f_.State("")) out.push_back(p);
   for (auto& p : adam_d_.State("")) out.push_back(p);
   for (auto& p : adam_ib_.State("")) out.push_back(p);
+  for (auto& p : adam_r_.State("")) out.push_back(p);
+  for (auto& p : adam_p_.State("")) out.push_back(p);
   return out;
 }
 
 FcaModel::OptimizerSteps FcaModel::SaveOptimizer(nn::Checkpoint* ckpt) {
   ckpt->AddAll(OptimizerState());
-  return {{adam_e_.steps(), adam_f_.steps(), adam_d_.steps(), adam_ib_.steps()}, rng_.SaveState()};
+  return {
+      {adam_e_.steps(), adam_f_.steps(), adam_d_.steps(), adam_ib_.steps(), adam_r_.steps(), adam_p_.steps()},
+      rng_.SaveState()};
 }
 
 void FcaModel::LoadOptimizer(const nn::Checkpoint& ckpt, const OptimizerSteps& s) {
-  COPYCAT_CHECK_ARG(s.adam_steps.size() == 4, "checkpoint '", ckpt.source, "': ", s.adam_steps.size(),
-                    " optimiser step counts; expected 4 (E, F, D, B)");
+  COPYCAT_CHECK_ARG(s.adam_steps.size() == 6, "checkpoint '", ckpt.source, "': ", s.adam_steps.size(),
+                    " optimiser step counts; expected 6 (E, F, D, B, R, P)");
   ckpt.LoadInto(OptimizerState());
   adam_e_.set_steps(s.adam_steps[0]);
   adam_f_.set_steps(s.adam_steps[1]);
   adam_d_.set_steps(s.adam_steps[2]);
   adam_ib_.set_steps(s.adam_steps[3]);
+  adam_r_.set_steps(s.adam_steps[4]);
+  adam_p_.set_steps(s.adam_steps[5]);
   COPYCAT_CHECK_ARG(rng_.RestoreState(s.rng), "checkpoint '", ckpt.source, "': bad model random state");
 }
 

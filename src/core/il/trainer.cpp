@@ -28,8 +28,8 @@ double Now() {
 
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
-      "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",         "fca",     "fca_no_adversary",
-      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe"};
+      "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",         "fca",      "fca_no_adversary",
+      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe", "rap"};
   return kNames;
 }
 
@@ -39,6 +39,11 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   if (bc) {
     o->bottleneck = false;
     o->adversary = false;
+  }
+  if (m == "rap") {
+    o->bottleneck = false;
+    o->adversary = false;
+    o->residual_branches = true;
   }
   if (m == "bc_so") o->mask_history = true;
   if (m == "bc_oh_rnn") o->encoder = EncoderType::kGru;
@@ -53,7 +58,8 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   }
   if (m == "fca_frozen_encoder") o->stage2_frozen_encoder = true;
   if (m == "fca_joint") o->ib_recipe = IbRecipe::kJoint;
-  if (bc || std::find(MethodNames().begin(), MethodNames().end(), m) != MethodNames().end()) return;
+  if (bc || m == "rap" || std::find(MethodNames().begin(), MethodNames().end(), m) != MethodNames().end())
+    return;
   std::string names;
   for (const auto& n : MethodNames()) names += (names.empty() ? "" : ", ") + n;
   throw InvalidArgument(StrCat("unknown method '", m, "'; expected one of: ", names));

@@ -1,7 +1,10 @@
 // The methods after FCA (docs/methods.md): each one's special part against a hand computation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "copycat/il/fca.h"
@@ -119,6 +122,72 @@ TEST(Keyframe, WeightedLossAndGradientByHand) {
   EXPECT_NEAR(m.Evaluate(obs, act, prev, &w).bc, plain, 1e-5);
   nn::Mat two = nn::Mat::Constant(1, 3, 2);
   EXPECT_NEAR(m.Evaluate(obs, act, prev, &two).bc, 2 * plain, 1e-5);
+}
+
+// ---- rap ------------------------------------------------------------------------------
+
+FcaOptions RapOptions() {
+  FcaOptions o;
+  o.bottleneck = o.adversary = false;
+  o.residual_branches = true;
+  o.width = 16;
+  o.embedding = 4;
+  o.encoder_depth = 2;
+  return o;
+}
+
+std::map<std::string, nn::Mat> Grads(FcaModel& m) {
+  std::map<std::string, nn::Mat> g;
+  for (const nn::Param& p : m.Params()) g[p.name] = *p.grad;
+  return g;
+}
+
+TEST(Rap, NoGradientReachesTheMemoryBranchFromThePolicyLoss) {
+  FcaModel m(6, 2, RapOptions(), 5, 2);
+  // Multiples of 1/64 and a shift of 1/2: the shifted difference is bit-identical in float.
+  auto grid = [](nn::Mat x) { return nn::Mat((x * 64).array().round() / 64); };
+  const nn::Mat obs = nn::Mat::Random(6, 8), act = grid(nn::Mat::Random(2, 8)),
+                prev = grid(nn::Mat::Random(2, 8));
+  m.ComputeGradients(obs, act, prev);
+  const auto base = Grads(m);
+  // Shift a_t and a_{t-1} alike: the residual target a_t - a_{t-1} is the same, the policy's
+  // target is not. E and R (the memory branch) must get exactly the same gradients; F and P
+  // (the policy branch) other ones.
+  const nn::Mat shift = nn::Mat::Constant(2, 8, 0.5f);
+  m.ComputeGradients(obs, act + shift, prev + shift);
+  const auto shifted = Grads(m);
+  int memory = 0, policy = 0;
+  for (const auto& [name, g] : base) {
+    const nn::Mat& h = shifted.at(name);
+    if (name[0] == 'E' || name[0] == 'R') {
+      EXPECT_EQ(g, h) << name;
+      EXPECT_GT(g.norm(), 0) << name;
+      ++memory;
+    } else if (name[0] == 'F' || name[0] == 'P') {
+      // (A Linear's bias before BatchNorm has no gradient in either: BN removes the mean.)
+      if ((g - h).norm() > 1e-4 * std::max(1.0f, g.norm())) ++policy;
+    }
+  }
+  EXPECT_GE(memory, 6);  // E: Linear-BN blocks and its last Linear; R: two Linears
+  EXPECT_GE(policy, 6);  // F's Linears, P's weights and BN parameters
+}
+
+TEST(Rap, TheResidualHeadLearnsTheActionChangeAndThePolicyActsOnBothBranches) {
+  FcaModel m(6, 2, RapOptions(), 9, 2);
+  const nn::Mat obs = nn::Mat::Random(6, 8), act = nn::Mat::Random(2, 8), prev = nn::Mat::Random(2, 8);
+  const FcaLosses l = m.Evaluate(obs, act, prev);
+  // By hand: the residual loss is R(E(window)) against a_t - a_{t-1}; the BC loss is F on
+  // [E(window); P(o_t)] against a_t, o_t being the window's newest observation.
+  const nn::Mat e = m.encoder().Forward(obs, nn::Mode::kTrain);
+  EXPECT_NEAR(l.d, nn::SquaredErrorLoss(m.residual_head().Forward(e, nn::Mode::kTrain), act - prev), 1e-5);
+  nn::Mat z(8, 8);
+  z.topRows(4) = e;
+  z.bottomRows(4) = m.policy_branch().Forward(obs.bottomRows(3), nn::Mode::kTrain);
+  EXPECT_NEAR(l.bc, nn::SquaredErrorLoss(m.decoder().Forward(z, nn::Mode::kTrain), act), 1e-5);
+  EXPECT_NEAR(l.total, l.bc + l.d, 1e-6);
+  // The policy branch sees o_t only: changing the older observation moves the action only
+  // through the memory branch's feature.
+  EXPECT_EQ(m.policy_branch().in_dim(), 3);
 }
 
 }  // namespace

@@ -17,8 +17,10 @@ def plot_train(csv_path: str, png_path: str) -> int:
     its = [int(r["iteration"]) for r in rows]
     fig, ax = plt.subplots(figsize=(7, 4))
     for key, label in (("bc", "train BC (batch)"), ("test_bc", "test BC"), ("adversary", "adversary (seen by E/F)"),
-                       ("kl", "KL term")):
+                       ("kl", "KL term"), ("d", "D / residual head (RAP)"), ("penalty", "HSCIC penalty (PALR)")):
         # A term that is off (0: the KL term before stage 2, the adversary after it) is not drawn.
+        if key not in rows[0]:  # a curve from an older build
+            continue
         values = [float(r[key]) if r[key] not in ("", "nan") and float(r[key]) > 0 else math.nan for r in rows]
         if any(v > 0 for v in values if not math.isnan(v)):
             ax.plot(its, values, lw=1, label=label)

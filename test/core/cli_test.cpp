@@ -247,7 +247,7 @@ TEST(Cli, RecordTrainEvaluateChain) {
   std::ifstream curve(dir + "/p.curve.csv");
   std::string header;
   std::getline(curve, header);
-  EXPECT_EQ(header, "iteration,bc,kl,adversary,d,total,test_bc,lr_factor,its_per_s,elapsed_s");
+  EXPECT_EQ(header, "iteration,bc,kl,adversary,d,penalty,total,test_bc,lr_factor,its_per_s,elapsed_s");
   EXPECT_TRUE(Exists(dir + "/p.curve.png"));
   // The trace: one row per step of each episode, its rewards summing to the returns.
   r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --json --trace " + dir + "/trace.csv");

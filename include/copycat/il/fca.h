@@ -70,6 +70,12 @@ struct FcaOptions {
   // predict a_t - a_{t-1} through a residual head R; a policy-branch encoder P sees o_t alone,
   // and F acts on [stopgrad(E(window)); P(o_t)]. No bottleneck, no adversary.
   bool residual_branches = false;
+  // PALR (Seo et al. 2023): + hscic_weight x HSCIC(E's output, a_{t-1} | a_t) (nn/hscic.h) on
+  // the batch, the actions standardised per dimension with the training set's statistics
+  // (SetActionStatistics). 0: off. No bottleneck, no adversary.
+  double hscic_weight = 0;
+  double hscic_lambda = 1e-5;
+  double hscic_sigma2 = 1.0;
   nn::AdamOptions adam_ef{2e-4, 0.5, 0.999, 1e-8};
   nn::AdamOptions adam_d{4e-4, 0.5, 0.999, 1e-8};
 
@@ -91,6 +97,9 @@ struct FcaOptions {
     v("stage1_fraction", self.stage1_fraction);
     v("stage2_frozen_encoder", self.stage2_frozen_encoder);
     v("residual_branches", self.residual_branches);
+    v("hscic_weight", self.hscic_weight);
+    v("hscic_lambda", self.hscic_lambda);
+    v("hscic_sigma2", self.hscic_sigma2);
     v("adam_ef", self.adam_ef);
     v("adam_d", self.adam_d);
   }
@@ -103,7 +112,8 @@ struct FcaLosses {
   double kl = 0;         // KL term (unweighted)
   double adversary = 0;  // L(D(mu, a_t), a_{t-1}) seen by E/F
   double d = 0;          // D's own loss in its step (RAP: the residual head's L(R(m), a_t - a_{t-1}))
-  double total = 0;      // the objective: bc + lambda kl - alpha adversary
+  double penalty = 0;    // PALR: HSCIC(e, a_{t-1} | a_t) (unweighted)
+  double total = 0;      // the objective: bc + lambda kl - alpha adversary + beta penalty
 };
 
 class FcaModel {
@@ -127,6 +137,10 @@ class FcaModel {
   const nn::Mat& Act(const nn::Mat& obs);
   // The embedding the policy computes (mu with the bottleneck), evaluation mode.
   const nn::Mat& Embed(const nn::Mat& obs);
+
+  // PALR: the per-dimension mean and std (act_dim x 1) that standardise a_t and a_{t-1} for
+  // the HSCIC penalty (default 0 and 1). Not saved: only training uses them.
+  void SetActionStatistics(const nn::Mat& mean, const nn::Mat& std);
 
   // Learning-rate factor from a schedule (applied to every group's base rate).
   void SetLearningRateFactor(double factor);
@@ -182,7 +196,7 @@ class FcaModel {
   nn::Adam adam_e_, adam_f_, adam_d_, adam_ib_, adam_r_, adam_p_;
   int stage_ = 1;
   nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_, stage_tensor_, residual_, grad_r_, current_,
-      f_in_;
+      f_in_, act_mean_, act_std_, std_act_, std_prev_, grad_penalty_;
 };
 
 }  // namespace copycat::il

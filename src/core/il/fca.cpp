@@ -1,6 +1,7 @@
 #include "copycat/il/fca.h"
 
 #include "copycat/common/check.h"
+#include "copycat/nn/hscic.h"
 #include "copycat/nn/loss.h"
 
 namespace copycat::il {
@@ -25,6 +26,13 @@ void FcaOptions::Validate() const {
           (!bottleneck && !adversary && encoder == EncoderType::kMlp && !mask_history && input_dropout == 0),
       "fca.residual_branches (RAP) has its own two branches: it takes no bottleneck, adversary, "
       "GRU encoder, history mask or input dropout");
+  COPYCAT_CHECK_ARG(hscic_weight >= 0 && hscic_lambda > 0 && hscic_sigma2 > 0, "fca.hscic_weight is ",
+                    hscic_weight, ", hscic_lambda ", hscic_lambda, ", hscic_sigma2 ", hscic_sigma2,
+                    "; expected >= 0, > 0, > 0");
+  COPYCAT_CHECK_ARG(
+      hscic_weight == 0 || (!bottleneck && !adversary && !residual_branches),
+      "fca.hscic_weight (PALR) penalises E's output in plain BC: it takes no bottleneck, adversary "
+      "or residual branches");
   COPYCAT_CHECK_ARG(
       !(two_stage() && encoder == EncoderType::kGru),
       "fca.ib_recipe two_stage is for the MLP encoder; the GRU encoder trains its bottleneck jointly");
@@ -92,6 +100,8 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       adam_ib_({}, options.adam_ef),
       adam_r_({}, options.adam_ef),
       adam_p_({}, options.adam_ef) {
+  act_mean_.setZero(act_dim, 1);
+  act_std_.setOnes(act_dim, 1);
   if (options_.residual_branches) {
     r_ = nn::Mlp(nn::HeadSpecs(options_.width, act_dim), options_.embedding, rng_);
     p_ = nn::Mlp(nn::EncoderSpecs(options_.width, options_.encoder_depth, options_.embedding),
@@ -241,7 +251,21 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, con
       dmu_extra = &demb_;
     }
   }
-  out.total = out.bc + options_.kl_weight * out.kl - options_.alpha * out.adversary;
+  // PALR: HSCIC(e, a_{t-1} | a_t) on the batch, the actions standardised.
+  const bool palr = options_.hscic_weight > 0;
+  if (palr) {
+    nn::EnsureShape(std_act_, act_dim_, obs.cols());
+    nn::EnsureShape(std_prev_, act_dim_, obs.cols());
+    std_act_ = (act.colwise() - act_mean_.col(0)).array().colwise() / act_std_.col(0).array();
+    std_prev_ = (prev_act.colwise() - act_mean_.col(0)).array().colwise() / act_std_.col(0).array();
+    nn::HscicOptions ho;
+    ho.lambda = options_.hscic_lambda;
+    ho.sigma2 = options_.hscic_sigma2;
+    out.penalty =
+        nn::Hscic(*emb, std_prev_, std_act_, ho, backward ? &grad_penalty_ : nullptr, options_.hscic_weight);
+  }
+  out.total = out.bc + options_.kl_weight * out.kl - options_.alpha * out.adversary +
+              options_.hscic_weight * out.penalty;
   if (!backward) return out;
 
   const Mat& dz = f_.Backward(grad_f_, /*need_input_grad=*/true, /*need_param_grads=*/true);
@@ -254,6 +278,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, con
     nn::EnsureShape(dh_, dz.rows(), dz.cols());
     dh_ = dz;
     if (dmu_extra != nullptr) dh_ += *dmu_extra;
+    if (palr) dh_ += grad_penalty_;
     e_.Backward(dh_, false, true);
   }
   if (apply) {
@@ -306,6 +331,14 @@ const Mat& FcaModel::Act(const Mat& obs) {
     return f_.Forward(f_in_, Mode::kEval);
   }
   return f_.Forward(Embed(obs), Mode::kEval);
+}
+
+void FcaModel::SetActionStatistics(const Mat& mean, const Mat& std) {
+  COPYCAT_CHECK_ARG(mean.rows() == act_dim_ && mean.cols() == 1 && std.rows() == act_dim_ &&
+                        std.cols() == 1 && (std.array() > 0).all(),
+                    "fca: action statistics must be ", act_dim_, "x1 with std > 0");
+  act_mean_ = mean;
+  act_std_ = std;
 }
 
 void FcaModel::SetLearningRateFactor(double factor) {

@@ -29,7 +29,8 @@ double Now() {
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
       "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",         "fca",      "fca_no_adversary",
-      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe", "rap"};
+      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe", "rap",
+      "palr",       "palr_b64"};
   return kNames;
 }
 
@@ -39,6 +40,11 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   if (bc) {
     o->bottleneck = false;
     o->adversary = false;
+  }
+  if (m == "palr" || m == "palr_b64") {  // palr_b64: the same at this protocol's batch (its config)
+    o->bottleneck = false;
+    o->adversary = false;
+    if (o->hscic_weight == 0) o->hscic_weight = 10;  // the PALR paper's beta
   }
   if (m == "rap") {
     o->bottleneck = false;
@@ -58,7 +64,8 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   }
   if (m == "fca_frozen_encoder") o->stage2_frozen_encoder = true;
   if (m == "fca_joint") o->ib_recipe = IbRecipe::kJoint;
-  if (bc || m == "rap" || std::find(MethodNames().begin(), MethodNames().end(), m) != MethodNames().end())
+  if (bc || m == "rap" || m == "palr" ||
+      std::find(MethodNames().begin(), MethodNames().end(), m) != MethodNames().end())
     return;
   std::string names;
   for (const auto& n : MethodNames()) names += (names.empty() ? "" : ", ") + n;
@@ -185,7 +192,8 @@ void CheckWritable(const std::string& out) {
 
 namespace {
 
-const char kCurveHeader[] = "iteration,bc,kl,adversary,d,total,test_bc,lr_factor,its_per_s,elapsed_s\n";
+const char kCurveHeader[] =
+    "iteration,bc,kl,adversary,d,penalty,total,test_bc,lr_factor,its_per_s,elapsed_s\n";
 
 // The curve file up to and including `iteration` (a resumed run rewrites what follows).
 void TruncateCurve(const std::string& path, int64_t iteration) {
@@ -300,6 +308,11 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
     } catch (const YAML::Exception& e) {
       throw InvalidArgument(StrCat("train: '", state_path, "': bad resume block (", e.what(), ")"));
     }
+  }
+  if (model.options().hscic_weight > 0) {  // PALR standardises the actions it conditions on
+    nn::Mat act_mean, act_std;
+    data::RowStatistics(train.act, &act_mean, &act_std);
+    model.SetActionStatistics(act_mean, act_std);
   }
   nn::Mat train_x, test_x;
   policy.normalizer().Apply(train.obs, &train_x);
@@ -431,9 +444,9 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       last_report_it = it;
       {
         std::ofstream curve(curve_path, std::ios::app);
-        curve << Format("%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.1f,%.3f\n", static_cast<long long>(it),
-                        losses.bc, losses.kl, losses.adversary, losses.d, losses.total, p.test_bc, factor,
-                        rate, p.elapsed_s);
+        curve << Format("%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.1f,%.3f\n",
+                        static_cast<long long>(it), losses.bc, losses.kl, losses.adversary, losses.d,
+                        losses.penalty, losses.total, p.test_bc, factor, rate, p.elapsed_s);
         COPYCAT_CHECK_ARG(curve.good(), "train: cannot append to the curve '", curve_path, "'");
       }
       if (progress) progress(p);

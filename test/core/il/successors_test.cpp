@@ -1,14 +1,18 @@
 // The methods after FCA (docs/methods.md): each one's special part against a hand computation.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "copycat/common/check.h"
+#include "copycat/common/rng.h"
 #include "copycat/il/fca.h"
 #include "copycat/il/keyframe.h"
+#include "copycat/nn/hscic.h"
 #include "copycat/nn/loss.h"
 
 namespace copycat::il {
@@ -122,6 +126,88 @@ TEST(Keyframe, WeightedLossAndGradientByHand) {
   EXPECT_NEAR(m.Evaluate(obs, act, prev, &w).bc, plain, 1e-5);
   nn::Mat two = nn::Mat::Constant(1, 3, 2);
   EXPECT_NEAR(m.Evaluate(obs, act, prev, &two).bc, 2 * plain, 1e-5);
+}
+
+// ---- palr -----------------------------------------------------------------------------
+
+// HSCIC written out as the note defines it, loop by loop, in double.
+double NaiveHscic(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const Eigen::MatrixXd& z, double sigma2,
+                  double lambda) {
+  const int n = static_cast<int>(x.cols());
+  auto kernel = [&](const Eigen::MatrixXd& u) {
+    Eigen::MatrixXd k(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) k(a, b) = std::exp(-(u.col(a) - u.col(b)).squaredNorm() / sigma2);
+    return k;
+  };
+  const Eigen::MatrixXd kx = kernel(x), ky = kernel(y), kz = kernel(z);
+  const Eigen::MatrixXd a = kz + lambda * n * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd w = a.inverse() * kz;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXd wi = w.col(i);
+    const Eigen::VectorXd kxw = kx * wi, kyw = ky * wi;
+    double t1 = 0, t2 = 0;
+    for (int a = 0; a < n; ++a) {
+      t2 += wi(a) * kxw(a) * kyw(a);
+      for (int b = 0; b < n; ++b) t1 += wi(a) * kx(a, b) * ky(a, b) * wi(b);
+    }
+    sum += t1 - 2 * t2 + wi.dot(kxw) * wi.dot(kyw);
+  }
+  return sum / n;
+}
+
+TEST(Palr, HscicMatchesTheDefinitionTermByTerm) {
+  Rng rng(4);
+  for (int n : {2, 5, 16}) {
+    nn::Mat x(3, n), y(2, n), z(2, n);
+    for (auto* m : {&x, &y, &z})
+      for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+    for (double lambda : {1e-5, 1e-2}) {
+      nn::HscicOptions o;
+      o.lambda = lambda;
+      const double naive = NaiveHscic(x.cast<double>(), y.cast<double>(), z.cast<double>(), 1.0, lambda);
+      EXPECT_NEAR(nn::Hscic(x, y, z, o), naive, 1e-9 + 1e-7 * std::abs(naive)) << "n " << n;
+    }
+  }
+}
+
+TEST(Palr, ThePenaltyIsSmallWhenXIsAFunctionOfZAndLargeWhenOfY) {
+  // X = f(a_t) carries nothing about a_{t-1} beyond a_t; X = a_{t-1} carries it all.
+  Rng rng(8);
+  const int n = 64;
+  nn::Mat y(1, n), z(1, n);
+  for (int j = 0; j < n; ++j) {
+    y(0, j) = static_cast<float>(rng.Uniform(-1.5, 1.5));
+    z(0, j) = static_cast<float>(rng.Uniform(-1.5, 1.5));
+  }
+  nn::HscicOptions o;
+  const double of_z = nn::Hscic(2 * z, y, z, o), of_y = nn::Hscic(2 * y, y, z, o);
+  EXPECT_LT(of_z, 0.2 * of_y) << of_z << " vs " << of_y;
+}
+
+TEST(Palr, ThePenaltyEntersTheObjectiveWithItsWeightOnStandardisedActions) {
+  FcaOptions fo;
+  fo.bottleneck = fo.adversary = false;
+  fo.width = 16;
+  fo.embedding = 4;
+  fo.hscic_weight = 10;
+  FcaModel m(4, 2, fo, 3, 2);
+  nn::Mat mean(2, 1), std(2, 1);
+  mean << 0.5, -1;
+  std << 2, 0.5;
+  m.SetActionStatistics(mean, std);
+  const nn::Mat obs = nn::Mat::Random(4, 12), act = nn::Mat::Random(2, 12), prev = nn::Mat::Random(2, 12);
+  const FcaLosses l = m.Evaluate(obs, act, prev);
+  const nn::Mat e = m.encoder().Forward(obs, nn::Mode::kTrain);
+  const nn::Mat za = (act.colwise() - mean.col(0)).array().colwise() / std.col(0).array();
+  const nn::Mat zp = (prev.colwise() - mean.col(0)).array().colwise() / std.col(0).array();
+  EXPECT_NEAR(l.penalty, nn::Hscic(e, zp, za, nn::HscicOptions{}), 1e-6);
+  EXPECT_GT(l.penalty, 0);
+  EXPECT_NEAR(l.total, l.bc + 10 * l.penalty, 1e-5);
+  nn::Mat bad(2, 1);
+  bad << 1, 0;
+  EXPECT_THROW(m.SetActionStatistics(mean, bad), InvalidArgument);
 }
 
 // ---- rap ------------------------------------------------------------------------------

@@ -8,6 +8,8 @@
 
 #include "copycat/il/fca.h"
 #include "copycat/nn/bottleneck.h"
+#include "copycat/nn/hscic.h"
+#include "copycat/nn/loss.h"
 #include "copycat/nn/mlp.h"
 
 namespace copycat::nn {
@@ -209,6 +211,79 @@ TEST(GradCheck, FcaAblations) {
   bc.bottleneck = false;
   bc.adversary = false;
   CheckFca(bc);
+}
+
+// PALR's penalty: HSCIC(x, y | z) by finite differences in x, for a few kernel widths and
+// ridges (the default lambda 1e-5 included), and the whole PALR objective.
+TEST(GradCheck, HscicPenalty) {
+  Rng rng(5);
+  for (const auto& [sigma2, lambda] : {std::pair{1.0, 1e-5}, std::pair{0.5, 1e-3}, std::pair{2.0, 1e-2}}) {
+    Mat x = RandomMat(4, 10, rng);
+    const Mat y = RandomMat(2, 10, rng), z = RandomMat(2, 10, rng);
+    HscicOptions o;
+    o.sigma2 = sigma2;
+    o.lambda = lambda;
+    Mat grad;
+    const double value = Hscic(x, y, z, o, &grad, 3.0);
+    EXPECT_GT(value, 0);
+    CheckGradient(
+        "hscic", x, grad, [&] { return 3.0 * Hscic(x, y, z, o); }, rng, 40, 1e-6);
+  }
+}
+
+TEST(GradCheck, PalrObjective) {
+  il::FcaOptions palr;
+  palr.bottleneck = false;
+  palr.adversary = false;
+  palr.hscic_weight = 10.0;
+  CheckFca(palr);
+}
+
+TEST(GradCheck, KeyframeWeightedLoss) {
+  Rng rng(9);
+  Mat pred = RandomMat(3, 6, rng);
+  const Mat target = RandomMat(3, 6, rng);
+  Mat w(1, 6);
+  w << 5, 1, 1, 0.5, 2, 1;
+  Mat grad;
+  WeightedSquaredErrorLoss(pred, target, w, &grad, 0.7);
+  CheckGradient(
+      "weighted squared error", pred, grad, [&] { return 0.7 * WeightedSquaredErrorLoss(pred, target, w); },
+      rng);
+}
+
+// RAP: each branch's parameters against its own loss (E and R: the residual loss; F and P:
+// the BC loss, with E's output held fixed by the stop-gradient).
+TEST(GradCheck, RapBranches) {
+  il::FcaOptions o;
+  o.bottleneck = o.adversary = false;
+  o.residual_branches = true;
+  o.width = 12;
+  o.embedding = 4;
+  o.encoder_depth = 2;
+  il::FcaModel model(6, 2, o, 11, 2);
+  Rng rng(13);
+  const Mat x = RandomMat(6, 8, rng), a = RandomMat(2, 8, rng), ap = RandomMat(2, 8, rng);
+  model.ComputeGradients(x, a, ap);
+  std::vector<Param> params = model.Params();
+  std::vector<Mat> grads;
+  for (auto& p : params) grads.push_back(*p.grad);
+  int checked = 0;
+  for (size_t i = 0; i < params.size(); ++i) {
+    const char branch = params[i].name[0];
+    if (branch == 'E' || branch == 'R') {
+      CheckGradient(
+          "rap " + params[i].name, *params[i].value, grads[i], [&] { return model.Evaluate(x, a, ap).d; },
+          rng, 25, 1e-5);
+      ++checked;
+    } else if (branch == 'F' || branch == 'P') {
+      CheckGradient(
+          "rap " + params[i].name, *params[i].value, grads[i], [&] { return model.Evaluate(x, a, ap).bc; },
+          rng, 25, 1e-5);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 12);
 }
 
 TEST(GradCheck, AdversarialTermPushesTheEncoderAgainstD) {

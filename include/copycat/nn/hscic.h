@@ -1,0 +1,26 @@
+// The Hilbert-Schmidt conditional independence criterion HSCIC(X, Y | Z) as PALR estimates it
+// on a minibatch (Seo et al., NeurIPS 2023; docs/methods.md): how much X still tells about Y
+// once Z is known. PALR penalises HSCIC(embedding, a_{t-1} | a_t).
+//
+// With Gaussian kernels K_ab = exp(-|u_a - u_b|^2 / sigma2) on the n columns of X, Y and Z
+// (no factor 2), W = (Kz + lambda n I)^{-1} Kz and w_i its column i:
+//   HSCIC = (1/n) sum_i [ w_i' (Kx o Ky) w_i - 2 w_i' ((Kx w_i) o (Ky w_i)) + (w_i' Kx w_i)(w_i' Ky w_i) ].
+// Only X carries a gradient: dL/dKx = (1/n)[Ky o WW' - 2 (W o KyW) W' + W diag(b) W'] with
+// b_i = w_i' Ky w_i, then dL/dx_j = sum_k (G_jk + G_kj)(-2 / sigma2)(x_j - x_k) Kx_jk.
+// Computed in double precision (an n x n Cholesky solve).
+#pragma once
+
+#include "copycat/nn/types.h"
+
+namespace copycat::nn {
+
+struct HscicOptions {
+  double sigma2 = 1.0;   // kernel width, the same for X, Y and Z
+  double lambda = 1e-5;  // ridge of the conditional mean embedding
+};
+
+// x: dx x n, y: dy x n, z: dz x n (n >= 2). With `grad_x`, writes scale * dHSCIC/dx.
+double Hscic(const Mat& x, const Mat& y, const Mat& z, const HscicOptions& options, Mat* grad_x = nullptr,
+             double scale = 1.0);
+
+}  // namespace copycat::nn

@@ -95,6 +95,7 @@ add_library(copycat_core
   src/core/experiment/report.cpp
   src/core/experiment/slurm.cpp
   src/core/experiment/source.cpp
+  src/core/il/ccil.cpp
   src/core/il/dagger.cpp
   src/core/il/fca.cpp
   src/core/il/keyframe.cpp

@@ -18,6 +18,8 @@ train:
     kl_weight: 0.001
     adam_ef: {lr: 0.0002, beta1: 0.5, beta2: 0.999}
     adam_d: {lr: 0.0004, beta1: 0.5, beta2: 0.999}
+    bottleneck: false   # PALR is BC + the penalty (il::ApplyMethod sets these too)
+    adversary: false
     hscic_weight: 10.0
     hscic_lambda: 0.00001
     hscic_sigma2: 1.0

@@ -158,7 +158,9 @@ int RunTrain(const std::vector<std::string>& argv) {
       "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
       "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
       "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
-      {{"method", "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib, dagger",
+      {{"method",
+        "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib, fca_joint, "
+        "fca_frozen_encoder, keyframe, rap, palr, palr_b64, ccil (docs/methods.md), dagger",
         true, "fca"},
        {"demos", "demonstration bag", true, ""},
        {"config", "YAML with a `train:` section (dagger: a `dagger:` section)", true, ""},
@@ -222,6 +224,17 @@ int RunTrain(const std::vector<std::string>& argv) {
   std::cout << Format("trained %s on %s: %d train / %d test windows, test loss %.4f, %.0f it/s -> %s\n",
                       method.c_str(), demos.env.robot.c_str(), result.train_windows, result.test_windows,
                       result.final_test_bc, result.iterations_per_s, args.Get("out").c_str());
+  if (result.env_episodes > 0) {
+    const il::CcilResult& c = result.ccil;
+    std::string mask;
+    for (Eigen::Index j = 0; j < c.mask.size(); ++j) mask += c.mask(j) > 0 ? '1' : '0';
+    double mean = 0;
+    for (double r : c.returns) mean += r / static_cast<double>(c.returns.size());
+    std::cout << Format(
+        "ccil intervention: %lld environment episodes (mean return %.1f); deployed mask %s "
+        "(window dimensions, oldest observation first), set in every kept checkpoint\n",
+        static_cast<long long>(result.env_episodes), mean, mask.c_str());
+  }
   return 0;
 }
 

@@ -12,6 +12,9 @@
 namespace copycat::rl {
 class GaussianPolicy;
 }  // namespace copycat::rl
+namespace copycat::il {
+class Policy;
+}  // namespace copycat::il
 
 namespace copycat::eval {
 
@@ -81,6 +84,10 @@ double EqualSamplePredictability(const Evaluation& evaluation, const std::string
 // The robot a checkpoint acts on, and its kind ("expert/trpo" or "policy/<method>"). Throws
 // InvalidArgument for a checkpoint of another kind (naming it).
 std::string CheckpointRobot(const std::string& path, std::string* kind = nullptr);
+
+// An actor over an imitation policy held elsewhere (it acts with the policy as it is; one
+// worker thread, since the policy is shared).
+std::unique_ptr<Actor> MakePolicyActor(il::Policy& policy);
 
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
 std::unique_ptr<Actor> MakeActor(const std::string& path);

@@ -149,6 +149,7 @@ struct CellResult {
   std::string source;                          // the demonstration source (experiment/source.h)
   double action_predictability_equal_mse = 0;  // equal-sample form, over the averaged checkpoints' episodes
   int64_t predictability_episodes = 0;         // episodes behind it (padded with more if short)
+  int64_t env_episodes = 0;                    // environment episodes the method used in training (ccil)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -171,6 +172,7 @@ struct CellResult {
     v("source", self.source);
     v("action_predictability_equal_mse", self.action_predictability_equal_mse);
     v("predictability_episodes", self.predictability_episodes);
+    v("env_episodes", self.env_episodes);
   }
 };
 

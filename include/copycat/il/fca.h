@@ -73,6 +73,10 @@ struct FcaOptions {
   // PALR (Seo et al. 2023): + hscic_weight x HSCIC(E's output, a_{t-1} | a_t) (nn/hscic.h) on
   // the batch, the actions standardised per dimension with the training set's statistics
   // (SetActionStatistics). 0: off. No bottleneck, no adversary.
+  // CCIL (de Haan et al. 2019): E sees [x o G; G], G a 0/1 mask per input dimension, drawn
+  // Bernoulli(0.5) for every sample in training; acting uses the mask set by SetGraphMask
+  // (all ones until then), which is saved with the model. No bottleneck, no adversary.
+  bool graph_mask = false;
   double hscic_weight = 0;
   double hscic_lambda = 1e-5;
   double hscic_sigma2 = 1.0;
@@ -97,6 +101,7 @@ struct FcaOptions {
     v("stage1_fraction", self.stage1_fraction);
     v("stage2_frozen_encoder", self.stage2_frozen_encoder);
     v("residual_branches", self.residual_branches);
+    v("graph_mask", self.graph_mask);
     v("hscic_weight", self.hscic_weight);
     v("hscic_lambda", self.hscic_lambda);
     v("hscic_sigma2", self.hscic_sigma2);
@@ -142,6 +147,11 @@ class FcaModel {
   // the HSCIC penalty (default 0 and 1). Not saved: only training uses them.
   void SetActionStatistics(const nn::Mat& mean, const nn::Mat& std);
 
+  // CCIL: the mask (in_dim x 1 of 0/1) the policy acts with. Throws FailedPrecondition for a
+  // model without graph_mask, InvalidArgument for a wrong size or a value other than 0 and 1.
+  void SetGraphMask(const nn::Mat& mask);
+  const nn::Mat& graph_mask() const { return deploy_mask_; }
+
   // Learning-rate factor from a schedule (applied to every group's base rate).
   void SetLearningRateFactor(double factor);
 
@@ -185,6 +195,9 @@ class FcaModel {
   FcaLosses RunResidualBranches(const nn::Mat& obs, const nn::Mat& act, const nn::Mat& prev_act,
                                 const nn::Mat* weights, bool backward, bool apply);
   const nn::Mat& CurrentObservation(const nn::Mat& obs);
+  // E's input: the (history-masked) window, and with graph_mask [x o G; G] (G drawn fresh in
+  // training, the deployed mask otherwise).
+  const nn::Mat& EncoderInput(const nn::Mat& obs, bool training);
   void FillAdversaryInput(const nn::Mat& mu, const nn::Mat& act, bool noisy);
   const nn::Mat& Masked(const nn::Mat& obs);
 
@@ -196,7 +209,7 @@ class FcaModel {
   nn::Adam adam_e_, adam_f_, adam_d_, adam_ib_, adam_r_, adam_p_;
   int stage_ = 1;
   nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_, stage_tensor_, residual_, grad_r_, current_,
-      f_in_, act_mean_, act_std_, std_act_, std_prev_, grad_penalty_;
+      f_in_, act_mean_, act_std_, std_act_, std_prev_, grad_penalty_, deploy_mask_, graph_in_;
 };
 
 }  // namespace copycat::il

@@ -11,6 +11,7 @@
 
 #include "copycat/data/demonstrations.h"
 #include "copycat/data/windows.h"
+#include "copycat/il/ccil.h"
 #include "copycat/il/keyframe.h"
 #include "copycat/il/policy.h"
 
@@ -38,6 +39,7 @@ struct TrainOptions {
   int64_t keep_from = 280000;   // save a checkpoint every report_every from here on
   uint64_t seed = 0;
   KeyframeOptions keyframe;  // method keyframe: the sample weights
+  CcilOptions ccil;          // method ccil: the intervention after training (il/ccil.h)
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -58,6 +60,7 @@ struct TrainOptions {
     v("keep_from", self.keep_from);
     v("seed", self.seed);
     v("keyframe", self.keyframe);
+    v("ccil", self.ccil);
   }
   void Validate() const;
 };
@@ -77,6 +80,11 @@ struct TrainResult {
   int train_windows = 0, test_windows = 0;
   double iterations_per_s = 0;
   int64_t first_iteration = 1;  // where this call started (a resumed run: after its state)
+  // ccil: its training ends with the intervention by policy execution (il/ccil.h) on the
+  // final checkpoint, whose mask every kept checkpoint then acts with; env_episodes is its
+  // environment-episode budget, used exactly.
+  int64_t env_episodes = 0;
+  CcilResult ccil;
 };
 
 // The training and test windows of `demos` under the options' split (see TrainOptions).
@@ -97,6 +105,7 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& option
 // terms, test loss, learning-rate factor, it/s since the last report, elapsed s). With
 // `resume`, the run continues from that state, bit-identically to one that never stopped;
 // it must have the same options and demonstrations (InvalidArgument otherwise).
+// Method ccil then runs its intervention in the demonstrations' environment (see TrainResult).
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress = nullptr,
                   Policy* warm_start = nullptr, bool resume = false);

@@ -43,9 +43,12 @@ class PolicyRefActor : public Actor {
   std::vector<double> obs_;
 };
 
+// An imitation policy on its observation window; owns the policy it loaded, or uses one
+// held elsewhere.
 class HistoryActor : public Actor {
  public:
-  explicit HistoryActor(const std::string& path) : policy_(il::Policy::Load(path)) {}
+  explicit HistoryActor(const std::string& path) : own_(il::Policy::Load(path)), policy_(own_.get()) {}
+  explicit HistoryActor(il::Policy& policy) : policy_(&policy) {}
   void BeginEpisode(const sim::Env& env) override {
     const il::PolicyInfo& info = policy_->info();
     COPYCAT_CHECK_ARG(env.obs_dim(info.obs_mode) == info.obs_dim, "policy expects ", info.obs_dim,
@@ -67,7 +70,8 @@ class HistoryActor : public Actor {
   }
 
  private:
-  std::unique_ptr<il::Policy> policy_;
+  std::unique_ptr<il::Policy> own_;
+  il::Policy* policy_;
   std::unique_ptr<il::HistoryWindow> window_;
   std::vector<double> obs_;
   bool first_ = true;
@@ -92,6 +96,8 @@ double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
 double FinalSelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
   return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 20, 998).mean;
 }
+
+std::unique_ptr<Actor> MakePolicyActor(il::Policy& policy) { return std::make_unique<HistoryActor>(policy); }
 
 std::unique_ptr<Actor> MakeActor(const std::string& path) {
   const nn::Checkpoint c = nn::Checkpoint::Load(path);

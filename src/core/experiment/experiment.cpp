@@ -167,6 +167,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.train_iterations_per_s = tr.iterations_per_s;
   r.train_seconds = t.iterations / tr.iterations_per_s;
   r.test_bc = tr.final_test_bc;
+  r.env_episodes = tr.env_episodes;
 
   const eval::AveragedEvaluation av =
       eval::EvaluateAveraged(tr.kept, sim::Protocol::kPaper, o.episodes, o.eval_seed, 1, true);

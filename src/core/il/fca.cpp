@@ -89,7 +89,8 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       history_(history),
       options_((options.Validate(), options)),
       rng_(seed),
-      e_(EncoderLayers(options, in_dim, history), in_dim, rng_),
+      e_(EncoderLayers(options, in_dim * (options.graph_mask ? 2 : 1), history),
+         in_dim * (options.graph_mask ? 2 : 1), rng_),
       f_(nn::HeadSpecs(options.width, act_dim), options.embedding * (options.residual_branches ? 2 : 1),
          rng_),
       d_(nn::HeadSpecs(options.width, act_dim), AdversaryInput(options, act_dim), rng_),
@@ -100,6 +101,7 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       adam_ib_({}, options.adam_ef),
       adam_r_({}, options.adam_ef),
       adam_p_({}, options.adam_ef) {
+  deploy_mask_.setOnes(in_dim, 1);
   act_mean_.setZero(act_dim, 1);
   act_std_.setOnes(act_dim, 1);
   if (options_.residual_branches) {
@@ -130,6 +132,30 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
         gamma.data()[k] = static_cast<Scalar>(1.0 + 0.02 * rng_.Normal());
     }
   }
+}
+
+const Mat& FcaModel::EncoderInput(const Mat& obs, bool training) {
+  const Mat& x = Masked(obs);
+  if (!options_.graph_mask) return x;
+  const Eigen::Index b = x.cols();
+  nn::EnsureShape(graph_in_, 2 * in_dim_, b);
+  for (Eigen::Index j = 0; j < b; ++j) {
+    for (int i = 0; i < in_dim_; ++i) {
+      const Scalar g = training ? static_cast<Scalar>(rng_.Uniform01() < 0.5) : deploy_mask_(i, 0);
+      graph_in_(i, j) = g * x(i, j);
+      graph_in_(in_dim_ + i, j) = g;
+    }
+  }
+  return graph_in_;
+}
+
+void FcaModel::SetGraphMask(const Mat& mask) {
+  if (!options_.graph_mask)
+    throw FailedPrecondition("fca: SetGraphMask on a model without graph_mask (CCIL)");
+  COPYCAT_CHECK_ARG(
+      mask.rows() == in_dim_ && mask.cols() == 1 && (mask.array() == 0 || mask.array() == 1).all(),
+      "fca: the graph mask must be ", in_dim_, "x1 of 0 and 1; got ", mask.rows(), "x", mask.cols());
+  deploy_mask_ = mask;
 }
 
 const Mat& FcaModel::CurrentObservation(const Mat& obs) {
@@ -210,7 +236,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, con
   const bool use_d = options_.adversary && !stage2;
   const bool train_e = !(stage2 && options_.stage2_frozen_encoder);
   FcaLosses out;
-  const Mat& h = e_.Forward(Masked(obs), train_e ? Mode::kTrain : Mode::kEval);
+  const Mat& h = e_.Forward(EncoderInput(obs, /*training=*/true), train_e ? Mode::kTrain : Mode::kEval);
   const Mat* emb = &h;  // what F sees
   const Mat* mu = &h;   // what D sees
   if (joint_ib) {
@@ -316,7 +342,7 @@ FcaLosses FcaModel::Evaluate(const Mat& obs, const Mat& act, const Mat& prev_act
 }
 
 const Mat& FcaModel::Embed(const Mat& obs) {
-  const Mat& h = e_.Forward(Masked(obs), Mode::kEval);
+  const Mat& h = e_.Forward(EncoderInput(obs, /*training=*/false), Mode::kEval);
   if (!options_.bottleneck || (options_.two_stage() && stage_ == 1)) return h;
   bottleneck_.Forward(options_.two_stage() ? ib_.Forward(h, Mode::kEval) : h, Mode::kEval, rng_);
   return bottleneck_.mu();
@@ -405,6 +431,7 @@ void FcaModel::SaveTensors(nn::Checkpoint* ckpt) {
     stage_tensor_.setConstant(1, 1, static_cast<Scalar>(stage_));
     ckpt->Add("stage", stage_tensor_);
   }
+  if (options_.graph_mask) ckpt->Add("graph_mask", deploy_mask_);
 }
 
 void FcaModel::LoadTensors(const nn::Checkpoint& ckpt) {
@@ -416,6 +443,7 @@ void FcaModel::LoadTensors(const nn::Checkpoint& ckpt) {
                       "; expected 1 or 2");
     stage_ = static_cast<int>(st(0, 0));
   }
+  if (options_.graph_mask) SetGraphMask(ckpt.Get("graph_mask", in_dim_, 1));
 }
 
 }  // namespace copycat::il

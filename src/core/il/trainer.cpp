@@ -30,7 +30,7 @@ const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
       "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",         "fca",      "fca_no_adversary",
       "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe", "rap",
-      "palr",       "palr_b64"};
+      "palr",       "palr_b64",  "ccil"};
   return kNames;
 }
 
@@ -45,6 +45,11 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
     o->bottleneck = false;
     o->adversary = false;
     if (o->hscic_weight == 0) o->hscic_weight = 10;  // the PALR paper's beta
+  }
+  if (m == "ccil") {
+    o->bottleneck = false;
+    o->adversary = false;
+    o->graph_mask = true;
   }
   if (m == "rap") {
     o->bottleneck = false;
@@ -106,6 +111,7 @@ void TrainOptions::Validate() const {
   COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0,
                     "train.train_windows and train.test_windows must be >= 0");
   if (method == "keyframe") keyframe.Validate();
+  if (method == "ccil") ccil.Validate();
   COPYCAT_CHECK_ARG(!probe.two_stage() || iterations >= 2, "train.iterations is ", iterations,
                     "; the two-stage method '", method, "' needs >= 2 (one per stage)");
 }
@@ -223,6 +229,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   COPYCAT_CHECK_ARG(!(resume && warm_start != nullptr), "train: a resumed run cannot also be warm-started");
   FcaOptions model_options = options.model;
   ApplyMethod(options.method, &model_options);
+  if (options.method == "ccil") CheckCcilRobot(demos.env.robot, options.ccil);  // before hours of training
   data::Windows train, test;
   MakeTrainTestWindows(demos, options, &train, &test);
   COPYCAT_CHECK_ARG(train.size() >= options.batch, "train: only ", train.size(),
@@ -454,6 +461,11 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   }
   policy.Save(out, extra_yaml);
   if (result.kept.empty() || result.kept.back() != out) result.kept.push_back(out);
+  if (options.method == "ccil") {
+    result.ccil = InterveneOnTrainedPolicy(result.kept, demos.env, options.ccil, options.seed);
+    result.env_episodes = result.ccil.episodes;
+    if (warm_start != nullptr) warm_start->model().SetGraphMask(result.ccil.mask.cast<nn::Scalar>());
+  }
   result.iterations_per_s =
       static_cast<double>(options.iterations - first + 1) / std::max(Now() - start, 1e-9);
   return result;

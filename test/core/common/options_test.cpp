@@ -98,7 +98,8 @@ TEST(Options, EveryShippedConfigLoads) {
   EXPECT_GE(LoadAll<rl::TrpoOptions>("config/experts", "trpo"), 6);
   EXPECT_EQ(LoadAll<rl::TrpoOptions>("config/experts/gym_skip", "trpo"), 2);
   EXPECT_GE(LoadAll<experiment::DemoSourceOptions>("config/sources", "source"), 6);
-  EXPECT_EQ(LoadAll<il::TrainOptions>("config/methods", "train"), 10);
+  // One config per method (config/methods/<method>.yaml).
+  EXPECT_EQ(LoadAll<il::TrainOptions>("config/methods", "train"), static_cast<int>(il::MethodNames().size()));
   EXPECT_EQ(LoadAll<il::FcaOptions>("config/methods/robots", "model"), 6);
   EXPECT_EQ(LoadAll<il::DaggerOptions>("config/online", "dagger"), 1);
   EXPECT_GE(LoadAll<experiment::ExperimentOptions>("config/experiments", "experiment"), 7);

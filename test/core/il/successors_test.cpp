@@ -10,8 +10,10 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/rng.h"
+#include "copycat/il/ccil.h"
 #include "copycat/il/fca.h"
 #include "copycat/il/keyframe.h"
+#include "copycat/il/policy.h"
 #include "copycat/nn/hscic.h"
 #include "copycat/nn/loss.h"
 
@@ -274,6 +276,129 @@ TEST(Rap, TheResidualHeadLearnsTheActionChangeAndThePolicyActsOnBothBranches) {
   // The policy branch sees o_t only: changing the older observation moves the action only
   // through the memory branch's feature.
   EXPECT_EQ(m.policy_branch().in_dim(), 3);
+}
+
+// ---- ccil -----------------------------------------------------------------------------
+
+TEST(Ccil, RidgeWithAnUnpenalisedInterceptByHand) {
+  Eigen::MatrixXd x(3, 1);
+  x << 1, 2, 3;
+  Eigen::VectorXd y(3);
+  y << 2, 4, 6;
+  Eigen::VectorXd w;
+  double b = 0;
+  RidgeFit(x, y, 0.0, &w, &b);
+  EXPECT_NEAR(w(0), 2, 1e-12);
+  EXPECT_NEAR(b, 0, 1e-12);
+  // alpha 1: centred x = (-1, 0, 1), y = (-2, 0, 2): w = 4 / (2 + 1), b = 4 - 2 w.
+  RidgeFit(x, y, 1.0, &w, &b);
+  EXPECT_NEAR(w(0), 4.0 / 3, 1e-12);
+  EXPECT_NEAR(b, 4 - 2 * 4.0 / 3, 1e-12);
+}
+
+TEST(Ccil, MasksFollowTheSoftQDistribution) {
+  Rng rng(2);
+  Eigen::VectorXd w(3);
+  w << 200, -200, 0;  // T = 10: sigmoid(20) ~ 1, sigmoid(-20) ~ 0, sigmoid(0) = 1/2
+  int third = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::VectorXd g = SampleMask(w, 10.0, rng);
+    ASSERT_EQ(g(0), 1);
+    ASSERT_EQ(g(1), 0);
+    third += static_cast<int>(g(2));
+  }
+  EXPECT_NEAR(third / 2000.0, 0.5, 0.05);
+}
+
+PolicyInfo HopperInfo() {
+  PolicyInfo info;
+  info.method = "ccil";
+  info.robot = "hopper";
+  info.history = 2;
+  info.obs_dim = 5;
+  info.act_dim = 3;
+  return info;
+}
+
+FcaOptions CcilModel() {
+  FcaOptions o;
+  o.bottleneck = o.adversary = false;
+  o.graph_mask = true;
+  o.width = 16;
+  o.embedding = 4;
+  return o;
+}
+
+TEST(Ccil, TheDeployedMaskHidesWhatItZeroesAndTrainingDrawsMasks) {
+  FcaModel m(10, 3, CcilModel(), 4, 2);
+  nn::Mat a = nn::Mat::Random(10, 1), b = a;
+  b(2, 0) += 1.0f;  // differs in window dimension 2 only
+  const nn::Mat act_a = m.Act(a), act_b = m.Act(b);
+  EXPECT_GT((act_a - act_b).norm(), 1e-6);  // all ones: dimension 2 is seen
+  nn::Mat mask = nn::Mat::Ones(10, 1);
+  mask(2, 0) = 0;
+  m.SetGraphMask(mask);
+  EXPECT_EQ(m.Act(a), m.Act(b));  // masked out: not seen
+  EXPECT_EQ(m.graph_mask(), mask);
+  nn::Mat half = mask;
+  half(0, 0) = 0.5f;
+  EXPECT_THROW(m.SetGraphMask(half), InvalidArgument);
+  // Training forwards draw a fresh mask per sample: the same batch gives another loss.
+  const nn::Mat obs = nn::Mat::Random(10, 16), act = nn::Mat::Random(3, 16);
+  EXPECT_NE(m.Evaluate(obs, act, act).bc, m.Evaluate(obs, act, act).bc);
+  // The mask is saved with the model.
+  Policy p(HopperInfo(), CcilModel(), 4);
+  p.model().SetGraphMask(mask);
+  const std::string path = ::testing::TempDir() + "/ccil_mask.ckpt";
+  p.Save(path);
+  EXPECT_EQ(Policy::Load(path)->model().graph_mask(), mask);
+  nn::Mat ones = nn::Mat::Ones(10, 1);
+  ApplyCcilMask({path}, ones.cast<double>());
+  EXPECT_EQ(Policy::Load(path)->model().graph_mask(), ones);
+}
+
+TEST(Ccil, TheInterventionUsesExactlyItsEpisodeBudgetAndDeploysWAboveZero) {
+  Policy p(HopperInfo(), CcilModel(), 6);
+  sim::EnvOptions env;
+  env.robot = "hopper";
+  env.clip_actions = true;
+  CcilOptions o;
+  o.episodes = 7;
+  const CcilResult r = RunCcilIntervention(p, env, o, 3);
+  EXPECT_EQ(r.episodes, 7);
+  ASSERT_EQ(r.masks.size(), 7u);
+  ASSERT_EQ(r.returns.size(), 7u);
+  // The final w is the ridge fit of all 7 returns on all 7 masks, and the mask is w > 0.
+  Eigen::MatrixXd x(7, 10);
+  Eigen::VectorXd y(7);
+  for (int k = 0; k < 7; ++k) {
+    x.row(k) = r.masks[k].transpose();
+    y(k) = r.returns[k];
+  }
+  Eigen::VectorXd w;
+  double b = 0;
+  RidgeFit(x, y, 1.0, &w, &b);
+  EXPECT_LT((w - r.w).norm(), 1e-9);
+  for (int j = 0; j < 10; ++j) EXPECT_EQ(r.mask(j), r.w(j) > 0 ? 1.0 : 0.0);
+  EXPECT_EQ(p.model().graph_mask(), r.mask.cast<nn::Scalar>());
+  // The same seed, the same run.
+  Policy q(HopperInfo(), CcilModel(), 6);
+  EXPECT_EQ(RunCcilIntervention(q, env, o, 3).returns, r.returns);
+}
+
+TEST(Ccil, AntAndHumanoidAreRefusedWithTheReason) {
+  CcilOptions o;
+  try {
+    CheckCcilRobot("ant", o);
+    FAIL() << "ant was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("high-dimensional observations"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("allow_any_robot"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CheckCcilRobot("humanoid", o), InvalidArgument);
+  EXPECT_NO_THROW(CheckCcilRobot("hopper", o));
+  o.allow_any_robot = true;
+  EXPECT_NO_THROW(CheckCcilRobot("humanoid", o));
 }
 
 }  // namespace

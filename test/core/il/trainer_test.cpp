@@ -101,6 +101,9 @@ TEST_P(EveryMethod, OverfitsATinyDataset) {
   // Evaluation-mode squared error on every window vs predicting the mean action.
   auto policy = Policy::Load(out);
   EXPECT_EQ(policy->info().method, GetParam());
+  // ccil: the network on the whole window (its intervention, on a robot these synthetic
+  // demonstrations do not come from, is tested on its own).
+  if (GetParam() == "ccil") policy->model().SetGraphMask(nn::Mat::Ones(policy->info().input_dim(), 1));
   const data::Windows w = data::MakeWindows(s, {0, 1, 2, 3}, 2);
   const nn::Mat pred = policy->Act(w.obs);
   const double fit = (pred - w.act).squaredNorm() / w.size();

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -49,17 +50,23 @@ TEST(Keyframe, SoftmaxWeightsAreNTimesTheBatchSoftmax) {
   EXPECT_NEAR(w(0, 1), 2.0 * 3 / 4, 1e-6);
 }
 
-TEST(Keyframe, LaggedActionsComeFromTheWindowsEpisodeEdgePadded) {
+// Episodes of one action dimension a_t = action(e, t) (observations all zero).
+data::DemoSet ActionDemos(int episodes, int length, const std::function<double(int, int)>& action) {
   data::DemoSet s;
-  for (int e = 0; e < 2; ++e) {
+  for (int e = 0; e < episodes; ++e) {
     data::Episode ep;
-    ep.positions.setZero(1, 6);
-    ep.full.setZero(1, 6);
-    ep.rewards.setZero(6);
-    ep.actions.resize(1, 6);
-    for (int t = 0; t < 6; ++t) ep.actions(0, t) = 10 * e + t;  // a_t = 10 e + t
+    ep.positions.setZero(1, length);
+    ep.full.setZero(1, length);
+    ep.rewards.setZero(length);
+    ep.actions.resize(1, length);
+    for (int t = 0; t < length; ++t) ep.actions(0, t) = action(e, t);
     s.episodes.push_back(ep);
   }
+  return s;
+}
+
+TEST(Keyframe, LaggedActionsComeFromTheWindowsEpisodeEdgePadded) {
+  const data::DemoSet s = ActionDemos(2, 6, [](int e, int t) { return 10 * e + t; });
   const data::Windows w = data::MakeWindows(s, {0, 1}, 2);
   nn::Mat x, y;
   LaggedActions(s, w, 4, &x, &y);
@@ -74,16 +81,8 @@ TEST(Keyframe, LaggedActionsComeFromTheWindowsEpisodeEdgePadded) {
 TEST(Keyframe, ApeIsSmallForPredictableActionsAndLargeAtAChangepoint) {
   // a_t = sin(0.2 t) except one jump per episode: the APE model predicts the smooth part
   // from the lags, so the jump's sample has by far the largest error.
-  data::DemoSet s;
-  for (int e = 0; e < 8; ++e) {
-    data::Episode ep;
-    ep.positions.setZero(1, 60);
-    ep.full.setZero(1, 60);
-    ep.rewards.setZero(60);
-    ep.actions.resize(1, 60);
-    for (int t = 0; t < 60; ++t) ep.actions(0, t) = std::sin(0.2 * t + e) + (t == 30 ? 3.0 : 0.0);
-    s.episodes.push_back(ep);
-  }
+  const data::DemoSet s =
+      ActionDemos(8, 60, [](int e, int t) { return std::sin(0.2 * t + e) + (t == 30 ? 3.0 : 0.0); });
   const data::Windows w = data::MakeWindows(s, {0, 1, 2, 3, 4, 5, 6, 7}, 2);
   KeyframeOptions o;
   o.epochs = 200;

@@ -116,7 +116,8 @@ struct RolloutRenderer::Impl {
     mjv_defaultOption(&vis);
     mjr_defaultContext(&context);
     // Captions at a size the tile can carry beside the robot.
-    mjr_makeContext(render_model.get(), &context, options.tile_height < 300 ? mjFONTSCALE_100 : mjFONTSCALE_150);
+    mjr_makeContext(render_model.get(), &context,
+                    options.tile_height < 300 ? mjFONTSCALE_100 : mjFONTSCALE_150);
     mjr_setBuffer(mjFB_OFFSCREEN, &context);
     if (context.currentBuffer != mjFB_OFFSCREEN) {
       mjr_freeContext(&context);

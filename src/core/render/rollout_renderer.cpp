@@ -35,7 +35,7 @@ std::string Label(const std::string& path, const std::string& kind) {
 
 // A side view that follows the robot (gym's viewers track the torso the same way); Reacher,
 // which is fixed to the table, is seen from above.
-void SetCamera(const mjModel& m, const std::string& robot, mjvCamera* cam) {
+void SetCamera(const std::string& robot, mjvCamera* cam) {
   mjv_defaultCamera(cam);
   if (robot == "reacher") {
     cam->type = mjCAMERA_FREE;
@@ -50,7 +50,6 @@ void SetCamera(const mjModel& m, const std::string& robot, mjvCamera* cam) {
   cam->distance = robot == "humanoid" || robot == "ant" ? 4.0 : 3.5;
   cam->elevation = -15;
   cam->azimuth = 90;  // looking along +y: forward (+x) runs to the right
-  (void)m;
 }
 
 // The models carry no floor texture (models/README.md), so a tracking camera would show the
@@ -132,7 +131,7 @@ struct RolloutRenderer::Impl {
       t.status.label = Label(options.policies[i], kinds[i]);
       mjv_defaultScene(&t.scene);
       mjv_makeScene(render_model.get(), &t.scene, 2000);
-      SetCamera(*render_model, options.robot, &t.camera);
+      SetCamera(options.robot, &t.camera);
       StartEpisode(t);
     }
     action.resize(tiles[0].env->action_dim());

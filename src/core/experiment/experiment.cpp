@@ -56,6 +56,9 @@ class JsonReader {
   template <typename T>
   void operator()(const char* key, T& v) {
     const YAML::Node n = node_[key];
+    // Keys added after cells were recorded: an older record keeps the default (env_episodes:
+    // no environment episodes, which holds for every method before ccil).
+    if (!n.IsDefined() && std::string(key) == "env_episodes") return;
     COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
     if constexpr (std::is_same_v<T, double>) {
       if (n.IsNull()) {

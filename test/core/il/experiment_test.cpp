@@ -1,7 +1,6 @@
 // The experiment runner and its metrics: probe regressor and adversary probe on synthetic
 // data with known answers, checkpoint averaging, result records, tables, and resuming.
 #include "copycat/experiment/experiment.h"
-#include "copycat/experiment/source.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -17,6 +16,7 @@
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/probe.h"
 #include "copycat/eval/regressor.h"
+#include "copycat/experiment/source.h"
 #include "copycat/il/trainer.h"
 #include "copycat/nn/random.h"
 
@@ -138,6 +138,24 @@ TEST(Results, JsonRoundTripKeepsNaNAndRejectsBadRecords) {
   EXPECT_TRUE(std::isnan(back.probe_prev_from_action));
   EXPECT_THROW(CellFromJson("{\"robot\": \"hopper\"}", "x.json"), InvalidArgument);
   EXPECT_THROW(CellFromJson("{not json", "x.json"), InvalidArgument);
+  // A record from before env_episodes existed (the committed grid cells) still loads, as 0;
+  // any other missing key is refused, naming it.
+  r.env_episodes = 100;
+  std::string old = ToJson(r);
+  const size_t at = old.find(", \"env_episodes\"");
+  ASSERT_NE(at, std::string::npos) << old;
+  old.erase(at, old.find_first_of(",}", at + 1) - at);
+  EXPECT_EQ(CellFromJson(old, "old.json").env_episodes, 0);
+  EXPECT_EQ(CellFromJson(ToJson(r), "new.json").env_episodes, 100);
+  std::string no_return = ToJson(r);
+  const size_t ret = no_return.find("\"return\"");
+  no_return.replace(ret, 8, "\"retrn\"");
+  try {
+    CellFromJson(no_return, "bad.json");
+    FAIL() << "a record without 'return' loaded";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("missing key 'return'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Results, TablesAndClaimsFromHandMadeCells) {
@@ -229,7 +247,7 @@ TEST(Sources, NamedConfigsAndWhatTheyImply) {
   EXPECT_EQ(paper.options.split, data::DataSplit::kWindow);
   EXPECT_EQ(paper.options.normalization, data::InputNorm::kScalar);
   EXPECT_EQ(paper.ExpertPath("hopper"), FindDataFile("experts/hopper/cs294.ckpt"));
-  EXPECT_EQ(paper.RecordTransitions(20000), 50000);    // >= 50k recorded, the authors' gen_data
+  EXPECT_EQ(paper.RecordTransitions(20000), 50000);  // >= 50k recorded, the authors' gen_data
   EXPECT_EQ(paper.RecordTransitions(1000), 50000);
   EXPECT_EQ(paper.RecordTransitions(200000), 252000);  // 200k + 40k test windows, + 5%
   il::TrainOptions t;

@@ -34,11 +34,24 @@ data::DemoSet HopperSized() {
   return s;
 }
 
+// `iterations` at the protocol's batch of 64; a method with a larger batch (palr: 1024) is
+// measured on as many samples, so its few slow iterations do not take the bench's hour.
 il::TrainOptions Options(const std::string& method, int64_t iterations) {
-  il::TrainOptions o = il::ResolveTrainOptions(method, "", "hopper", iterations);
-  o.keep_from = iterations + 1;
-  o.report_every = iterations;
+  const int batch = il::ResolveTrainOptions(method, "", "hopper", 0).batch;
+  const int64_t its = std::max<int64_t>(50, iterations * 64 / std::max(batch, 64));
+  il::TrainOptions o = il::ResolveTrainOptions(method, "", "hopper", its);
+  o.keep_from = its + 1;
+  o.report_every = its;
   return o;
+}
+
+// The eight offline rows of the paper's Table 1, which the row estimate adds up.
+bool InTable1(const std::string& m) {
+  for (const char* t :
+       {"bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"}) {
+    if (m == t) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -67,7 +80,7 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
     const double together = Median(rates);
     rates_table.its_per_s[m] = together;
     const double minutes = 300000 / together / 60;
-    row_seconds += 5 * 300000 / together;
+    if (InTable1(m)) row_seconds += 5 * 300000 / together;
     if (m == "fca") fca = alone.iterations_per_s;
     if (m == "bc_oh") bc = alone.iterations_per_s;
     t.AddRow({m, Format("%.0f", alone.iterations_per_s), Format("%.0f", together), Format("%.1f", minutes)});

@@ -461,13 +461,13 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   }
   policy.Save(out, extra_yaml);
   if (result.kept.empty() || result.kept.back() != out) result.kept.push_back(out);
-  if (options.method == "ccil") {
+  result.iterations_per_s =
+      static_cast<double>(options.iterations - first + 1) / std::max(Now() - start, 1e-9);
+  if (options.method == "ccil") {  // after the training rate: the episodes are not iterations
     result.ccil = InterveneOnTrainedPolicy(result.kept, demos.env, options.ccil, options.seed);
     result.env_episodes = result.ccil.episodes;
     if (warm_start != nullptr) warm_start->model().SetGraphMask(result.ccil.mask.cast<nn::Scalar>());
   }
-  result.iterations_per_s =
-      static_cast<double>(options.iterations - first + 1) / std::max(Now() - start, 1e-9);
   return result;
 }
 

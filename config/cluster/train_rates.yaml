@@ -15,4 +15,15 @@ train_rates:
     fca_no_adversary: 1223
     fca_no_tca: 1021
     fca_no_ib: 1123
+    # The methods added later, measured on 2026-12-17 by the same command on another 2-core
+    # EPYC VM, one without AVX-512 (the own GEMM kernel falls back to Eigen): there BC-OH ran
+    # 431 it/s, 3.0x slower, so these limits are conservative. palr (PALR's batch of 1024)
+    # is slow on any CPU: its HSCIC solve is n^3 in the batch.
+    fca_joint: 302
+    fca_frozen_encoder: 469
+    keyframe: 385
+    rap: 173
+    palr: 2
+    palr_b64: 383
+    ccil: 438
   overhead_seconds: 300

@@ -412,15 +412,17 @@ FcaModel::OptimizerSteps FcaModel::SaveOptimizer(nn::Checkpoint* ckpt) {
 }
 
 void FcaModel::LoadOptimizer(const nn::Checkpoint& ckpt, const OptimizerSteps& s) {
-  COPYCAT_CHECK_ARG(s.adam_steps.size() == 6, "checkpoint '", ckpt.source, "': ", s.adam_steps.size(),
+  // 4: a state from before RAP's R and P existed (they have no parameters outside RAP).
+  COPYCAT_CHECK_ARG(s.adam_steps.size() == 6 || (s.adam_steps.size() == 4 && !options_.residual_branches),
+                    "checkpoint '", ckpt.source, "': ", s.adam_steps.size(),
                     " optimiser step counts; expected 6 (E, F, D, B, R, P)");
   ckpt.LoadInto(OptimizerState());
   adam_e_.set_steps(s.adam_steps[0]);
   adam_f_.set_steps(s.adam_steps[1]);
   adam_d_.set_steps(s.adam_steps[2]);
   adam_ib_.set_steps(s.adam_steps[3]);
-  adam_r_.set_steps(s.adam_steps[4]);
-  adam_p_.set_steps(s.adam_steps[5]);
+  adam_r_.set_steps(s.adam_steps.size() == 6 ? s.adam_steps[4] : 0);
+  adam_p_.set_steps(s.adam_steps.size() == 6 ? s.adam_steps[5] : 0);
   COPYCAT_CHECK_ARG(rng_.RestoreState(s.rng), "checkpoint '", ckpt.source, "': bad model random state");
 }
 

@@ -277,6 +277,25 @@ TEST(Rap, TheResidualHeadLearnsTheActionChangeAndThePolicyActsOnBothBranches) {
   EXPECT_EQ(m.policy_branch().in_dim(), 3);
 }
 
+TEST(Rap, AStateWithoutRapsOptimisersLoadsOnlyIntoAModelWithoutThem) {
+  FcaOptions bc;
+  bc.bottleneck = bc.adversary = false;
+  bc.width = 16;
+  bc.embedding = 4;
+  FcaModel plain(4, 2, bc, 1, 2), rap(6, 2, RapOptions(), 1, 2);
+  for (FcaModel* m : {&plain, &rap}) {
+    nn::Checkpoint c;
+    FcaModel::OptimizerSteps steps = m->SaveOptimizer(&c);
+    ASSERT_EQ(steps.adam_steps.size(), 6u);
+    steps.adam_steps.resize(4);  // as a state written before R and P existed
+    if (m == &plain) {
+      EXPECT_NO_THROW(m->LoadOptimizer(c, steps));
+    } else {
+      EXPECT_THROW(m->LoadOptimizer(c, steps), InvalidArgument);
+    }
+  }
+}
+
 // ---- ccil -----------------------------------------------------------------------------
 
 TEST(Ccil, RidgeWithAnUnpenalisedInterceptByHand) {

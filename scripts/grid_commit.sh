@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Rebuilds a grid's tables from its finished cells and commits the small result files
+# (result.json, expert.json, results.*, claims.csv, curves; checkpoints and bags are ignored
+# by git), so that the next machine resumes from the repository.
+#   scripts/grid_commit.sh CONFIG OUT [COPY_CSV_TO]
+# e.g. scripts/grid_commit.sh config/experiments/table1_paper_300k.yaml \
+#        docs/results/table1_paper_300k docs/results/table1_paper_300k.csv
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# shellcheck source=env.sh
+source "$here/env.sh"
+[[ $# -ge 2 ]] || { echo "usage: $0 CONFIG OUT [COPY_CSV_TO]" >&2; exit 2; }
+config="$1" out="$2" copy="${3:-}"
+copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report --no-plot >/dev/null
+[[ -z "$copy" ]] || cp "$out/results.csv" "$copy"
+cd "$COPYCAT_ROOT"
+git add "$out" ${copy:+"$copy"}
+finished=$(($(wc -l <"$out/results.csv") - 1))
+if git diff --cached --quiet; then
+  echo "grid_commit: nothing new in $out ($finished cells finished)"
+else
+  git commit -q -m "$(basename "$out"): $finished cells finished"
+  echo "grid_commit: committed $out ($finished cells finished)"
+fi

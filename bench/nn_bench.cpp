@@ -179,6 +179,36 @@ double LayerGemmRate() {
   return 2.0 * 300 * 300 * kBatch * n / (NowSeconds() - t0) / 1e9;
 }
 
+// The FCA iteration and the layer product under each GEMM kernel built into this binary,
+// alternated `repeats` times (medians). Sets *speedup to the active kernel's FCA rate over
+// Eigen's. Leaves the active kernel as it found it.
+Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
+  const auto kernels = nn::AvailableGemmKernels();
+  const nn::GemmKernel active = nn::ActiveGemmKernel();
+  std::vector<std::vector<double>> fca(kernels.size()), layer(kernels.size());
+  for (int r = 0; r < o.repeats; ++r) {
+    for (size_t k = 0; k < kernels.size(); ++k) {
+      log << "bench nn: GEMM kernel " << nn::Name(kernels[k]) << ", repeat " << r + 1 << "/" << o.repeats
+          << " ..." << std::endl;
+      nn::SetGemmKernel(kernels[k]);
+      fca[k].push_back(OursItersPerSecond(FcaConfig(), o.seconds));
+      layer[k].push_back(LayerGemmRate());
+    }
+  }
+  nn::SetGemmKernel(active);
+  Table t({"GEMM kernel", "FCA it/s", "FCA vs eigen", "layer product GFLOP/s", "layer vs eigen"});
+  *speedup = 1;
+  for (size_t k = 0; k < kernels.size(); ++k) {
+    const double f = Median(fca[k]), l = Median(layer[k]);
+    const double f0 = Median(fca[0]), l0 = Median(layer[0]);
+    if (kernels[k] == active) *speedup = f / f0;
+    t.AddRow({std::string(nn::Name(kernels[k])) + (kernels[k] == active ? " (active)" : ""),
+              Format("%.0f [%.0f..%.0f]", f, Min(fca[k]), Max(fca[k])), Format("%.2f", f / f0),
+              Format("%.1f", l), Format("%.2f", l / l0)});
+  }
+  return t;
+}
+
 // One PyTorch peer run; returns the number after `key` in its JSON line (0 on failure).
 double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, double seconds,
                 const std::string& key, std::string* json) {
@@ -251,6 +281,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   }
   double p50 = 0, p99 = 0;
   OursInference(o.seconds, &p50, &p99);
+  double kernel_speedup = 1;
+  const Table kernels = KernelTable(o, log, &kernel_speedup);
 
   const double fca = Median(ours_fca), bc = Median(ours_bc);
   const double tf = o.torch ? Median(peer_fca) : 0, tb = o.torch ? Median(peer_bc) : 0;
@@ -279,6 +311,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
       "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The layer product nn::MatMul on "
       "300x300 x 300x64: %.1f GFLOP/s. FMA peak (register-only chains): %.1f GFLOP/s.\n\n",
       gemm, layer_gemm, peak);
+  out << "The GEMM kernels built in (nn/gemm.h), same FCA iteration, alternated:\n\n"
+      << kernels.ToMarkdown() << "\n";
   out << Format("Policy inference at batch 1 (E eval + F): ours p50 %.1f us, p99 %.1f us", p50, p99);
   if (o.torch)
     out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99,
@@ -286,8 +320,9 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   out << "\n\n";
   out << Format(
       "RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f peak_fraction=%.2f "
-      "infer_p99_us=%.1f\n",
-      o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, fca_gflops / peak, p99);
+      "infer_p99_us=%.1f kernel=%s kernel_speedup_vs_eigen=%.2f\n",
+      o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, fca_gflops / peak, p99,
+      nn::Name(nn::ActiveGemmKernel()), kernel_speedup);
   return 0;
 }
 

@@ -2,13 +2,16 @@
 //   Y  = W X      (forward)          MatMul
 //   dW = dY X^T   (weight gradient)  MatMulTransB
 //   dX = W^T dY   (input gradient)   MatMulTransA
-// float32 with AVX-512: the project's own register-blocked kernel (accumulators for a
-// 48 x 8 or 64 x 6 block of C held in registers, A read in place, B broadcast), about 1.5x
-// Eigen's general product on the paper's shapes (docs/performance.md). Other scalar types,
-// machines without AVX-512 and small products (fewer than 16 rows, 8 columns or 8 inner
-// terms, e.g. batch-1 inference or a 3-action output) use Eigen. Deterministic: the same
-// inputs give the same bits; the results differ from Eigen's only by rounding.
+// float32 with AVX-512 or AVX2+FMA: the project's own register-blocked kernel (accumulators
+// for a block of C held in registers, A read in place, B broadcast: 48 x 8 or 64 x 6 with
+// AVX-512, 16 x 6 with AVX2), faster than Eigen's general product on the paper's shapes
+// (docs/performance.md). The float64 build, machines without either instruction set and
+// small products (fewer than 16 rows, 8 columns or 8 inner terms, e.g. batch-1 inference or
+// a 3-action output) use Eigen. Deterministic: the same inputs and kernel give the same
+// bits; kernels differ from each other and from Eigen only by rounding.
 #pragma once
+
+#include <vector>
 
 #include "copycat/nn/types.h"
 
@@ -24,6 +27,16 @@ struct TransAScratch {
   Mat bt, ct;
 };
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch);
+
+// The implementations of the products: the best one built in is active. The others are for
+// tests and benchmarks (every kernel built in is tested on the build machine; `copycat bench
+// nn` compares them in one run).
+enum class GemmKernel { kEigen, kAvx2, kAvx512 };
+const char* Name(GemmKernel kernel);
+std::vector<GemmKernel> AvailableGemmKernels();  // Eigen first, the best last
+GemmKernel ActiveGemmKernel();
+// Process-wide. Throws copycat::InvalidArgument for a kernel not built into this binary.
+void SetGemmKernel(GemmKernel kernel);
 
 // True if products of this shape (rows x cols of C, inner size) take the own kernel.
 bool UsesOwnKernel(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner);

@@ -1,46 +1,89 @@
 #include "copycat/nn/gemm.h"
 
 #include <algorithm>
-#include <array>
-#include <utility>
+#include <atomic>
 
-#if defined(__AVX512F__) && !defined(COPYCAT_NN_DOUBLE)
+#include "copycat/common/check.h"
+
+#if !defined(COPYCAT_NN_DOUBLE) && (defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__)))
 #include <immintrin.h>
-#define COPYCAT_OWN_GEMM 1
-#else
-#define COPYCAT_OWN_GEMM 0
 #endif
 
 namespace copycat::nn {
-
-#if COPYCAT_OWN_GEMM
 namespace {
 
-// C(0:16*MV, 0:NR) = A(0:16*MV, 0:K) * B(0:K, 0:NR), where B(k, j) = b[k * bsk + j * bsj]
-// (bsk = 1, bsj = ldb: B as stored; bsk = ldb, bsj = 1: B transposed). The last of the MV
-// row vectors is masked by `last` (rows beyond M are neither read nor written).
-template <int MV, int NR>
+// One vector instruction set: a float vector, its lane mask and the handful of operations
+// the block needs. The block below is written once against this interface.
+#if !defined(COPYCAT_NN_DOUBLE) && defined(__AVX512F__)
+#define COPYCAT_GEMM_AVX512 1
+struct Avx512 {
+  using V = __m512;
+  using Mask = __mmask16;
+  static constexpr int kLanes = 16;
+  static V Zero() { return _mm512_setzero_ps(); }
+  static V Load(const float* p) { return _mm512_loadu_ps(p); }
+  static V LoadFirst(const float* p, Mask m) { return _mm512_maskz_loadu_ps(m, p); }
+  static V Broadcast(const float* p) { return _mm512_set1_ps(*p); }
+  static V Fma(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
+  static void Store(float* p, V v) { _mm512_storeu_ps(p, v); }
+  static void StoreFirst(float* p, Mask m, V v) { _mm512_mask_storeu_ps(p, m, v); }
+  static Mask FirstLanes(int n) { return static_cast<Mask>((1u << n) - 1); }
+};
+#else
+#define COPYCAT_GEMM_AVX512 0
+#endif
+
+#if !defined(COPYCAT_NN_DOUBLE) && defined(__AVX2__) && defined(__FMA__)
+#define COPYCAT_GEMM_AVX2 1
+struct Avx2 {
+  using V = __m256;
+  using Mask = __m256i;
+  static constexpr int kLanes = 8;
+  static V Zero() { return _mm256_setzero_ps(); }
+  static V Load(const float* p) { return _mm256_loadu_ps(p); }
+  static V LoadFirst(const float* p, Mask m) { return _mm256_maskload_ps(p, m); }
+  static V Broadcast(const float* p) { return _mm256_broadcast_ss(p); }
+  static V Fma(V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }
+  static void Store(float* p, V v) { _mm256_storeu_ps(p, v); }
+  static void StoreFirst(float* p, Mask m, V v) { _mm256_maskstore_ps(p, m, v); }
+  static Mask FirstLanes(int n) {
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  }
+};
+#else
+#define COPYCAT_GEMM_AVX2 0
+#endif
+
+#if COPYCAT_GEMM_AVX512 || COPYCAT_GEMM_AVX2
+
+// C(0:L*MV, 0:NR) = A(0:L*MV, 0:K) * B(0:K, 0:NR) with L = Isa::kLanes, where
+// B(k, j) = b[k * bsk + j * bsj] (bsk = 1, bsj = ldb: B as stored; bsk = ldb, bsj = 1: B
+// transposed). The MV x NR accumulators stay in registers for the whole inner loop. With
+// kTail the last of the MV row vectors is masked by `last` (rows beyond M are neither read
+// nor written).
+template <class Isa, int MV, int NR, bool kTail>
 __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
                                      Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc,
-                                     __mmask16 last) {
-  __m512 acc[MV][NR];
+                                     typename Isa::Mask last) {
+  constexpr int L = Isa::kLanes;
+  typename Isa::V acc[MV][NR];
 #pragma GCC unroll 4
   for (int v = 0; v < MV; ++v) {
 #pragma GCC unroll 8
-    for (int j = 0; j < NR; ++j) acc[v][j] = _mm512_setzero_ps();
+    for (int j = 0; j < NR; ++j) acc[v][j] = Isa::Zero();
   }
   for (Eigen::Index k = 0; k < K; ++k) {
-    __m512 av[MV];
+    typename Isa::V av[MV];
 #pragma GCC unroll 4
     for (int v = 0; v < MV; ++v) {
-      av[v] = v == MV - 1 ? _mm512_maskz_loadu_ps(last, a + 16 * v) : _mm512_loadu_ps(a + 16 * v);
+      av[v] = kTail && v == MV - 1 ? Isa::LoadFirst(a + L * v, last) : Isa::Load(a + L * v);
     }
     const float* bk = b + k * bsk;
 #pragma GCC unroll 8
     for (int j = 0; j < NR; ++j) {
-      const __m512 bj = _mm512_set1_ps(bk[j * bsj]);
+      const typename Isa::V bj = Isa::Broadcast(bk + j * bsj);
 #pragma GCC unroll 4
-      for (int v = 0; v < MV; ++v) acc[v][j] = _mm512_fmadd_ps(av[v], bj, acc[v][j]);
+      for (int v = 0; v < MV; ++v) acc[v][j] = Isa::Fma(av[v], bj, acc[v][j]);
     }
     a += lda;
   }
@@ -49,112 +92,180 @@ __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Inde
     float* cj = c + j * ldc;
 #pragma GCC unroll 4
     for (int v = 0; v < MV; ++v) {
-      const __mmask16 m = v == MV - 1 ? last : static_cast<__mmask16>(0xFFFF);
-      _mm512_mask_storeu_ps(cj + 16 * v, m, acc[v][j]);
-    }
-  }
-}
-
-using BlockFn = void (*)(Eigen::Index, const float*, Eigen::Index, const float*, Eigen::Index, Eigen::Index,
-                         float*, Eigen::Index, __mmask16);
-
-template <int MV, int... NR>
-constexpr auto Blocks(std::integer_sequence<int, NR...>) {
-  return std::array<BlockFn, sizeof...(NR)>{&Block<MV, NR + 1>...};
-}
-
-// A table of blocks for MV row vectors and 1..kMaxNr columns.
-template <int MV, int kMaxNr>
-const std::array<BlockFn, kMaxNr>& BlockTable() {
-  static constexpr auto table = Blocks<MV>(std::make_integer_sequence<int, kMaxNr>{});
-  return table;
-}
-
-void Gemm(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
-          Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
-  if (M % 64 == 0) {  // e.g. a batch of 64 as rows: 64 x 6 blocks
-    const auto& blocks = BlockTable<4, 6>();
-    for (Eigen::Index j0 = 0; j0 < N; j0 += 6) {
-      const Eigen::Index nr = std::min<Eigen::Index>(6, N - j0);
-      for (Eigen::Index i0 = 0; i0 < M; i0 += 64) {
-        blocks[nr - 1](K, a + i0, lda, b + j0 * bsj, bsk, bsj, c + i0 + j0 * ldc, ldc, 0xFFFF);
+      if (kTail && v == MV - 1) {
+        Isa::StoreFirst(cj + L * v, last, acc[v][j]);
+      } else {
+        Isa::Store(cj + L * v, acc[v][j]);
       }
     }
-    return;
   }
-  const auto& blocks3 = BlockTable<3, 8>();
-  const auto& blocks2 = BlockTable<2, 8>();
-  const auto& blocks1 = BlockTable<1, 8>();
-  for (Eigen::Index j0 = 0; j0 < N; j0 += 8) {
-    const Eigen::Index nr = std::min<Eigen::Index>(8, N - j0);
-    for (Eigen::Index i0 = 0; i0 < M; i0 += 48) {
-      const Eigen::Index rows = std::min<Eigen::Index>(48, M - i0);
-      const Eigen::Index mv = (rows + 15) / 16;
-      const auto last = static_cast<__mmask16>((1u << (rows - 16 * (mv - 1))) - 1);
-      const auto& blocks = mv == 3 ? blocks3 : mv == 2 ? blocks2 : blocks1;
-      blocks[nr - 1](K, a + i0, lda, b + j0 * bsj, bsk, bsj, c + i0 + j0 * ldc, ldc, last);
+}
+
+// Runs the block for mv (1..MV) row vectors and nr (1..NR) columns.
+template <class Isa, int MV, int NR>
+void RunBlock(int mv, int nr, bool tail, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
+              Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc, typename Isa::Mask last) {
+  if constexpr (MV > 1) {
+    if (mv < MV) return RunBlock<Isa, MV - 1, NR>(mv, nr, tail, K, a, lda, b, bsk, bsj, c, ldc, last);
+  }
+  if constexpr (NR > 1) {
+    if (nr < NR) return RunBlock<Isa, MV, NR - 1>(mv, nr, tail, K, a, lda, b, bsk, bsj, c, ldc, last);
+  }
+  if (tail) {
+    Block<Isa, MV, NR, true>(K, a, lda, b, bsk, bsj, c, ldc, last);
+  } else {
+    Block<Isa, MV, NR, false>(K, a, lda, b, bsk, bsj, c, ldc, last);
+  }
+}
+
+// C (M x N) = A (M x K) * B, tiled into blocks of MV vectors of rows by NR columns, with
+// smaller blocks at the bottom and right edges. Each column panel of B (K x NR) stays in L1
+// while A's row blocks pass over it.
+template <class Isa, int MV, int NR>
+void Tiled(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
+           Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
+  constexpr int L = Isa::kLanes;
+  for (Eigen::Index j0 = 0; j0 < N; j0 += NR) {
+    const int nr = static_cast<int>(std::min<Eigen::Index>(NR, N - j0));
+    for (Eigen::Index i0 = 0; i0 < M; i0 += MV * L) {
+      const int rows = static_cast<int>(std::min<Eigen::Index>(MV * L, M - i0));
+      const int mv = (rows + L - 1) / L;
+      const int in_last = rows - L * (mv - 1);
+      RunBlock<Isa, MV, NR>(mv, nr, in_last < L, K, a + i0, lda, b + j0 * bsj, bsk, bsj, c + i0 + j0 * ldc,
+                            ldc, Isa::FirstLanes(in_last));
     }
   }
+}
+
+#endif
+
+// (Scalar is float wherever an own kernel is built; the float64 build has none.)
+using GemmFn = void (*)(Eigen::Index M, Eigen::Index N, Eigen::Index K, const Scalar* a, Eigen::Index lda,
+                        const Scalar* b, Eigen::Index bsk, Eigen::Index bsj, Scalar* c, Eigen::Index ldc);
+
+#if COPYCAT_GEMM_AVX512
+// 32 zmm registers: 64 x 6 blocks (24 accumulators) when M is a multiple of 64 (e.g. a
+// batch of 64 as rows), else 48 x 8 (24 accumulators).
+void GemmAvx512(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda,
+                const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
+  if (M % 64 == 0) return Tiled<Avx512, 4, 6>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
+  Tiled<Avx512, 3, 8>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
+}
+#endif
+
+#if COPYCAT_GEMM_AVX2
+// 16 ymm registers: 16 x 6 blocks, 12 accumulators + 2 rows of A + 1 broadcast.
+void GemmAvx2(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda,
+              const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
+  Tiled<Avx2, 2, 6>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
+}
+#endif
+
+GemmKernel BestKernel() {
+#if COPYCAT_GEMM_AVX512
+  return GemmKernel::kAvx512;
+#elif COPYCAT_GEMM_AVX2
+  return GemmKernel::kAvx2;
+#else
+  return GemmKernel::kEigen;
+#endif
+}
+
+std::atomic<GemmKernel> g_kernel{BestKernel()};
+
+// The own kernel's entry point for the active kernel; nullptr for Eigen.
+GemmFn ActiveFn() {
+  switch (g_kernel.load(std::memory_order_relaxed)) {
+#if COPYCAT_GEMM_AVX512
+    case GemmKernel::kAvx512:
+      return &GemmAvx512;
+#endif
+#if COPYCAT_GEMM_AVX2
+    case GemmKernel::kAvx2:
+      return &GemmAvx2;
+#endif
+    default:
+      return nullptr;
+  }
+}
+
+// The own kernel for products of this shape (rows x cols of C, inner size), or nullptr.
+GemmFn KernelFor(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
+  if (rows < 16 || cols < 8 || inner < 8) return nullptr;
+  return ActiveFn();
 }
 
 }  // namespace
 
+const char* Name(GemmKernel kernel) {
+  switch (kernel) {
+    case GemmKernel::kEigen:
+      return "eigen";
+    case GemmKernel::kAvx2:
+      return "avx2";
+    case GemmKernel::kAvx512:
+      return "avx512";
+  }
+  return "?";
+}
+
+std::vector<GemmKernel> AvailableGemmKernels() {
+  std::vector<GemmKernel> kernels{GemmKernel::kEigen};
+#if COPYCAT_GEMM_AVX2
+  kernels.push_back(GemmKernel::kAvx2);
+#endif
+#if COPYCAT_GEMM_AVX512
+  kernels.push_back(GemmKernel::kAvx512);
+#endif
+  return kernels;
+}
+
+GemmKernel ActiveGemmKernel() { return g_kernel.load(std::memory_order_relaxed); }
+
+void SetGemmKernel(GemmKernel kernel) {
+  const auto available = AvailableGemmKernels();
+  COPYCAT_CHECK_ARG(std::find(available.begin(), available.end(), kernel) != available.end(), "GEMM kernel '",
+                    Name(kernel),
+                    "' is not built into this binary (it needs the instruction set at build time)");
+  g_kernel.store(kernel, std::memory_order_relaxed);
+}
+
 bool UsesOwnKernel(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
-  return rows >= 16 && cols >= 8 && inner >= 8;
+  return KernelFor(rows, cols, inner) != nullptr;
 }
 
 void MatMul(const Mat& a, const Mat& b, Mat* c) {
   EnsureShape(*c, a.rows(), b.cols());
-  if (!UsesOwnKernel(a.rows(), b.cols(), a.cols())) {
-    c->noalias() = a * b;
+  if (const GemmFn gemm = KernelFor(a.rows(), b.cols(), a.cols())) {
+    gemm(a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), c->rows());
     return;
   }
-  Gemm(a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), c->rows());
+  c->noalias() = a * b;
 }
 
 void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
   EnsureShape(*c, a.rows(), b.rows());
-  if (!UsesOwnKernel(a.rows(), b.rows(), a.cols())) {
-    c->noalias() = a * b.transpose();
+  if (const GemmFn gemm = KernelFor(a.rows(), b.rows(), a.cols())) {
+    gemm(a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(), c->rows());
     return;
   }
-  Gemm(a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(), c->rows());
+  c->noalias() = a * b.transpose();
 }
 
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
   EnsureShape(*c, a.cols(), b.cols());
   // C^T = B^T A: B^T's rows (the batch) are contiguous once B is transposed; then C = (C^T)^T.
-  if (!UsesOwnKernel(b.cols(), a.cols(), a.rows())) {
+  const GemmFn gemm = KernelFor(b.cols(), a.cols(), a.rows());
+  if (gemm == nullptr) {
     c->noalias() = a.transpose() * b;
     return;
   }
   EnsureShape(scratch->bt, b.cols(), b.rows());
   EnsureShape(scratch->ct, b.cols(), a.cols());
   scratch->bt = b.transpose();
-  Gemm(b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(),
+  gemm(b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(),
        scratch->ct.data(), scratch->ct.rows());
   *c = scratch->ct.transpose();
 }
-
-#else  // no AVX-512 (or the float64 build): Eigen's products
-
-bool UsesOwnKernel(Eigen::Index, Eigen::Index, Eigen::Index) { return false; }
-
-void MatMul(const Mat& a, const Mat& b, Mat* c) {
-  EnsureShape(*c, a.rows(), b.cols());
-  c->noalias() = a * b;
-}
-
-void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
-  EnsureShape(*c, a.rows(), b.rows());
-  c->noalias() = a * b.transpose();
-}
-
-void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch*) {
-  EnsureShape(*c, a.cols(), b.cols());
-  c->noalias() = a.transpose() * b;
-}
-
-#endif
 
 }  // namespace copycat::nn

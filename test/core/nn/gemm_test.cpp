@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -54,25 +55,60 @@ void CheckShape(int m, int n, int k) {
   ExpectNear(c, at.cast<double>().transpose() * bd, k, "A^T B (reused scratch) " + shape);
 }
 
-TEST(Gemm, EveryShapeMatchesTheReference) {
-  for (int m : {1, 3, 15, 16, 17, 31, 47, 48, 49, 64, 100, 128, 300}) {
-    for (int n : {1, 5, 7, 8, 9, 13, 64, 65}) {
-      for (int k : {1, 7, 8, 10, 103, 300}) {
-        CheckShape(m, n, k);
-        if (HasFatalFailure()) return;
+// Every kernel built into this binary (on an AVX-512 machine: Eigen, AVX2 and AVX-512),
+// restoring the default afterwards.
+class EachKernel : public ::testing::Test {
+ protected:
+  void TearDown() override { SetGemmKernel(AvailableGemmKernels().back()); }
+};
+
+TEST_F(EachKernel, EveryShapeMatchesTheReference) {
+  for (GemmKernel kernel : AvailableGemmKernels()) {
+    SetGemmKernel(kernel);
+    SCOPED_TRACE(Name(kernel));
+    for (int m : {1, 3, 7, 8, 9, 15, 16, 17, 24, 31, 47, 48, 49, 64, 100, 128, 300}) {
+      for (int n : {1, 5, 6, 7, 8, 9, 13, 64, 65}) {
+        for (int k : {1, 7, 8, 10, 103, 300}) {
+          CheckShape(m, n, k);
+          if (HasFatalFailure()) return;
+        }
       }
     }
   }
 }
 
-TEST(Gemm, ThePapersShapesTakeTheOwnKernelWithAvx512) {
-#if defined(__AVX512F__)
-  EXPECT_TRUE(UsesOwnKernel(300, 64, 300));  // E forward, batch 64
-  EXPECT_TRUE(UsesOwnKernel(300, 300, 64));  // E weight gradient
-  EXPECT_TRUE(UsesOwnKernel(64, 300, 300));  // E input gradient (transposed)
+TEST_F(EachKernel, TheBestBuiltInKernelIsActiveAndTakesThePapersShapes) {
+  const auto kernels = AvailableGemmKernels();
+  ASSERT_FALSE(kernels.empty());
+  EXPECT_EQ(GemmKernel::kEigen, kernels.front());
+  EXPECT_EQ(kernels.back(), ActiveGemmKernel());
+#if !defined(COPYCAT_NN_DOUBLE) && defined(__AVX512F__)
+  EXPECT_EQ(GemmKernel::kAvx512, ActiveGemmKernel());
+#elif !defined(COPYCAT_NN_DOUBLE) && defined(__AVX2__) && defined(__FMA__)
+  EXPECT_EQ(GemmKernel::kAvx2, ActiveGemmKernel());
 #endif
-  EXPECT_FALSE(UsesOwnKernel(3, 64, 300));   // a 3-action output layer: Eigen
-  EXPECT_FALSE(UsesOwnKernel(300, 1, 300));  // batch-1 inference: Eigen's matrix-vector product
+  const bool own = ActiveGemmKernel() != GemmKernel::kEigen;
+  EXPECT_EQ(own, UsesOwnKernel(300, 64, 300));  // E forward, batch 64
+  EXPECT_EQ(own, UsesOwnKernel(300, 300, 64));  // E weight gradient
+  EXPECT_EQ(own, UsesOwnKernel(64, 300, 300));  // E input gradient (transposed)
+  EXPECT_FALSE(UsesOwnKernel(3, 64, 300));      // a 3-action output layer: Eigen
+  EXPECT_FALSE(UsesOwnKernel(300, 1, 300));     // batch-1 inference: Eigen's matrix-vector product
+  SetGemmKernel(GemmKernel::kEigen);
+  EXPECT_FALSE(UsesOwnKernel(300, 64, 300));
+}
+
+TEST_F(EachKernel, AKernelNotBuiltInIsRefusedByName) {
+  const auto kernels = AvailableGemmKernels();
+  for (GemmKernel kernel : {GemmKernel::kAvx2, GemmKernel::kAvx512}) {
+    if (std::find(kernels.begin(), kernels.end(), kernel) != kernels.end()) continue;
+    try {
+      SetGemmKernel(kernel);
+      ADD_FAILURE() << Name(kernel) << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(Name(kernel)), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(kernels.back(), ActiveGemmKernel());
+  }
 }
 
 TEST(Gemm, IsDeterministic) {

@@ -249,7 +249,8 @@ endif()
 install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts/expert_study.sh
                  scripts/factor_study.sh scripts/factor_table.py scripts/fuzz.sh scripts/import_cs294_experts.py
                  scripts/plot_curve.py scripts/plot_trace.py scripts/run.sh
-                 scripts/setup.sh scripts/slurm_local.sh scripts/summarize_tests.py scripts/train_experts.sh
+                 scripts/grid_commit.sh scripts/setup.sh scripts/slurm_local.sh scripts/summarize_tests.py
+                 scripts/train_experts.sh
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

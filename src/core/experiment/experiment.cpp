@@ -9,6 +9,7 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -129,8 +130,30 @@ struct Cell {
   std::string dir;
 };
 
+using LogFn = std::function<void(const std::string&)>;
+
+// A cell's offline training. A process that died mid-cell (a session's end, a kill) leaves the
+// training state it writes at every report; the cell then continues from it, bit for bit as if
+// uninterrupted (il::Train's resume), instead of starting over. A state that does not fit
+// (other options or demonstrations, an older format) is reported and the cell starts over.
+il::TrainResult TrainCell(const data::DemoSet& demos, const il::TrainOptions& t, const std::string& out,
+                          const std::string& name, const LogFn& log) {
+  if (FileExists(il::TrainStatePath(out))) {
+    try {
+      il::TrainResult tr = il::Train(demos, t, out, nullptr, nullptr, /*resume=*/true);
+      log(StrCat("experiment: ", name, ": resumed its training after iteration ", tr.first_iteration - 1,
+                 " of ", t.iterations));
+      return tr;
+    } catch (const InvalidArgument& e) {
+      log(StrCat("experiment: ", name, ": not resumed, starting over: ", e.what()));
+    }
+  }
+  return il::Train(demos, t, out);
+}
+
 CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c,
-                   const data::DemoSet& demos, const ExpertReference& expert) {
+                   const data::DemoSet& demos, const ExpertReference& expert, const std::string& name,
+                   const LogFn& log) {
   const double start = Now();
   int64_t queries = 0;
   const bool dagger = IsDagger(c.method, &queries);
@@ -158,7 +181,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     t.iterations = t.iterations + d.rounds * d.round_iterations;
     tr.iterations_per_s = t.iterations / seconds;
   } else {
-    tr = il::Train(demos, t, c.dir + "/policy.ckpt");
+    tr = TrainCell(demos, t, c.dir + "/policy.ckpt", name, log);
   }
   CellResult r;
   r.robot = c.robot;
@@ -587,8 +610,8 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
           ++late;
           continue;
         }
-        const CellResult r =
-            RunCell(o, source, {c.robot, c.method, c.seed, c.dir}, demos.at(c.robot), experts.at(c.robot));
+        const CellResult r = RunCell(o, source, {c.robot, c.method, c.seed, c.dir}, demos.at(c.robot),
+                                     experts.at(c.robot), name, log);
         WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
         std::remove((c.dir + "/failed.txt").c_str());
         ++ran;

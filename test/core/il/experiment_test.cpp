@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -278,6 +279,65 @@ TEST(Sources, NamedConfigsAndWhatTheyImply) {
       EXPECT_TRUE(FileExists(s.ExpertPath(robot))) << s.name << " " << robot;
     }
   }
+}
+
+// A cell whose process died mid-training (a session's end) continues from the training state
+// it left, and ends exactly where the uninterrupted cell ended; a state that does not fit is
+// reported and the cell starts over, to the same result.
+TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
+  const std::string out = TempDir("continue");
+  ExperimentOptions o;
+  o.source = "smooth";
+  o.robots = {"hopper"};
+  o.methods = {"bc_oh"};
+  o.seeds = {1};
+  o.iterations = 300;
+  o.episodes = 2;
+  o.expert_episodes = 2;
+  o.probe_epochs = 2;
+  o.predictability_epochs = 2;
+  std::vector<std::string> lines;
+  ExperimentHooks hooks;
+  hooks.demos = [](const std::string&, const std::string&, int64_t, uint64_t) { return Demos(4, 60); };
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  auto logged = [&](const std::string& part) {
+    return std::any_of(lines.begin(), lines.end(),
+                       [&](const std::string& l) { return l.find(part) != std::string::npos; });
+  };
+  const ExperimentSummary whole = RunExperiment(o, out, hooks);
+  ASSERT_EQ(whole.ran, 1);
+  EXPECT_FALSE(logged("resumed")) << "a fresh cell has no state to resume";
+  const std::string dir = out + "/hopper/bc_oh/seed1";
+
+  // The same cell's training, stopped after its report at iteration 100 of 300.
+  il::TrainOptions t = il::ResolveTrainOptions("bc_oh", "", "hopper", o.iterations);
+  DemoSource::Load(o.source).Apply(o.TransitionsFor("hopper"), &t);
+  t.seed = 1;
+  struct Stop {};
+  std::remove((dir + "/result.json").c_str());
+  EXPECT_THROW(il::Train(Demos(4, 60), t, dir + "/policy.ckpt",
+                         [](const il::TrainProgress& p) {
+                           if (p.iteration == 100) throw Stop{};
+                         }),
+               Stop);
+  lines.clear();
+  const ExperimentSummary continued = RunExperiment(o, out, hooks);
+  ASSERT_EQ(continued.ran, 1);
+  EXPECT_TRUE(logged("hopper bc_oh seed 1 [0]: resumed its training after iteration 100 of 300"))
+      << lines.size();
+  EXPECT_DOUBLE_EQ(continued.cells[0].return_mean, whole.cells[0].return_mean);
+  EXPECT_DOUBLE_EQ(continued.cells[0].test_bc, whole.cells[0].test_bc);
+  EXPECT_EQ(continued.cells[0].checkpoints, whole.cells[0].checkpoints);
+
+  // A state that is not one: said so, and the cell is trained from the start.
+  std::remove((dir + "/result.json").c_str());
+  std::ofstream(il::TrainStatePath(dir + "/policy.ckpt"), std::ios::trunc) << "not a checkpoint";
+  lines.clear();
+  const ExperimentSummary restarted = RunExperiment(o, out, hooks);
+  ASSERT_EQ(restarted.ran, 1);
+  EXPECT_TRUE(logged("hopper bc_oh seed 1 [0]: not resumed, starting over:")) << lines.size();
+  EXPECT_DOUBLE_EQ(restarted.cells[0].return_mean, whole.cells[0].return_mean);
+  std::filesystem::remove_all(out);
 }
 
 TEST(Runner, ResumesWithoutRedoingFinishedCells) {

@@ -20,6 +20,7 @@ struct Avx512 {
   using V = __m512;
   using Mask = __mmask16;
   static constexpr int kLanes = 16;
+  static constexpr int kPrefetchColumns = 0;  // not measured on an AVX-512 machine yet
   static V Zero() { return _mm512_setzero_ps(); }
   static V Load(const float* p) { return _mm512_loadu_ps(p); }
   static V LoadFirst(const float* p, Mask m) { return _mm512_maskz_loadu_ps(m, p); }
@@ -39,6 +40,9 @@ struct Avx2 {
   using V = __m256;
   using Mask = __m256i;
   static constexpr int kLanes = 8;
+  // A's column k + 8 is prefetched: +13% on the forward product (300 x 300 x 64), medians of
+  // 6 alternated runs on the AVX2 EPYC VM; the other two products unchanged.
+  static constexpr int kPrefetchColumns = 8;
   static V Zero() { return _mm256_setzero_ps(); }
   static V Load(const float* p) { return _mm256_loadu_ps(p); }
   static V LoadFirst(const float* p, Mask m) { return _mm256_maskload_ps(p, m); }
@@ -78,6 +82,7 @@ __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Inde
     for (int v = 0; v < MV; ++v) {
       av[v] = kTail && v == MV - 1 ? Isa::LoadFirst(a + L * v, last) : Isa::Load(a + L * v);
     }
+    if constexpr (Isa::kPrefetchColumns > 0) __builtin_prefetch(a + Isa::kPrefetchColumns * lda);
     const float* bk = b + k * bsk;
 #pragma GCC unroll 8
     for (int j = 0; j < NR; ++j) {

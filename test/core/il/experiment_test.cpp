@@ -281,21 +281,28 @@ TEST(Sources, NamedConfigsAndWhatTheyImply) {
   }
 }
 
-// A cell whose process died mid-training (a session's end) continues from the training state
-// it left, and ends exactly where the uninterrupted cell ended; a state that does not fit is
-// reported and the cell starts over, to the same result.
-TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
-  const std::string out = TempDir("continue");
+// A small Hopper grid on the `smooth` source (expert.ckpt, whole episodes split by trajectory:
+// the synthetic demos are short), 300 iterations, evaluated on 2 episodes.
+ExperimentOptions SmallGrid(const std::vector<std::string>& methods, const std::vector<int64_t>& seeds) {
   ExperimentOptions o;
   o.source = "smooth";
   o.robots = {"hopper"};
-  o.methods = {"bc_oh"};
-  o.seeds = {1};
+  o.methods = methods;
+  o.seeds = seeds;
   o.iterations = 300;
   o.episodes = 2;
   o.expert_episodes = 2;
   o.probe_epochs = 2;
   o.predictability_epochs = 2;
+  return o;
+}
+
+// A cell whose process died mid-training (a session's end) continues from the training state
+// it left, and ends exactly where the uninterrupted cell ended; a state that does not fit is
+// reported and the cell starts over, to the same result.
+TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
+  const std::string out = TempDir("continue");
+  ExperimentOptions o = SmallGrid({"bc_oh"}, {1});
   std::vector<std::string> lines;
   ExperimentHooks hooks;
   hooks.demos = [](const std::string&, const std::string&, int64_t, uint64_t) { return Demos(4, 60); };
@@ -342,16 +349,7 @@ TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
 
 TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   const std::string out = TempDir("resume");
-  ExperimentOptions o;
-  o.source = "smooth";  // expert.ckpt, whole episodes split by trajectory (the synthetic demos are short)
-  o.robots = {"hopper"};
-  o.methods = {"bc_so", "bc_oh"};
-  o.seeds = {0, 1};
-  o.iterations = 300;
-  o.episodes = 2;
-  o.expert_episodes = 2;
-  o.probe_epochs = 2;
-  o.predictability_epochs = 2;
+  ExperimentOptions o = SmallGrid({"bc_so", "bc_oh"}, {0, 1});
   int demo_calls = 0;
   ExperimentHooks hooks;
   hooks.demos = [&](const std::string& robot, const std::string& expert, int64_t transitions, uint64_t) {

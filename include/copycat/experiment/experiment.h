@@ -150,6 +150,9 @@ struct CellResult {
   double action_predictability_equal_mse = 0;  // equal-sample form, over the averaged checkpoints' episodes
   int64_t predictability_episodes = 0;         // episodes behind it (padded with more if short)
   int64_t env_episodes = 0;                    // environment episodes the method used in training (ccil)
+  // The GEMM kernel of the process that finished the cell (nn/gemm.h): the same seed gives the
+  // same bits only on the same kernel. Empty in records from before it was kept.
+  std::string gemm_kernel;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -173,6 +176,7 @@ struct CellResult {
     v("action_predictability_equal_mse", self.action_predictability_equal_mse);
     v("predictability_episodes", self.predictability_episodes);
     v("env_episodes", self.env_episodes);
+    v("gemm_kernel", self.gemm_kernel);
   }
 };
 

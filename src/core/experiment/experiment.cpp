@@ -27,6 +27,7 @@
 #include "copycat/experiment/source.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
+#include "copycat/nn/gemm.h"
 #include "copycat/rl/trpo.h"
 
 namespace copycat::experiment {
@@ -58,8 +59,8 @@ class JsonReader {
   void operator()(const char* key, T& v) {
     const YAML::Node n = node_[key];
     // Keys added after cells were recorded: an older record keeps the default (env_episodes:
-    // no environment episodes, which holds for every method before ccil).
-    if (!n.IsDefined() && std::string(key) == "env_episodes") return;
+    // no environment episodes, which holds for every method before ccil; gemm_kernel: unknown).
+    if (!n.IsDefined() && (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel")) return;
     COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
     if constexpr (std::is_same_v<T, double>) {
       if (n.IsNull()) {
@@ -194,6 +195,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.train_seconds = t.iterations / tr.iterations_per_s;
   r.test_bc = tr.final_test_bc;
   r.env_episodes = tr.env_episodes;
+  r.gemm_kernel = nn::Name(nn::ActiveGemmKernel());
 
   const eval::AveragedEvaluation av =
       eval::EvaluateAveraged(tr.kept, sim::Protocol::kPaper, o.episodes, o.eval_seed, 1, true);

@@ -19,6 +19,7 @@
 #include "copycat/eval/regressor.h"
 #include "copycat/experiment/source.h"
 #include "copycat/il/trainer.h"
+#include "copycat/nn/gemm.h"
 #include "copycat/nn/random.h"
 
 namespace copycat::experiment {
@@ -148,6 +149,14 @@ TEST(Results, JsonRoundTripKeepsNaNAndRejectsBadRecords) {
   old.erase(at, old.find_first_of(",}", at + 1) - at);
   EXPECT_EQ(CellFromJson(old, "old.json").env_episodes, 0);
   EXPECT_EQ(CellFromJson(ToJson(r), "new.json").env_episodes, 100);
+  // Likewise gemm_kernel (unknown: empty).
+  r.gemm_kernel = "avx2";
+  old = ToJson(r);
+  const size_t kernel = old.find(", \"gemm_kernel\"");
+  ASSERT_NE(kernel, std::string::npos) << old;
+  old.erase(kernel, old.find_first_of(",}", kernel + 1) - kernel);
+  EXPECT_EQ(CellFromJson(old, "old.json").gemm_kernel, "");
+  EXPECT_EQ(CellFromJson(ToJson(r), "new.json").gemm_kernel, "avx2");
   std::string no_return = ToJson(r);
   const size_t ret = no_return.find("\"return\"");
   no_return.replace(ret, 8, "\"retrn\"");
@@ -368,6 +377,7 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   EXPECT_EQ(first.cells[2].seed, 0);
   EXPECT_EQ(first.cells[0].checkpoints, 5);  // the paper's 5 averaged checkpoints, scaled
   EXPECT_EQ(first.cells[0].source, "smooth");
+  EXPECT_EQ(first.cells[0].gemm_kernel, nn::Name(nn::ActiveGemmKernel()));  // provenance of the bits
   EXPECT_TRUE(std::isfinite(first.cells[0].action_predictability_equal_mse));
   EXPECT_GE(first.cells[0].predictability_episodes, 10);  // 5 checkpoints x 2 episodes, padded if short
   EXPECT_TRUE(FileExists(out + "/results.csv") && FileExists(out + "/results.md"));

@@ -21,10 +21,10 @@ namespace copycat::nn {
 void MatMul(const Mat& a, const Mat& b, Mat* c);
 // *c = a * b^T; *c is resized to (a.rows(), b.rows()).
 void MatMulTransB(const Mat& a, const Mat& b, Mat* c);
-// *c = a^T * b. *c is resized to (a.cols(), b.cols()); `scratch` holds transposed copies
-// (sized on first use: no allocation once shapes are steady).
+// *c = a^T * b. *c is resized to (a.cols(), b.cols()); `scratch` holds b transposed (sized
+// on first use: no allocation once shapes are steady).
 struct TransAScratch {
-  Mat bt, ct;
+  Mat bt;
 };
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch);
 

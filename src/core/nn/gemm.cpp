@@ -62,13 +62,15 @@ struct Avx2 {
 
 // C(0:L*MV, 0:NR) = A(0:L*MV, 0:K) * B(0:K, 0:NR) with L = Isa::kLanes, where
 // B(k, j) = b[k * bsk + j * bsj] (bsk = 1, bsj = ldb: B as stored; bsk = ldb, bsj = 1: B
-// transposed). The MV x NR accumulators stay in registers for the whole inner loop. With
-// kTail the last of the MV row vectors is masked by `last` (rows beyond M are neither read
-// nor written).
-template <class Isa, int MV, int NR, bool kTail>
+// transposed) and C(i, j) = c[i * csi + j * csj] (csi = 1, csj = ldc: C as stored; csi = ldc,
+// csj = 1: C^T is written, lane by lane). The MV x NR accumulators stay in registers for the
+// whole inner loop. With kTail the last of the MV row vectors holds only `last_rows` rows,
+// masked by `last` (rows beyond M are neither read nor written). kTransC marks csi != 1 (a
+// template parameter: a run-time branch here cost the plain blocks half their speed).
+template <class Isa, int MV, int NR, bool kTail, bool kTransC>
 __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
-                                     Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc,
-                                     typename Isa::Mask last) {
+                                     Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index csi,
+                                     Eigen::Index csj, typename Isa::Mask last, int last_rows) {
   constexpr int L = Isa::kLanes;
   typename Isa::V acc[MV][NR];
 #pragma GCC unroll 4
@@ -92,9 +94,23 @@ __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Inde
     }
     a += lda;
   }
+  if constexpr (kTransC) {  // once per block, against K x MV x NR FMAs
+    // (Unrolled like the loops above: acc indexed by run-time values would live in memory.)
+#pragma GCC unroll 8
+    for (int j = 0; j < NR; ++j) {
+#pragma GCC unroll 4
+      for (int v = 0; v < MV; ++v) {
+        float lanes[L];
+        Isa::Store(lanes, acc[v][j]);
+        const int n = kTail && v == MV - 1 ? last_rows : L;
+        for (int l = 0; l < n; ++l) c[(L * v + l) * csi + j * csj] = lanes[l];
+      }
+    }
+    return;
+  }
 #pragma GCC unroll 8
   for (int j = 0; j < NR; ++j) {
-    float* cj = c + j * ldc;
+    float* cj = c + j * csj;
 #pragma GCC unroll 4
     for (int v = 0; v < MV; ++v) {
       if (kTail && v == MV - 1) {
@@ -108,18 +124,22 @@ __attribute__((noinline)) void Block(Eigen::Index K, const float* a, Eigen::Inde
 
 // Runs the block for mv (1..MV) row vectors and nr (1..NR) columns.
 template <class Isa, int MV, int NR>
-void RunBlock(int mv, int nr, bool tail, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
-              Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc, typename Isa::Mask last) {
+void RunBlock(int mv, int nr, int last_rows, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
+              Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index csi, Eigen::Index csj) {
   if constexpr (MV > 1) {
-    if (mv < MV) return RunBlock<Isa, MV - 1, NR>(mv, nr, tail, K, a, lda, b, bsk, bsj, c, ldc, last);
+    if (mv < MV) return RunBlock<Isa, MV - 1, NR>(mv, nr, last_rows, K, a, lda, b, bsk, bsj, c, csi, csj);
   }
   if constexpr (NR > 1) {
-    if (nr < NR) return RunBlock<Isa, MV, NR - 1>(mv, nr, tail, K, a, lda, b, bsk, bsj, c, ldc, last);
+    if (nr < NR) return RunBlock<Isa, MV, NR - 1>(mv, nr, last_rows, K, a, lda, b, bsk, bsj, c, csi, csj);
   }
-  if (tail) {
-    Block<Isa, MV, NR, true>(K, a, lda, b, bsk, bsj, c, ldc, last);
+  const typename Isa::Mask last = Isa::FirstLanes(last_rows);
+  const bool tail = last_rows < Isa::kLanes;
+  if (csi != 1) {
+    (tail ? &Block<Isa, MV, NR, true, true> : &Block<Isa, MV, NR, false, true>)(K, a, lda, b, bsk, bsj, c,
+                                                                                csi, csj, last, last_rows);
   } else {
-    Block<Isa, MV, NR, false>(K, a, lda, b, bsk, bsj, c, ldc, last);
+    (tail ? &Block<Isa, MV, NR, true, false> : &Block<Isa, MV, NR, false, false>)(K, a, lda, b, bsk, bsj, c,
+                                                                                  csi, csj, last, last_rows);
   }
 }
 
@@ -128,7 +148,7 @@ void RunBlock(int mv, int nr, bool tail, Eigen::Index K, const float* a, Eigen::
 // while A's row blocks pass over it.
 template <class Isa, int MV, int NR>
 void Tiled(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
-           Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
+           Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index csi, Eigen::Index csj) {
   constexpr int L = Isa::kLanes;
   for (Eigen::Index j0 = 0; j0 < N; j0 += NR) {
     const int nr = static_cast<int>(std::min<Eigen::Index>(NR, N - j0));
@@ -136,8 +156,8 @@ void Tiled(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen
       const int rows = static_cast<int>(std::min<Eigen::Index>(MV * L, M - i0));
       const int mv = (rows + L - 1) / L;
       const int in_last = rows - L * (mv - 1);
-      RunBlock<Isa, MV, NR>(mv, nr, in_last < L, K, a + i0, lda, b + j0 * bsj, bsk, bsj, c + i0 + j0 * ldc,
-                            ldc, Isa::FirstLanes(in_last));
+      RunBlock<Isa, MV, NR>(mv, nr, in_last, K, a + i0, lda, b + j0 * bsj, bsk, bsj, c + i0 * csi + j0 * csj,
+                            csi, csj);
     }
   }
 }
@@ -146,23 +166,26 @@ void Tiled(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen
 
 // (Scalar is float wherever an own kernel is built; the float64 build has none.)
 using GemmFn = void (*)(Eigen::Index M, Eigen::Index N, Eigen::Index K, const Scalar* a, Eigen::Index lda,
-                        const Scalar* b, Eigen::Index bsk, Eigen::Index bsj, Scalar* c, Eigen::Index ldc);
+                        const Scalar* b, Eigen::Index bsk, Eigen::Index bsj, Scalar* c, Eigen::Index csi,
+                        Eigen::Index csj);
 
 #if COPYCAT_GEMM_AVX512
 // 32 zmm registers: 64 x 6 blocks (24 accumulators) when M is a multiple of 64 (e.g. a
 // batch of 64 as rows), else 48 x 8 (24 accumulators).
 void GemmAvx512(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda,
-                const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
-  if (M % 64 == 0) return Tiled<Avx512, 4, 6>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
-  Tiled<Avx512, 3, 8>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
+                const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index csi,
+                Eigen::Index csj) {
+  if (M % 64 == 0) return Tiled<Avx512, 4, 6>(M, N, K, a, lda, b, bsk, bsj, c, csi, csj);
+  Tiled<Avx512, 3, 8>(M, N, K, a, lda, b, bsk, bsj, c, csi, csj);
 }
 #endif
 
 #if COPYCAT_GEMM_AVX2
 // 16 ymm registers: 16 x 6 blocks, 12 accumulators + 2 rows of A + 1 broadcast.
 void GemmAvx2(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda,
-              const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index ldc) {
-  Tiled<Avx2, 2, 6>(M, N, K, a, lda, b, bsk, bsj, c, ldc);
+              const float* b, Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index csi,
+              Eigen::Index csj) {
+  Tiled<Avx2, 2, 6>(M, N, K, a, lda, b, bsk, bsj, c, csi, csj);
 }
 #endif
 
@@ -242,7 +265,7 @@ bool UsesOwnKernel(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
 void MatMul(const Mat& a, const Mat& b, Mat* c) {
   EnsureShape(*c, a.rows(), b.cols());
   if (const GemmFn gemm = KernelFor(a.rows(), b.cols(), a.cols())) {
-    gemm(a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), c->rows());
+    gemm(a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), 1, c->rows());
     return;
   }
   c->noalias() = a * b;
@@ -251,7 +274,7 @@ void MatMul(const Mat& a, const Mat& b, Mat* c) {
 void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
   EnsureShape(*c, a.rows(), b.rows());
   if (const GemmFn gemm = KernelFor(a.rows(), b.rows(), a.cols())) {
-    gemm(a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(), c->rows());
+    gemm(a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(), 1, c->rows());
     return;
   }
   c->noalias() = a * b.transpose();
@@ -259,18 +282,17 @@ void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
 
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
   EnsureShape(*c, a.cols(), b.cols());
-  // C^T = B^T A: B^T's rows (the batch) are contiguous once B is transposed; then C = (C^T)^T.
+  // C^T = B^T A: B^T's rows (the batch) are contiguous once B is transposed. The blocks of C^T
+  // are written into C transposed (csi = ldc, csj = 1).
   const GemmFn gemm = KernelFor(b.cols(), a.cols(), a.rows());
   if (gemm == nullptr) {
     c->noalias() = a.transpose() * b;
     return;
   }
   EnsureShape(scratch->bt, b.cols(), b.rows());
-  EnsureShape(scratch->ct, b.cols(), a.cols());
   scratch->bt = b.transpose();
-  gemm(b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(),
-       scratch->ct.data(), scratch->ct.rows());
-  *c = scratch->ct.transpose();
+  gemm(b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(), c->data(),
+       c->rows(), 1);
 }
 
 }  // namespace copycat::nn

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
+#include <vector>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
@@ -201,18 +203,42 @@ namespace {
 const char kCurveHeader[] =
     "iteration,bc,kl,adversary,d,penalty,total,test_bc,lr_factor,its_per_s,elapsed_s\n";
 
-// The curve file up to and including `iteration` (a resumed run rewrites what follows).
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) fields.push_back(f);
+  return fields;
+}
+
+// The curve file up to and including `iteration` (a resumed run rewrites what follows). A
+// curve written by an older build may lack columns added since (penalty): its lines are
+// rewritten under today's header, with 0 in those columns, which is what they were.
 void TruncateCurve(const std::string& path, int64_t iteration) {
   std::ifstream in(path);
   std::string kept = kCurveHeader, line;
-  std::getline(in, line);  // header
+  std::string header_line(kCurveHeader);
+  header_line.pop_back();
+  const std::vector<std::string> header = SplitCsvLine(header_line);
+  std::getline(in, line);
+  const std::vector<std::string> old_header = SplitCsvLine(line);
+  std::vector<int> from(header.size(), -1);  // today's column -> the old file's column
+  for (size_t c = 0; c < header.size(); ++c) {
+    const auto at = std::find(old_header.begin(), old_header.end(), header[c]);
+    if (at != old_header.end()) from[c] = static_cast<int>(at - old_header.begin());
+  }
   while (std::getline(in, line)) {
-    const auto comma = line.find(',');
-    if (comma == std::string::npos) continue;
+    const std::vector<std::string> fields = SplitCsvLine(line);
+    if (fields.size() != old_header.size() || from[0] != 0) continue;
     try {
-      if (std::stoll(line.substr(0, comma)) <= iteration) kept += line + "\n";
+      if (std::stoll(fields[0]) > iteration) continue;
     } catch (const std::exception&) {
+      continue;
     }
+    for (size_t c = 0; c < header.size(); ++c) {
+      kept += (c > 0 ? "," : "") + (from[c] >= 0 ? fields[static_cast<size_t>(from[c])] : std::string("0"));
+    }
+    kept += "\n";
   }
   WriteFileAtomic(path, kept, "training curve");
 }

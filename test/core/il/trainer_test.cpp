@@ -242,6 +242,41 @@ TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
   std::filesystem::remove_all(dir);
 }
 
+// A run interrupted under an older build, whose curve had no penalty column, resumes under
+// today's header: the old lines get penalty 0 (what it was), and the curve is the one an
+// uninterrupted run writes.
+TEST(Train, AResumedCurveFromAnOlderBuildGetsTodaysColumns) {
+  const data::DemoSet s = Synthetic(4, 40);
+  const std::string dir = ::testing::TempDir() + "/old_curve_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const TrainOptions o = ResumeOptions("bc_oh");
+  const std::string whole = dir + "/whole.ckpt", parts = dir + "/parts.ckpt";
+  Train(s, o, whole);
+  struct Stop {};
+  EXPECT_THROW(Train(s, o, parts,
+                     [](const TrainProgress& p) {
+                       if (p.iteration == 100) throw Stop{};
+                     }),
+               Stop);
+  // Rewrite the curve as the older build wrote it: without the sixth column (penalty).
+  std::ifstream in(TrainCurvePath(parts));
+  std::string older;
+  for (std::string line; std::getline(in, line);) {
+    size_t at = 0;
+    for (int c = 0; c < 5; ++c) at = line.find(',', at) + 1;
+    older += line.substr(0, at) + line.substr(line.find(',', at) + 1) + "\n";
+  }
+  in.close();
+  ASSERT_EQ(older.substr(0, older.find('\n')),
+            "iteration,bc,kl,adversary,d,total,test_bc,lr_factor,its_per_s,elapsed_s");
+  std::ofstream(TrainCurvePath(parts), std::ios::trunc) << older;
+  Train(s, o, parts, nullptr, nullptr, true);
+  const auto curve = CurveWithoutTimes(TrainCurvePath(parts));
+  EXPECT_EQ(curve.size(), 11u);  // header + 20..200
+  EXPECT_EQ(curve, CurveWithoutTimes(TrainCurvePath(whole)));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Methods, UnknownMethodListsTheKnownOnes) {
   FcaOptions o;
   try {

@@ -67,9 +67,9 @@ struct TrainOptions {
 
 struct TrainProgress {
   int64_t iteration = 0;
-  FcaLosses train;     // of the last iteration
-  double test_bc = 0;  // squared error of a_t on the held-out trajectories (eval mode)
-  double elapsed_s = 0;
+  FcaLosses train;       // of the last iteration
+  double test_bc = 0;    // squared error of a_t on the held-out trajectories (eval mode)
+  double elapsed_s = 0;  // seconds of training so far, the earlier runs of a resumed one included
 };
 
 struct TrainResult {
@@ -78,8 +78,11 @@ struct TrainResult {
   std::string run_id;
   double final_test_bc = 0;
   int train_windows = 0, test_windows = 0;
-  double iterations_per_s = 0;
+  double iterations_per_s = 0;  // of this call's iterations
   int64_t first_iteration = 1;  // where this call started (a resumed run: after its state)
+  // Wall seconds of the whole training, the earlier runs of a resumed one included, and of
+  // those the seconds before this call (NaN for a state written before they were kept).
+  double seconds = 0, resumed_seconds = 0;
   // ccil: its training ends with the intervention by policy execution (il/ccil.h) on the
   // final checkpoint, whose mask every kept checkpoint then acts with; env_episodes is its
   // environment-episode budget, used exactly.

@@ -178,9 +178,9 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     il::RunDagger(data::FirstEpisodes(demos, train_size), *expert_policy, d, c.dir);
     tr.kept = {c.dir + "/policy.ckpt"};
     tr.final_test_bc = std::nan("");
-    const double seconds = Now() - start;
+    tr.seconds = Now() - start;
     t.iterations = t.iterations + d.rounds * d.round_iterations;
-    tr.iterations_per_s = t.iterations / seconds;
+    tr.iterations_per_s = t.iterations / tr.seconds;
   } else {
     tr = TrainCell(demos, t, c.dir + "/policy.ckpt", name, log);
   }
@@ -191,8 +191,10 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.iterations = t.iterations;
   r.checkpoints = static_cast<int64_t>(tr.kept.size());
   r.demo_transitions = demos.transitions();
-  r.train_iterations_per_s = tr.iterations_per_s;
-  r.train_seconds = t.iterations / tr.iterations_per_s;
+  // Over the whole training, the earlier processes of a resumed cell included (NaN if a
+  // resumed state predates the record of its seconds).
+  r.train_seconds = tr.seconds;
+  r.train_iterations_per_s = t.iterations / tr.seconds;
   r.test_bc = tr.final_test_bc;
   r.env_episodes = tr.env_episodes;
   r.gemm_kernel = nn::Name(nn::ActiveGemmKernel());
@@ -221,7 +223,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     r.probe_prev_from_action = p.prev_from_action;
     if (!std::isfinite(r.test_bc)) r.test_bc = p.test_bc;
   }
-  r.cell_seconds = Now() - start;
+  r.cell_seconds = Now() - start + (std::isfinite(tr.resumed_seconds) ? tr.resumed_seconds : 0.0);
   return r;
 }
 

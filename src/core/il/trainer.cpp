@@ -337,6 +337,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       result.final_test_bc = r["test_bc"] ? r["test_bc"].as<double>() : std::nan("");
       resumed_staged = r["staged"].as<bool>();
       result.run_id = saved["run_id"].as<std::string>();
+      result.resumed_seconds = r["seconds"] ? r["seconds"].as<double>() : std::nan("");
       for (const auto& k : r["kept"]) result.kept.push_back(k.as<std::string>());
     } catch (const YAML::Exception& e) {
       throw InvalidArgument(StrCat("train: '", state_path, "': bad resume block (", e.what(), ")"));
@@ -445,7 +446,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       p.iteration = it;
       p.train = losses;
       p.test_bc = test.size() > 0 ? nn::SquaredErrorLoss(model.Act(test_x), test.act) : std::nan("");
-      p.elapsed_s = Now() - start;
+      p.elapsed_s = (std::isfinite(result.resumed_seconds) ? result.resumed_seconds : 0.0) + Now() - start;
       result.final_test_bc = p.test_bc;
       if (it >= options.keep_from && it != options.iterations) {
         const std::string path = stem + "." + std::to_string(it) + ".ckpt";
@@ -464,6 +465,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
         r["adam_steps"] = steps.adam_steps;
         r["staged"] = staged;
         r["test_bc"] = p.test_bc;
+        r["seconds"] = p.elapsed_s;
         for (const auto& k : result.kept) r["kept"].push_back(k);
         with["resume"] = r;
         YAML::Node meta = YAML::Load(c.metadata);
@@ -489,6 +491,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   if (result.kept.empty() || result.kept.back() != out) result.kept.push_back(out);
   result.iterations_per_s =
       static_cast<double>(options.iterations - first + 1) / std::max(Now() - start, 1e-9);
+  result.seconds = result.resumed_seconds + (Now() - start);
   if (options.method == "ccil") {  // after the training rate: the episodes are not iterations
     result.ccil = InterveneOnTrainedPolicy(result.kept, demos.env, options.ccil, options.seed);
     result.env_episodes = result.ccil.episodes;

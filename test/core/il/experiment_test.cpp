@@ -344,6 +344,10 @@ TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
   EXPECT_DOUBLE_EQ(continued.cells[0].return_mean, whole.cells[0].return_mean);
   EXPECT_DOUBLE_EQ(continued.cells[0].test_bc, whole.cells[0].test_bc);
   EXPECT_EQ(continued.cells[0].checkpoints, whole.cells[0].checkpoints);
+  // Its times are those of the whole cell, the interrupted process's training included.
+  EXPECT_TRUE(std::isfinite(continued.cells[0].train_seconds) && continued.cells[0].train_seconds > 0);
+  EXPECT_GE(continued.cells[0].cell_seconds, continued.cells[0].train_seconds);
+  EXPECT_NEAR(continued.cells[0].train_iterations_per_s * continued.cells[0].train_seconds, 300, 1e-6);
 
   // A state that is not one: said so, and the cell is trained from the start.
   std::remove((dir + "/result.json").c_str());

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "copycat/data/windows.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
+#include "copycat/nn/checkpoint.h"
 
 namespace copycat::il {
 namespace {
@@ -188,6 +190,24 @@ std::vector<std::string> CurveWithoutTimes(const std::string& path) {
   return lines;
 }
 
+// A training state's content but what differs between two runs of the same training (its
+// wall-clock seconds, run id and the paths of its kept checkpoints): kind, metadata and every
+// tensor's bytes.
+std::string StateWithoutTime(const std::string& path) {
+  const nn::Checkpoint c = nn::Checkpoint::Load(path);
+  YAML::Node meta = YAML::Load(c.metadata);
+  EXPECT_TRUE(meta["extra"]["resume"]["seconds"].IsDefined()) << path;
+  meta["extra"]["resume"].remove("seconds");
+  meta["extra"]["resume"].remove("kept");
+  meta["extra"].remove("run_id");
+  std::string out = c.kind + "\n" + YAML::Dump(meta) + "\n";
+  for (const auto& t : c.tensors) {
+    out += t.name + ":";
+    out.append(reinterpret_cast<const char*>(t.value.data()), sizeof(nn::Scalar) * t.value.size());
+  }
+  return out;
+}
+
 // 200 small iterations, a report every 20, checkpoints kept from 120.
 TrainOptions ResumeOptions(const std::string& method) {
   TrainOptions o;
@@ -222,6 +242,22 @@ TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
     EXPECT_EQ(CurveWithoutTimes(TrainCurvePath(parts)).size(), 6u);  // header + 20..100
     const TrainResult resumed = Train(s, o, parts, nullptr, nullptr, true);
     EXPECT_EQ(resumed.run_id, CheckpointRunId(parts));
+    // Its seconds count the run before the interruption too, and the curve's time goes on.
+    EXPECT_GT(resumed.resumed_seconds, 0) << method;
+    EXPECT_GT(resumed.seconds, resumed.resumed_seconds) << method;
+    EXPECT_EQ(uninterrupted.resumed_seconds, 0);
+    {
+      std::ifstream curve(TrainCurvePath(parts));
+      std::string line;
+      std::getline(curve, line);
+      double last = 0;
+      while (std::getline(curve, line)) {
+        const double elapsed = std::stod(line.substr(line.find_last_of(',') + 1));
+        EXPECT_GE(elapsed, last) << method << ": " << line;
+        last = elapsed;
+      }
+      EXPECT_NEAR(last, resumed.seconds, 0.5) << method;
+    }
     ASSERT_EQ(resumed.kept.size(), uninterrupted.kept.size()) << method;
     for (size_t k = 0; k < resumed.kept.size(); ++k) {
       auto a = Policy::Load(uninterrupted.kept[k]), b = Policy::Load(resumed.kept[k]);
@@ -232,7 +268,7 @@ TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
       }
     }
     EXPECT_EQ(CurveWithoutTimes(TrainCurvePath(parts)), CurveWithoutTimes(TrainCurvePath(whole))) << method;
-    EXPECT_EQ(Bytes(TrainStatePath(parts)).size(), Bytes(TrainStatePath(whole)).size());
+    EXPECT_TRUE(StateWithoutTime(TrainStatePath(parts)) == StateWithoutTime(TrainStatePath(whole))) << method;
   }
   // A state is resumed only by the run that wrote it.
   TrainOptions o = ResumeOptions("bc_oh");

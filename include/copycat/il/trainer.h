@@ -132,6 +132,10 @@ TrainOptions ResolveTrainOptions(const std::string& method, const std::string& c
 
 // The method names and the options each one implies on top of a base config.
 const std::vector<std::string>& MethodNames();
+// The behavioural-cloning baselines (bc_so, bc_oh, bc_oh_rnn, dropout_bc): the methods that
+// do nothing against copycat shortcuts. Every other method (FCA and its ablations, the
+// methods after it, DAgger) is compared with BC-OH in an experiment's claims.
+bool IsBaseline(const std::string& method);
 void ApplyMethod(const std::string& method, FcaOptions* model);
 
 }  // namespace copycat::il

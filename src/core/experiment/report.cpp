@@ -7,6 +7,7 @@
 #include "copycat/common/rng.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
+#include "copycat/il/trainer.h"
 
 namespace copycat::experiment {
 namespace {
@@ -153,7 +154,8 @@ class Grid {
   }
   const std::vector<std::string>& robots() const { return robots_; }
   const std::vector<std::string>& methods() const { return methods_; }
-  std::vector<double> Values(const std::string& robot, const std::string& method, double CellResult::*field) const {
+  std::vector<double> Values(const std::string& robot, const std::string& method,
+                             double CellResult::*field) const {
     std::vector<double> v;
     for (const auto& c : s_.cells) {
       if (c.robot == robot && c.method == method && std::isfinite(c.*field)) v.push_back(c.*field);
@@ -264,8 +266,7 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
     }
     const std::vector<double> bn = g.Values(r, "bc_oh", &CellResult::normalized_return);
     for (const auto& m : g.methods()) {
-      if (m == "bc_oh" || bn.empty()) continue;
-      if (m.rfind("fca", 0) != 0 && m.rfind("dagger", 0) != 0) continue;
+      if (il::IsBaseline(m) || bn.empty()) continue;
       const std::vector<double> mn = g.Values(r, m, &CellResult::normalized_return);
       if (mn.empty()) continue;
       Claim c;
@@ -390,7 +391,8 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
   md +=
       "### Tables 2 and 4: action predictability (test MSE of a_t from a_{t-1..t-9}); [the paper's "
       "value]\n\n";
-  md += predictability_table(&ExpertReference::action_predictability_mse, &CellResult::action_predictability_mse);
+  md += predictability_table(&ExpertReference::action_predictability_mse,
+                             &CellResult::action_predictability_mse);
   md +=
       "### Tables 2 and 4, equal-sample: the same metric with 8,000 training and 2,000 test samples for "
       "every policy and the expert (eval::EqualSamplePredictability); [the paper's value]\n\n";
@@ -447,12 +449,16 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
       const ExpertReference* e = g.Expert(r);
       // The equal-sample form where the grid measured it (records from before it have 0).
       const bool equal = e && e->action_predictability_equal_mse > 0;
-      const Stat bp = g.Of(r, "bc_oh", equal ? &CellResult::action_predictability_equal_mse
-                                               : &CellResult::action_predictability_mse);
-      const double ep = !e ? std::nan("") : equal ? e->action_predictability_equal_mse : e->action_predictability_mse;
+      const Stat bp =
+          g.Of(r, "bc_oh",
+               equal ? &CellResult::action_predictability_equal_mse : &CellResult::action_predictability_mse);
+      const double ep = !e      ? std::nan("")
+                        : equal ? e->action_predictability_equal_mse
+                                : e->action_predictability_mse;
       std::string c1 = "-";
       if (bp.n > 0 && std::isfinite(ep)) {
-        c1 = Format("%s (%.2e vs %.2e%s)", bp.mean < ep ? "yes" : "no", bp.mean, ep, equal ? ", equal-sample" : "");
+        c1 = Format("%s (%.2e vs %.2e%s)", bp.mean < ep ? "yes" : "no", bp.mean, ep,
+                    equal ? ", equal-sample" : "");
       }
       t.AddRow({r, c1, compare(r, "fca", "bc_oh", "yes", "no"),
                 compare(r, "dagger_1000", "bc_oh", "yes", "no"),

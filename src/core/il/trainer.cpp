@@ -36,9 +36,13 @@ const std::vector<std::string>& MethodNames() {
   return kNames;
 }
 
+bool IsBaseline(const std::string& m) {
+  return m == "bc_so" || m == "bc_oh" || m == "bc_oh_rnn" || m == "dropout_bc";
+}
+
 void ApplyMethod(const std::string& m, FcaOptions* o) {
   // keyframe: BC-OH with per-sample weights (the trainer computes them, il/keyframe.h).
-  const bool bc = m == "bc_so" || m == "bc_oh" || m == "bc_oh_rnn" || m == "dropout_bc" || m == "keyframe";
+  const bool bc = IsBaseline(m) || m == "keyframe";
   if (bc) {
     o->bottleneck = false;
     o->adversary = false;

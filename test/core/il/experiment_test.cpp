@@ -235,9 +235,14 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
     s.cells.push_back(cell("bc_oh", k, 0.2 + 0.01 * k, 0.002 + 0.0001 * k));
     s.cells.push_back(cell("fca", k, 0.6 + 0.01 * k, 0.02));
     s.cells.push_back(cell("fca_no_ib", k, k % 2 ? 0.3 : 0.1, 0.02));
+    s.cells.push_back(cell("bc_so", k, 0.1, 0.02));      // a baseline: no claim of its own
+    s.cells.push_back(cell("palr_b64", k, 0.1, 0.002));  // a method after FCA: compared with BC-OH
   }
   const std::vector<Claim> c = Claims(s);
-  ASSERT_EQ(c.size(), 3u);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[3].claim, "palr_b64 above bc_oh");
+  EXPECT_NEAR(c[3].difference.estimate, 0.1 - 0.22, 1e-12);
+  EXPECT_EQ(c[3].Verdict(), "no (reversed)");
   EXPECT_EQ(c[0].claim, "bc_oh more predictable than the expert");
   EXPECT_NEAR(c[0].difference.estimate, 0.01 - 0.0022, 1e-12);
   EXPECT_EQ(c[0].Verdict(), "yes");

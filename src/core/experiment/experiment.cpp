@@ -422,6 +422,19 @@ std::string LastLine(const std::string& text) {
   return nl == std::string::npos ? t : t.substr(nl + 1);
 }
 
+// The iteration of the last report in a cell's training curve (0 if none). The training
+// state is written just before each curve line, so a later run continues from at least there.
+int64_t LastReportedIteration(const std::string& dir) {
+  const std::string curve = dir + "/policy.curve.csv";
+  if (!FileExists(curve)) return 0;
+  const std::string last = LastLine(ReadFile(curve));
+  try {
+    return std::stoll(last.substr(0, last.find(',')));
+  } catch (const std::exception&) {
+    return 0;  // only the header
+  }
+}
+
 }  // namespace
 
 std::vector<CellStatus> GridStatus(const ExperimentOptions& o, const std::string& out) {
@@ -443,6 +456,15 @@ std::vector<CellStatus> GridStatus(const ExperimentOptions& o, const std::string
       st.detail = LastLine(ReadFile(c.dir + "/failed.txt"));
     } else if (FileExists(c.dir + "/claim.lock")) {
       st.detail = "stale claim: " + h.Describe();
+    }
+    if (st.state != CellState::kFinished) {
+      const int64_t reported = LastReportedIteration(c.dir);
+      if (reported > 0 && st.state == CellState::kRunning) {
+        st.detail += StrCat(", trained to iteration ", reported);
+      } else if (reported > 0 && FileExists(il::TrainStatePath(c.dir + "/policy.ckpt"))) {
+        st.detail += StrCat(st.detail.empty() ? "" : "; ", "training state at iteration ", reported,
+                            " (a run continues from it)");
+      }
     }
     status.push_back(st);
   }

@@ -341,6 +341,13 @@ TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
                            if (p.iteration == 100) throw Stop{};
                          }),
                Stop);
+  // --list and --status say how far it got and that a run continues from there.
+  const auto before = GridStatus(o, out);
+  ASSERT_EQ(before.size(), 1u);
+  EXPECT_EQ(before[0].state, CellState::kLeft);
+  EXPECT_NE(before[0].detail.find("training state at iteration 100 (a run continues from it)"),
+            std::string::npos)
+      << before[0].detail;
   lines.clear();
   const ExperimentSummary continued = RunExperiment(o, out, hooks);
   ASSERT_EQ(continued.ran, 1);

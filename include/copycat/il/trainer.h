@@ -112,6 +112,14 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& option
 TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
                   const std::function<void(const TrainProgress&)>& progress = nullptr,
                   Policy* warm_start = nullptr, bool resume = false);
+
+// Train, or the continuation of the training whose state file `out` has (a run that died
+// after a report) when that state fits these demonstrations and options. A state that is
+// there but does not fit (other options or demonstrations, corrupt) is not used: the run
+// starts over and `not_resumed` (optional) gets the reason. What a grid cell and DAgger's
+// round 0 run, so that an interrupted one loses at most the iterations since its last report.
+TrainResult TrainOrResume(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
+                          std::string* not_resumed = nullptr);
 std::string TrainStatePath(const std::string& out);
 std::string TrainCurvePath(const std::string& out);
 // `out` without its ".ckpt" (the stem of the numbered checkpoints, state and curve).

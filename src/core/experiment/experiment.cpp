@@ -133,23 +133,18 @@ struct Cell {
 
 using LogFn = std::function<void(const std::string&)>;
 
-// A cell's offline training. A process that died mid-cell (a session's end, a kill) leaves the
-// training state it writes at every report; the cell then continues from it, bit for bit as if
-// uninterrupted (il::Train's resume), instead of starting over. A state that does not fit
-// (other options or demonstrations, an older format) is reported and the cell starts over.
+// A cell's offline training, continued from the training state an interrupted process left
+// (il::TrainOrResume), with a log line either way.
 il::TrainResult TrainCell(const data::DemoSet& demos, const il::TrainOptions& t, const std::string& out,
                           const std::string& name, const LogFn& log) {
-  if (FileExists(il::TrainStatePath(out))) {
-    try {
-      il::TrainResult tr = il::Train(demos, t, out, nullptr, nullptr, /*resume=*/true);
-      log(StrCat("experiment: ", name, ": resumed its training after iteration ", tr.first_iteration - 1,
-                 " of ", t.iterations));
-      return tr;
-    } catch (const InvalidArgument& e) {
-      log(StrCat("experiment: ", name, ": not resumed, starting over: ", e.what()));
-    }
+  std::string not_resumed;
+  il::TrainResult tr = il::TrainOrResume(demos, t, out, &not_resumed);
+  if (!not_resumed.empty()) log(StrCat("experiment: ", name, ": not resumed, started over: ", not_resumed));
+  if (tr.first_iteration > 1) {
+    log(StrCat("experiment: ", name, ": resumed its training after iteration ", tr.first_iteration - 1,
+               " of ", t.iterations));
   }
-  return il::Train(demos, t, out);
+  return tr;
 }
 
 CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c,

@@ -192,12 +192,13 @@ std::vector<DaggerRound> RunDagger(
   const std::string robot = demos.env.robot;
   std::vector<DaggerRound> rounds;
 
-  // Round 0: the learner on the offline demonstrations.
+  // Round 0: the learner on the offline demonstrations (the bulk of the training: continued
+  // from its state if an interrupted run left one; the rounds after it are redone).
   TrainOptions t0 = ResolveTrainOptions(o.learner, "", robot, o.initial_iterations);
   t0.seed = o.seed;
   DaggerRound r0;
   r0.checkpoint = dir + "/round0.ckpt";
-  Train(demos, t0, r0.checkpoint);
+  TrainOrResume(demos, t0, r0.checkpoint);
   r0.dataset_transitions = demos.transitions();
   r0.dataset_windows = CountWindows(demos, t0.history);
   rounds.push_back(r0);

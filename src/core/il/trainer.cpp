@@ -504,4 +504,15 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   return result;
 }
 
+TrainResult TrainOrResume(const data::DemoSet& demos, const TrainOptions& options, const std::string& out,
+                          std::string* not_resumed) {
+  if (FileExists(TrainStatePath(out))) {
+    try {
+      return Train(demos, options, out, nullptr, nullptr, /*resume=*/true);
+    } catch (const InvalidArgument& e) {
+      if (not_resumed != nullptr) *not_resumed = e.what();
+    }
+  }
+  return Train(demos, options, out);
+}
 }  // namespace copycat::il

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
+
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
 
@@ -135,6 +137,38 @@ TEST(Dagger, RoundsSpendTheBudgetAndGrowTheDatasetByIt) {
   EXPECT_TRUE(FileExists(dir + "/policy.ckpt") && FileExists(dir + "/round3.ckpt"));
   auto final_policy = Policy::Load(dir + "/policy.ckpt");
   EXPECT_EQ(final_policy->info().method, "bc_oh");
+}
+
+// Round 0 (the offline training, the bulk of a DAgger cell) interrupted after a report
+// continues from its state: the same run (its id), and the same final policy, bit for bit, as
+// a DAgger run that was never stopped.
+TEST(Dagger, AnInterruptedRoundZeroContinuesFromItsState) {
+  ScaledState expert(3);
+  const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
+  DaggerOptions o;
+  o.queries = 10;
+  o.rounds = 2;
+  o.initial_iterations = 40;
+  o.round_iterations = 10;
+  const std::string base = ::testing::TempDir() + "/copycat_dagger_resume_" + std::to_string(::getpid());
+  RunDagger(demos, expert, o, base + "/whole");
+  TrainOptions t0 = ResolveTrainOptions(o.learner, "", "hopper", o.initial_iterations);
+  t0.seed = o.seed;
+  MakeDirs(base + "/parts");
+  struct Stop {};
+  EXPECT_THROW(Train(demos, t0, base + "/parts/round0.ckpt",
+                     [](const TrainProgress& p) {
+                       if (p.iteration == 20) throw Stop{};
+                     }),
+               Stop);
+  const std::string id = CheckpointRunId(TrainStatePath(base + "/parts/round0.ckpt"));
+  RunDagger(demos, expert, o, base + "/parts");
+  EXPECT_EQ(CheckpointRunId(base + "/parts/round0.ckpt"), id);  // continued, not started over
+  auto a = Policy::Load(base + "/whole/policy.ckpt"), b = Policy::Load(base + "/parts/policy.ckpt");
+  const auto pa = a->model().Params(), pb = b->model().Params();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(*pa[i].value == *pb[i].value) << pa[i].name;
+  std::filesystem::remove_all(base);
 }
 
 }  // namespace

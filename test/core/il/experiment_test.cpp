@@ -367,7 +367,7 @@ TEST(Runner, ContinuesAnInterruptedCellFromItsTrainingState) {
   lines.clear();
   const ExperimentSummary restarted = RunExperiment(o, out, hooks);
   ASSERT_EQ(restarted.ran, 1);
-  EXPECT_TRUE(logged("hopper bc_oh seed 1 [0]: not resumed, starting over:")) << lines.size();
+  EXPECT_TRUE(logged("hopper bc_oh seed 1 [0]: not resumed, started over:")) << lines.size();
   EXPECT_DOUBLE_EQ(restarted.cells[0].return_mean, whole.cells[0].return_mean);
   std::filesystem::remove_all(out);
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rebuilds a grid's tables from its finished cells and commits the small result files
+# Rebuilds a grid's tables and plots from its finished cells and commits the small result files
 # (result.json, expert.json, results.*, claims.csv, curves; checkpoints and bags are ignored
 # by git), so that the next machine resumes from the repository.
 #   scripts/grid_commit.sh CONFIG OUT [COPY_CSV_TO]
@@ -12,7 +12,7 @@ source "$here/env.sh"
 [[ $# -ge 2 ]] || { echo "usage: $0 CONFIG OUT [COPY_CSV_TO]" >&2; exit 2; }
 config="$1" out="$2" copy="${3:-}"
 copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
-nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report --no-plot >/dev/null
+nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/null  # tables and plots
 [[ -z "$copy" ]] || cp "$out/results.csv" "$copy"
 cd "$COPYCAT_ROOT"
 git add "$out" ${copy:+"$copy"}

@@ -2,7 +2,8 @@
 """Plots `copycat experiment` results the way the paper's figures do: per robot, normalized
 return (y) against action predictability (x, log scale; lower = more copycat), one point per
 method (mean over seeds) with an arrow from BC-OH to each other method, and the expert's
-predictability as a vertical line.
+predictability as a vertical line. The predictability is the equal-sample form, the one the
+claims use (the older form for CSVs without it).
 
 usage: plot_results.py results.csv out_dir   ->  out_dir/predictability_vs_reward.png
 """
@@ -16,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 
 def mean(values):
@@ -38,13 +40,16 @@ def main(csv_path, out_dir):
                 robots.append(r)
             if m not in methods:
                 methods.append(m)
-            cells[r][m].append((number(row["action_predictability_mse"]), number(row["normalized_return"])))
-            expert_pred[r] = number(row["expert_action_predictability_mse"])
+            equal = "action_predictability_equal_mse" in row and row["action_predictability_equal_mse"] != ""
+            key = "action_predictability_equal_mse" if equal else "action_predictability_mse"
+            cells[r][m].append((number(row[key]), number(row["normalized_return"])))
+            expert_pred[r] = number(row["expert_" + key])
     if not robots:
         print("plot_results: no rows in", csv_path, file=sys.stderr)
         return 1
     fig, axes = plt.subplots(1, len(robots), figsize=(4.2 * len(robots), 4), squeeze=False)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    handles = {}
     for ax, robot in zip(axes[0], robots):
         points = {}
         for i, m in enumerate(methods):
@@ -53,7 +58,7 @@ def main(csv_path, out_dir):
             x = mean([p for p, _ in cells[robot][m]])
             y = mean([n for _, n in cells[robot][m]])
             points[m] = (x, y)
-            ax.scatter([x], [y], color=colors[i % len(colors)], label=m, zorder=3)
+            handles[m] = ax.scatter([x], [y], color=colors[i % len(colors)], label=m, zorder=3)
         if "bc_oh" in points:
             x0, y0 = points["bc_oh"]
             for m, (x, y) in points.items():
@@ -61,14 +66,20 @@ def main(csv_path, out_dir):
                     ax.annotate("", xy=(x, y), xytext=(x0, y0),
                                 arrowprops=dict(arrowstyle="->", color="gray", lw=0.8))
         if not math.isnan(expert_pred.get(robot, float("nan"))):
-            ax.axvline(expert_pred[robot], color="black", ls="--", lw=0.8, label="expert predictability")
+            handles["expert predictability"] = ax.axvline(expert_pred[robot], color="black", ls="--", lw=0.8)
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())  # the minor labels overlap
         ax.set_title(robot)
         ax.set_xlabel("action predictability MSE (lower = more copycat)")
         ax.set_ylabel("normalized return")
         ax.grid(True, alpha=0.3)
-    axes[0][-1].legend(fontsize=7, loc="best")
-    fig.tight_layout()
+    # One legend for the figure: every method of the grid, in the grid's order.
+    order = [m for m in methods if m in handles] + ["expert predictability"]
+    order = [m for m in order if m in handles]
+    ncol = max(1, min(len(order), 2 * len(robots) + 1))
+    rows = math.ceil(len(order) / ncol)
+    fig.legend([handles[m] for m in order], order, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.06 * rows, 1, 1))
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "predictability_vs_reward.png")
     fig.savefig(path, dpi=110)

@@ -469,7 +469,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
         r["adam_steps"] = steps.adam_steps;
         r["staged"] = staged;
         r["test_bc"] = p.test_bc;
-        r["seconds"] = p.elapsed_s;
+        // Kept only while known: a state from before it was kept leaves its run's time unknown.
+        if (std::isfinite(result.resumed_seconds)) r["seconds"] = p.elapsed_s;
         for (const auto& k : result.kept) r["kept"].push_back(k);
         with["resume"] = r;
         YAML::Node meta = YAML::Load(c.metadata);
@@ -515,4 +516,5 @@ TrainResult TrainOrResume(const data::DemoSet& demos, const TrainOptions& option
   }
   return Train(demos, options, out);
 }
+
 }  // namespace copycat::il

@@ -112,14 +112,20 @@ TEST(Dagger, AggregationKeepsEverySample) {
   EXPECT_THROW(Aggregate(&a, other), InvalidArgument);
 }
 
+// A short DAgger run: `queries` over `rounds`, round 0 of `initial` iterations, 10 per round.
+DaggerOptions SmallDagger(int64_t queries, int rounds, int64_t initial) {
+  DaggerOptions o;
+  o.queries = queries;
+  o.rounds = rounds;
+  o.initial_iterations = initial;
+  o.round_iterations = 10;
+  return o;
+}
+
 TEST(Dagger, RoundsSpendTheBudgetAndGrowTheDatasetByIt) {
   ScaledState expert(3);
   const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
-  DaggerOptions o;
-  o.queries = 31;
-  o.rounds = 3;
-  o.initial_iterations = 30;
-  o.round_iterations = 10;
+  DaggerOptions o = SmallDagger(31, 3, 30);
   o.beta0 = 1.0;
   const std::string dir = ::testing::TempDir() + "/copycat_dagger_" + std::to_string(::getpid());
   std::vector<int64_t> sizes;
@@ -145,11 +151,7 @@ TEST(Dagger, RoundsSpendTheBudgetAndGrowTheDatasetByIt) {
 TEST(Dagger, AnInterruptedRoundZeroContinuesFromItsState) {
   ScaledState expert(3);
   const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
-  DaggerOptions o;
-  o.queries = 10;
-  o.rounds = 2;
-  o.initial_iterations = 40;
-  o.round_iterations = 10;
+  DaggerOptions o = SmallDagger(10, 2, 40);
   const std::string base = ::testing::TempDir() + "/copycat_dagger_resume_" + std::to_string(::getpid());
   RunDagger(demos, expert, o, base + "/whole");
   TrainOptions t0 = ResolveTrainOptions(o.learner, "", "hopper", o.initial_iterations);

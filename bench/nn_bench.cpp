@@ -13,6 +13,7 @@
 #include "copycat/common/table.h"
 #include "copycat/il/fca.h"
 #include "copycat/nn/gemm.h"
+#include "copycat/nn/hscic.h"
 
 namespace copycat::bench {
 namespace {
@@ -209,13 +210,39 @@ Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
   return t;
 }
 
+// PALR's penalty at its batch: HSCIC(x, y | z) with the gradient in x, x 100 x 1024 (E's
+// output), y and z 3 x 1024 (Hopper's actions, a_{t-1} correlated with a_t), as
+// torch_peer.py --mode hscic builds them. Evaluations per second.
+constexpr int kHscicBatch = 1024;
+double OursHscicPerSecond(bool double_precision, double seconds) {
+  Rng rng(7);
+  Mat x(100, kHscicBatch), y(kAct, kHscicBatch), z(kAct, kHscicBatch), grad;
+  for (int j = 0; j < kHscicBatch; ++j) {
+    for (int i = 0; i < kAct; ++i) {
+      z(i, j) = static_cast<float>(rng.Normal());
+      y(i, j) = static_cast<float>(0.8 * z(i, j) + 0.6 * rng.Normal());
+    }
+    for (int i = 0; i < x.rows(); ++i) x(i, j) = static_cast<float>(0.1 * rng.Normal());
+  }
+  nn::HscicOptions o;
+  o.double_precision = double_precision;
+  nn::Hscic(x, y, z, o, &grad);
+  int evals = 0;
+  const double start = NowSeconds();
+  while (NowSeconds() - start < seconds || evals < 3) {
+    nn::Hscic(x, y, z, o, &grad);
+    ++evals;
+  }
+  return evals / (NowSeconds() - start);
+}
+
 // One PyTorch peer run; returns the number after `key` in its JSON line (0 on failure).
 double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, double seconds,
-                const std::string& key, std::string* json) {
+                const std::string& key, std::string* json, const std::string& extra_args = "") {
   const std::string script = FindDataFile("bench/torch_peer.py");
   std::string cmd = unset_openblas_env ? "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " : "";
   cmd += "/usr/bin/python3 " + script + " --mode " + mode + " --threads " + std::to_string(threads) +
-         " --seconds " + std::to_string(seconds) + " 2>/dev/null";
+         " --seconds " + std::to_string(seconds) + " " + extra_args + " 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return 0;
   std::string text;
@@ -236,6 +263,34 @@ struct TorchConfig {
                   unset_env ? "unset" : (std::getenv("OPENBLAS_CORETYPE") ? "as set" : "not set"));
   }
 };
+
+// PALR's penalty at n = 1024, ours and PyTorch (one thread: a grid cell has one core) in
+// both precisions, alternated `repeats` times (medians). Sets *speedup to ours over PyTorch
+// in float32 (PALR's precision), 0 without the peer.
+Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
+  const std::string extra =
+      "--batch " + std::to_string(kHscicBatch) + " --emb 100 --act " + std::to_string(kAct);
+  std::vector<double> ours[2], peer[2];  // [0] float32, [1] float64
+  for (int r = 0; r < o.repeats; ++r) {
+    log << "bench nn: HSCIC at n = " << kHscicBatch << ", repeat " << r + 1 << "/" << o.repeats << " ..."
+        << std::endl;
+    for (int d = 0; d < 2; ++d) {
+      ours[d].push_back(OursHscicPerSecond(d == 1, o.seconds));
+      if (o.torch)
+        peer[d].push_back(TorchRun("hscic", 1, false, o.seconds, "evals_per_s", nullptr,
+                                   extra + (d == 1 ? " --dtype float64" : " --dtype float32")));
+    }
+  }
+  Table t({"precision", "ours eval+grad/s", "PyTorch eval+grad/s (autograd, 1 thread)", "ours vs PyTorch"});
+  for (int d = 0; d < 2; ++d) {
+    const double a = Median(ours[d]), b = o.torch ? Median(peer[d]) : 0;
+    t.AddRow({d == 1 ? "float64" : "float32", Format("%.2f [%.2f..%.2f]", a, Min(ours[d]), Max(ours[d])),
+              o.torch ? Format("%.2f [%.2f..%.2f]", b, Min(peer[d]), Max(peer[d])) : "-",
+              o.torch ? Format("%.2f", a / b) : "-"});
+    if (d == 0) *speedup = o.torch ? a / b : 0;
+  }
+  return t;
+}
 
 }  // namespace
 
@@ -283,6 +338,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   OursInference(o.seconds, &p50, &p99);
   double kernel_speedup = 1;
   const Table kernels = KernelTable(o, log, &kernel_speedup);
+  double hscic_speedup = 0;
+  const Table hscic = HscicTable(o, log, &hscic_speedup);
 
   const double fca = Median(ours_fca), bc = Median(ours_bc);
   const double tf = o.torch ? Median(peer_fca) : 0, tb = o.torch ? Median(peer_bc) : 0;
@@ -313,6 +370,11 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
       gemm, layer_gemm, peak);
   out << "The GEMM kernels built in (nn/gemm.h), same FCA iteration, alternated:\n\n"
       << kernels.ToMarkdown() << "\n";
+  out << Format(
+             "PALR's penalty HSCIC(x, y | z) with its gradient at PALR's batch of %d (x 100-d, y and z "
+             "3-d; nn/hscic.h against torch_peer.py --mode hscic), alternated:\n\n",
+             kHscicBatch)
+      << hscic.ToMarkdown() << "\n";
   out << Format("Policy inference at batch 1 (E eval + F): ours p50 %.1f us, p99 %.1f us", p50, p99);
   if (o.torch)
     out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99,
@@ -320,9 +382,9 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   out << "\n\n";
   out << Format(
       "RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f peak_fraction=%.2f "
-      "infer_p99_us=%.1f kernel=%s kernel_speedup_vs_eigen=%.2f\n",
+      "infer_p99_us=%.1f kernel=%s kernel_speedup_vs_eigen=%.2f hscic_f32_speedup_vs_torch=%.2f\n",
       o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, fca_gflops / peak, p99,
-      nn::Name(nn::ActiveGemmKernel()), kernel_speedup);
+      nn::Name(nn::ActiveGemmKernel()), kernel_speedup, hscic_speedup);
   return 0;
 }
 

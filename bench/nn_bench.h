@@ -14,7 +14,7 @@ struct NnBenchOptions {
 };
 
 // Ends with `RESULT fca_speedup_vs_torch=<x> bc_speedup_vs_torch=<y> gemm_fraction=<z>
-// infer_p99_us=<w>` on `out`.
+// infer_p99_us=<w> ... hscic_f32_speedup_vs_torch=<v>` on `out`.
 int RunNnBench(const NnBenchOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace copycat::bench

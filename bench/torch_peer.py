@@ -8,6 +8,9 @@ Architecture (authors' code, DESIGN §5): E = Linear(in,300,no bias)-BN-LReLU(0.
 [Linear(300,300)-BN-LReLU(0.2)] x2, Linear(300, 2*100) (mu, log var: the information
 bottleneck); F = LReLU-Linear(100,300)-LReLU-Linear(300,act); D = LReLU-Linear(100+act,300)-
 LReLU-Linear(300,act). Adam(0.5, 0.999); one D step then one E/F step per iteration.
+Mode hscic: PALR's penalty HSCIC(x, y | z) and its gradient in x by autograd, on a batch of
+--batch (PALR: 1024) embeddings of --emb dims and --act-dim actions, in --dtype (PALR's code:
+float32); Gaussian kernels of width 1, ridge 1e-5 (docs/methods.md).
 """
 import argparse
 import json
@@ -38,7 +41,7 @@ def sse(pred, target):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("--mode", choices=["fca", "bc_oh", "infer"], required=True)
+    p.add_argument("--mode", choices=["fca", "bc_oh", "infer", "hscic"], required=True)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--seconds", type=float, default=2.0)
     p.add_argument("--obs", type=int, default=5)
@@ -50,7 +53,10 @@ def main():
     p.add_argument("--alpha", type=float, default=2.0)
     p.add_argument("--kl", type=float, default=1e-3)
     p.add_argument("--noise", type=float, default=0.0)
+    p.add_argument("--dtype", choices=["float32", "float64"], default="float32")
     args = p.parse_args()
+    if args.mode == "hscic":
+        return hscic_main(args)
 
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
@@ -135,6 +141,41 @@ def main():
             iters += 1
         result.update(iters_per_s=iters / (time.perf_counter() - t0), iterations=iters)
     print(json.dumps(result))
+    sys.stdout.flush()
+
+
+def hscic_main(args):
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(0)
+    dt = getattr(torch, args.dtype)
+    n = args.batch
+    z = torch.randn(n, args.act, dtype=dt)
+    y = 0.8 * z + 0.6 * torch.randn(n, args.act, dtype=dt)
+    x = (0.1 * torch.randn(n, args.emb, dtype=dt)).requires_grad_()
+    eye = torch.eye(n, dtype=dt)
+
+    def kernel(u):
+        return torch.exp(-torch.cdist(u, u) ** 2)
+
+    def step():
+        kx, ky, kz = kernel(x), kernel(y), kernel(z)
+        w = torch.linalg.solve(kz + 1e-5 * n * eye, kz)
+        kxw, kyw = kx @ w, ky @ w
+        terms = ((w * ((kx * ky) @ w)).sum(0) - 2 * (w * kxw * kyw).sum(0)
+                 + (w * kxw).sum(0) * (w * kyw).sum(0))
+        x.grad = None
+        terms.mean().backward()
+
+    for _ in range(2):
+        step()
+    iters = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < args.seconds or iters < 3:
+        step()
+        iters += 1
+    print(json.dumps({"peer": "pytorch", "mode": "hscic", "dtype": args.dtype, "n": n,
+                      "threads": torch.get_num_threads(), "torch": torch.__version__,
+                      "evals_per_s": iters / (time.perf_counter() - t0), "evaluations": iters}))
     sys.stdout.flush()
 
 

@@ -1,8 +1,9 @@
 # Offline method 'palr' (Seo et al., NeurIPS 2023; docs/methods.md; keys: copycat::il::TrainOptions).
 # BC-OH + beta x HSCIC(E's output, a_{t-1} | a_t) (il::FcaOptions::hscic_weight, nn/hscic.h).
-# The PALR paper's batch (1024) and weight (beta 10), kernel width 1 and ridge 1e-5; the rest
+# The PALR paper's batch (1024) and weight (beta 10), kernel width 1 and ridge 1e-5, and its
+# code's float32 for the penalty (half the cost of float64 at this batch); the rest
 # is the FCA paper's protocol: history 2, 300k iterations, lr x0.1 three times, Adam(0.5, 0.999),
-# E and F as the other methods'. `palr_b64` is the same at this protocol's batch of 64.
+# E and F as the other methods'. `palr_b64` is the same at this protocol's batch of 64, in float64.
 train:
   method: palr
   history: 2
@@ -25,3 +26,4 @@ train:
     hscic_weight: 10.0
     hscic_lambda: 0.00001
     hscic_sigma2: 1.0
+    hscic_double: false  # float32, as PALR's code

@@ -1,6 +1,7 @@
 # Offline method 'palr_b64': 'palr' (config/methods/palr.yaml, docs/methods.md) at the FCA
 # paper's batch of 64 instead of the PALR paper's 1024, so that it sees as many samples per
 # iteration as every other method here (and costs as little: the HSCIC solve is n^3 in the batch).
+# The penalty runs in float64, as in every palr_b64 cell of docs/results/successors_30k/.
 train:
   method: palr_b64
   history: 2
@@ -23,3 +24,4 @@ train:
     hscic_weight: 10.0
     hscic_lambda: 0.00001
     hscic_sigma2: 1.0
+    hscic_double: true

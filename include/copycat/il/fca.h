@@ -80,6 +80,7 @@ struct FcaOptions {
   double hscic_weight = 0;
   double hscic_lambda = 1e-5;
   double hscic_sigma2 = 1.0;
+  bool hscic_double = true;  // false: the penalty in float32, as PALR's code (about 2x faster)
   nn::AdamOptions adam_ef{2e-4, 0.5, 0.999, 1e-8};
   nn::AdamOptions adam_d{4e-4, 0.5, 0.999, 1e-8};
 
@@ -105,6 +106,7 @@ struct FcaOptions {
     v("hscic_weight", self.hscic_weight);
     v("hscic_lambda", self.hscic_lambda);
     v("hscic_sigma2", self.hscic_sigma2);
+    v("hscic_double", self.hscic_double);
     v("adam_ef", self.adam_ef);
     v("adam_d", self.adam_d);
   }

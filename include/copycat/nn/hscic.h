@@ -7,7 +7,8 @@
 //   HSCIC = (1/n) sum_i [ w_i' (Kx o Ky) w_i - 2 w_i' ((Kx w_i) o (Ky w_i)) + (w_i' Kx w_i)(w_i' Ky w_i) ].
 // Only X carries a gradient: dL/dKx = (1/n)[Ky o WW' - 2 (W o KyW) W' + W diag(b) W'] with
 // b_i = w_i' Ky w_i, then dL/dx_j = sum_k (G_jk + G_kj)(-2 / sigma2)(x_j - x_k) Kx_jk.
-// Computed in double precision (an n x n Cholesky solve).
+// One n x n Cholesky solve and a few n^3 products: in double precision by default, or in single
+// precision (PALR's code runs it in PyTorch's float32), about twice as fast.
 #pragma once
 
 #include "copycat/nn/types.h"
@@ -15,8 +16,9 @@
 namespace copycat::nn {
 
 struct HscicOptions {
-  double sigma2 = 1.0;   // kernel width, the same for X, Y and Z
-  double lambda = 1e-5;  // ridge of the conditional mean embedding
+  double sigma2 = 1.0;           // kernel width, the same for X, Y and Z
+  double lambda = 1e-5;          // ridge of the conditional mean embedding
+  bool double_precision = true;  // false: every step in float32
 };
 
 // x: dx x n, y: dy x n, z: dz x n (n >= 2). With `grad_x`, writes scale * dHSCIC/dx.

@@ -287,6 +287,7 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, con
     nn::HscicOptions ho;
     ho.lambda = options_.hscic_lambda;
     ho.sigma2 = options_.hscic_sigma2;
+    ho.double_precision = options_.hscic_double;
     out.penalty =
         nn::Hscic(*emb, std_prev_, std_act_, ho, backward ? &grad_penalty_ : nullptr, options_.hscic_weight);
   }

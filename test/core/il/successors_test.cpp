@@ -173,6 +173,29 @@ TEST(Palr, HscicMatchesTheDefinitionTermByTerm) {
   }
 }
 
+// PALR's code runs the penalty in float32: on a batch like a training batch (256 samples of
+// a 16-d embedding, a_{t-1} correlated with a_t), single precision keeps the value to 1e-4
+// and the gradient's direction and size to 1e-2 of double precision's.
+TEST(Palr, SinglePrecisionAgreesWithDoublePrecision) {
+  Rng rng(6);
+  const int n = 256;
+  nn::Mat x(16, n), y(3, n), z(3, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      z(i, j) = static_cast<float>(rng.Normal());
+      y(i, j) = static_cast<float>(0.8 * z(i, j) + 0.6 * rng.Normal());
+    }
+    for (int i = 0; i < 16; ++i) x(i, j) = static_cast<float>(0.2 * (y(i % 3, j) + rng.Normal()));
+  }
+  nn::HscicOptions d, f;
+  f.double_precision = false;
+  nn::Mat gd, gf;
+  const double vd = nn::Hscic(x, y, z, d, &gd, 10.0), vf = nn::Hscic(x, y, z, f, &gf, 10.0);
+  EXPECT_GT(vd, 0);
+  EXPECT_NEAR(vf, vd, 1e-4 * vd);
+  EXPECT_LT((gf - gd).norm(), 1e-2 * gd.norm()) << gd.norm();
+}
+
 TEST(Palr, ThePenaltyIsSmallWhenXIsAFunctionOfZAndLargeWhenOfY) {
   // X = f(a_t) carries nothing about a_{t-1} beyond a_t; X = a_{t-1} carries it all.
   Rng rng(8);
@@ -206,6 +229,16 @@ TEST(Palr, ThePenaltyEntersTheObjectiveWithItsWeightOnStandardisedActions) {
   EXPECT_NEAR(l.penalty, nn::Hscic(e, zp, za, nn::HscicOptions{}), 1e-6);
   EXPECT_GT(l.penalty, 0);
   EXPECT_NEAR(l.total, l.bc + 10 * l.penalty, 1e-5);
+  // hscic_double: false reaches the estimate.
+  FcaOptions single = fo;
+  single.hscic_double = false;
+  FcaModel ms(4, 2, single, 3, 2);
+  ms.SetActionStatistics(mean, std);
+  nn::HscicOptions ho;
+  ho.double_precision = false;
+  const double single_penalty = ms.Evaluate(obs, act, prev).penalty;
+  EXPECT_EQ(single_penalty, nn::Hscic(e, zp, za, ho));
+  EXPECT_NE(single_penalty, l.penalty);  // the two precisions round differently
   nn::Mat bad(2, 1);
   bad << 1, 0;
   EXPECT_THROW(m.SetActionStatistics(mean, bad), InvalidArgument);

@@ -52,8 +52,10 @@ double HscicIn(const MatT<T>& x, const MatT<T>& y, const MatT<T>& z, const Hscic
   if (grad_x != nullptr) {
     // S_jk = (G_jk + G_kj) Kx_jk / n; dL/dx_j = (-2 / sigma2) sum_k S_jk (x_j - x_k).
     const MatT<T> s = ((g + g.transpose()).array() * kx.array()).matrix() / static_cast<T>(nd);
-    MatT<T> grad = x * s.rowwise().sum().asDiagonal();
-    grad -= x * s;
+    // The row sums evaluated first: inside the product Eigen would recompute them per element.
+    const Eigen::Matrix<T, Eigen::Dynamic, 1> row_sums = s.rowwise().sum();
+    MatT<T> grad = x * row_sums.asDiagonal();
+    grad.noalias() -= x * s;
     grad *= static_cast<T>(-2.0 / o.sigma2 * scale);
     EnsureShape(*grad_x, x.rows(), n);
     *grad_x = grad.template cast<Scalar>();

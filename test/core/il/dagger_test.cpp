@@ -88,8 +88,12 @@ TEST(Dagger, CollectsExactlyTheQueriesWithExpertLabelsAndTheMixture) {
       ASSERT_EQ(ep.length(), 2);
       EXPECT_TRUE(ep.actions.col(1).isApprox(0.1 * ep.full.col(1).head(3)));  // the expert's label
     }
-    if (beta == 0.0) EXPECT_EQ(by_expert, 0);
-    if (beta == 1.0) EXPECT_EQ(by_expert, 2500);  // the expert drove until the budget ran out
+    if (beta == 0.0) {
+      EXPECT_EQ(by_expert, 0);
+    }
+    if (beta == 1.0) {
+      EXPECT_EQ(by_expert, 2500);  // the expert drove until the budget ran out
+    }
     if (beta == 0.3) {
       EXPECT_GT(by_expert / 2500.0, 0.27);
       EXPECT_LT(by_expert / 2500.0, 0.45);

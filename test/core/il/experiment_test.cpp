@@ -170,7 +170,12 @@ TEST(Results, JsonRoundTripKeepsNaNAndRejectsBadRecords) {
 
 TEST(Results, TablesAndClaimsFromHandMadeCells) {
   ExperimentSummary s;
-  s.experts.push_back({"hopper", 1000, 10, 0.01});
+  ExpertReference expert;
+  expert.robot = "hopper";
+  expert.return_mean = 1000;
+  expert.return_std = 10;
+  expert.action_predictability_mse = 0.01;
+  s.experts.push_back(expert);
   auto cell = [](const std::string& m, int64_t seed, double ret, double pred) {
     CellResult c;
     c.robot = "hopper";

@@ -173,12 +173,6 @@ TEST(Train, OneRunPerOutputAndTheOutputCheckedFirst) {
   std::filesystem::remove_all(dir);
 }
 
-// Bytes of a file, for bit-for-bit comparisons.
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 // The curve's lines without the two timing columns (it/s, elapsed).
 std::vector<std::string> CurveWithoutTimes(const std::string& path) {
   std::ifstream in(path);
@@ -331,7 +325,7 @@ TEST(ActionPredictability, CopiedActionsArePredictableRandomOnesAreNot) {
     Eigen::MatrixXd smooth(2, 200), iid(2, 200);
     smooth.col(0) << rng.Uniform(-1, 1), rng.Uniform(-1, 1);
     for (int t = 1; t < 200; ++t) {
-      smooth.col(t) = smooth.col(t - 1) + 0.01 * Eigen::Vector2d(rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+      for (int i = 0; i < 2; ++i) smooth(i, t) = smooth(i, t - 1) + 0.01 * rng.Uniform(-1, 1);
     }
     for (int i = 0; i < iid.size(); ++i) iid.data()[i] = rng.Uniform(-1, 1);
     copy.push_back(smooth);

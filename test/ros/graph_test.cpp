@@ -568,7 +568,9 @@ TEST(TfLinks, EveryUrdfLinkResolvesFromWorldAtTheFirstObservation) {
   // the wall clock, and the stamps follow, so a lookup at now() neither extrapolates nor fails.
   const bool lockstep = Param("mode", "lockstep") == "lockstep";
   EXPECT_EQ(ros::Time::isSimTime(), lockstep);
-  if (lockstep) ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30)));
+  if (lockstep) {
+    ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30)));
+  }
   for (const auto& link : links) {
     if (link->name == "world") continue;
     std::string error;

@@ -164,7 +164,8 @@ class Dropout : public Layer {
 // A GRU run over the input read as `steps` chunks of in_dim / steps features (the
 // observation history, oldest first) from a zero state; outputs the last hidden state.
 // Backpropagation through time over all steps. Gates stacked [reset; update; new] as in
-// PyTorch; weights and biases ~ U(-1/sqrt(hidden), 1/sqrt(hidden)).
+// PyTorch; weights and biases ~ U(-1/sqrt(hidden), 1/sqrt(hidden)). The hidden-to-hidden
+// products run on nn/gemm.h's kernel and are skipped at the first step, whose state is zero.
 class Gru : public Layer {
  public:
   Gru(const LayerSpec& spec, int in_dim, Rng& rng);
@@ -178,7 +179,8 @@ class Gru : public Layer {
   Mat wi_, wh_, bi_, bh_, dwi_, dwh_, dbi_, dbh_;
   std::vector<Mat> h_;                // h_[0] = 0, h_[t+1] after step t
   std::vector<Mat> r_, z_, n_, ghn_;  // per step
-  Mat gi_, gh_, dh_, dgi_, dgh_, tmp_;
+  Mat gi_, gh_, dh_, dgi_, dgh_, tmp_, prod_;
+  TransAScratch scratch_;
 };
 
 std::unique_ptr<Layer> MakeLayer(const LayerSpec& spec, int in_dim, Rng& rng);

@@ -315,8 +315,12 @@ const Mat& Gru::Forward(const Mat& x, Mode) {
   for (int t = 0; t < spec_.steps; ++t) {
     gi_.noalias() = wi_ * x.middleRows(t * step_dim_, step_dim_);
     gi_.colwise() += bi_.col(0);
-    gh_.noalias() = wh_ * h_[t];
-    gh_.colwise() += bh_.col(0);
+    if (t == 0) {  // wh h_0 = 0
+      gh_.colwise() = bh_.col(0);
+    } else {
+      MatMul(wh_, h_[t], &gh_);
+      gh_.colwise() += bh_.col(0);
+    }
     EnsureShape(r_[t], h, b);
     EnsureShape(z_[t], h, b);
     EnsureShape(n_[t], h, b);
@@ -360,12 +364,16 @@ const Mat& Gru::Backward(const Mat& dy, bool need_input_grad, bool need_param_gr
     if (need_param_grads) {
       dwi_.noalias() += dgi_ * x_->middleRows(t * step_dim_, step_dim_).transpose();
       dbi_.noalias() += dgi_.rowwise().sum();
-      dwh_.noalias() += dgh_ * h_[t].transpose();
+      if (t > 0) {  // dgh h_0' = 0
+        MatMulTransB(dgh_, h_[t], &prod_);
+        dwh_ += prod_;
+      }
       dbh_.noalias() += dgh_.rowwise().sum();
     }
     if (need_input_grad) dx_.middleRows(t * step_dim_, step_dim_).noalias() = wi_.transpose() * dgi_;
-    tmp_ = (dh_.array() * z).matrix();
-    tmp_.noalias() += wh_.transpose() * dgh_;
+    if (t == 0) break;  // the gradient of the zero initial state is not needed
+    MatMulTransA(wh_, dgh_, &prod_, &scratch_);
+    tmp_ = (dh_.array() * z).matrix() + prod_;
     dh_ = tmp_;
   }
   return dx_;

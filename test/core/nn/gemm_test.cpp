@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "copycat/nn/layers.h"
 #include "copycat/nn/random.h"
 
 namespace copycat::nn {
@@ -95,6 +96,41 @@ TEST_F(EachKernel, TheBestBuiltInKernelIsActiveAndTakesThePapersShapes) {
   EXPECT_FALSE(UsesOwnKernel(300, 1, 300));     // batch-1 inference: Eigen's matrix-vector product
   SetGemmKernel(GemmKernel::kEigen);
   EXPECT_FALSE(UsesOwnKernel(300, 64, 300));
+}
+
+// The GRU's hidden-to-hidden products run on the kernel (BC-OH RNN): its output, input
+// gradient and parameter gradients under every kernel match Eigen's to rounding, over three
+// steps (the first, from the zero state, skips them).
+TEST_F(EachKernel, TheGruMatchesEigensProductsUnderEveryKernel) {
+  LayerSpec spec;
+  spec.type = LayerType::kGru;
+  spec.out = 48;
+  spec.steps = 3;
+  const Mat x = RandomMat(30, 20, 21), dy = RandomMat(48, 20, 22);
+  auto run = [&](GemmKernel kernel) {
+    SetGemmKernel(kernel);
+    Rng rng(5);
+    auto gru = MakeLayer(spec, 30, rng);
+    std::vector<Mat> out = {gru->Forward(x, Mode::kTrain), gru->Backward(dy, true, true)};
+    std::vector<Param> params;
+    gru->CollectParams("", &params);
+    for (const Param& p : params) out.push_back(*p.grad);
+    return out;
+  };
+  const std::vector<Mat> eigen = run(GemmKernel::kEigen);
+  SetGemmKernel(AvailableGemmKernels().back());
+  EXPECT_TRUE(UsesOwnKernel(3 * 48, 20, 48) || AvailableGemmKernels().size() == 1);
+  for (GemmKernel kernel : AvailableGemmKernels()) {
+    SCOPED_TRACE(Name(kernel));
+    const std::vector<Mat> got = run(kernel);
+    ASSERT_EQ(got.size(), eigen.size());
+    for (size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i].rows(), eigen[i].rows());
+      ASSERT_EQ(got[i].cols(), eigen[i].cols());
+      EXPECT_GT(eigen[i].norm(), 0) << "output " << i;
+      EXPECT_LT((got[i] - eigen[i]).norm(), 1e-5 * eigen[i].norm()) << "output " << i;
+    }
+  }
 }
 
 TEST_F(EachKernel, AKernelNotBuiltInIsRefusedByName) {

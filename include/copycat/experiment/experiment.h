@@ -278,8 +278,11 @@ Interval BootstrapMeanDifference(const std::vector<double>& a, const std::vector
 struct Claim {
   std::string robot, claim, measure, a, b;
   int n_a = 0, n_b = 0;
+  bool a_fixed = false;  // a is one reference value (the expert's), not a sample over seeds
   Interval difference;
-  // "yes" (interval above 0), "no (reversed)" (below 0), or "... (interval spans 0)".
+  // "yes" (interval above 0), "no (reversed)" (below 0), "... (interval spans 0)", or "too few
+  // seeds (n_a vs n_b)" while a side sampled over seeds has fewer than 2: the bootstrap of one
+  // seed is a constant, so its interval would hold only the other side's spread.
   std::string Verdict() const;
 };
 std::vector<Claim> Claims(const ExperimentSummary& s);

@@ -260,6 +260,7 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
       c.a = "expert";
       c.b = "bc_oh";
       c.n_a = 1;
+      c.a_fixed = true;
       c.n_b = static_cast<int>(bp.size());
       c.difference = BootstrapMeanDifference({e->action_predictability_equal_mse}, bp, 0);
       out.push_back(c);
@@ -286,6 +287,7 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
 
 std::string Claim::Verdict() const {
   if (!std::isfinite(difference.estimate)) return "-";
+  if (n_b < 2 || (!a_fixed && n_a < 2)) return Format("too few seeds (%d vs %d)", n_a, n_b);
   if (difference.low > 0) return "yes";
   if (difference.high < 0) return "no (reversed)";
   return difference.estimate > 0 ? "not shown (interval spans 0)" : "no (interval spans 0)";
@@ -443,7 +445,8 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
       const Stat sa = g.Of(r, a, &CellResult::normalized_return),
                  sb = g.Of(r, b, &CellResult::normalized_return);
       if (sa.n == 0 || sb.n == 0) return std::string("-");
-      return Format("%s (%.3f vs %.3f)", sa.mean > sb.mean ? yes : no, sa.mean, sb.mean);
+      const std::string seeds = sa.n < 5 || sb.n < 5 ? Format(", n=%d vs %d", sa.n, sb.n) : "";
+      return Format("%s (%.3f vs %.3f%s)", sa.mean > sb.mean ? yes : no, sa.mean, sb.mean, seeds.c_str());
     };
     for (const auto& r : g.robots()) {
       const ExpertReference* e = g.Expert(r);

@@ -196,7 +196,7 @@ TEST(Results, TablesAndClaimsFromHandMadeCells) {
   EXPECT_NE(md.find("200 ± 100 (n=2) [293 ± 83]"), std::string::npos) << md;
   EXPECT_NE(md.find("700 ± 100 (n=2) [1086 ± 262]"), std::string::npos) << md;
   EXPECT_NE(md.find("yes (2.00e-03 vs 1.00e-02)"), std::string::npos) << md;
-  EXPECT_NE(md.find("yes (0.700 vs 0.200)"), std::string::npos) << md;
+  EXPECT_NE(md.find("yes (0.700 vs 0.200, n=2 vs 2)"), std::string::npos) << md;
   const std::string csv = ResultsCsv(s);
   EXPECT_EQ(csv.substr(0, csv.find('\n'))
                 .rfind("robot,method,seed,return,normalized_return,action_predictability_mse", 0),
@@ -243,8 +243,12 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
     s.cells.push_back(cell("bc_so", k, 0.1, 0.02));      // a baseline: no claim of its own
     s.cells.push_back(cell("palr_b64", k, 0.1, 0.002));  // a method after FCA: compared with BC-OH
   }
+  s.cells.push_back(cell("rap", 0, 0.9, 0.002));  // one seed so far: no verdict yet
   const std::vector<Claim> c = Claims(s);
-  ASSERT_EQ(c.size(), 4u);
+  ASSERT_EQ(c.size(), 5u);
+  EXPECT_EQ(c[4].claim, "rap above bc_oh");
+  EXPECT_NEAR(c[4].difference.estimate, 0.9 - 0.22, 1e-12);
+  EXPECT_EQ(c[4].Verdict(), "too few seeds (1 vs 5)");
   EXPECT_EQ(c[3].claim, "palr_b64 above bc_oh");
   EXPECT_NEAR(c[3].difference.estimate, 0.1 - 0.22, 1e-12);
   EXPECT_EQ(c[3].Verdict(), "no (reversed)");

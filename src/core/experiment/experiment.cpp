@@ -131,6 +131,29 @@ struct Cell {
   std::string dir;
 };
 
+// What a cell trains with, read from config/methods/ (and config/online/dagger.yaml) once, when
+// the grid starts: a method config edited while a long grid runs does not reach its later
+// cells (nor fail them, if the edit uses keys this binary does not know), and a bad config
+// fails the grid before any demonstrations are recorded. DAgger's rounds still read their
+// learner's config as they start (il::RunDagger).
+struct CellConfig {
+  il::TrainOptions train;    // the method's; for DAgger, its learner's
+  il::DaggerOptions dagger;  // DAgger cells only
+};
+
+CellConfig ResolveCellConfig(const ExperimentOptions& o, const std::string& method,
+                             const std::string& robot) {
+  CellConfig c;
+  if (!IsDagger(method, nullptr)) {
+    c.train = il::ResolveTrainOptions(method, "", robot, o.iterations);
+    return c;
+  }
+  c.dagger = LoadOptionsFile<il::DaggerOptions>(
+      o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
+  c.train = il::ResolveTrainOptions(c.dagger.learner, "", robot, o.iterations);
+  return c;
+}
+
 using LogFn = std::function<void(const std::string&)>;
 
 // A cell's offline training, continued from the training state an interrupted process left
@@ -148,25 +171,21 @@ il::TrainResult TrainCell(const data::DemoSet& demos, const il::TrainOptions& t,
 }
 
 CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c,
-                   const data::DemoSet& demos, const ExpertReference& expert, const std::string& name,
-                   const LogFn& log) {
+                   const CellConfig& config, const data::DemoSet& demos, const ExpertReference& expert,
+                   const std::string& name, const LogFn& log) {
   const double start = Now();
   int64_t queries = 0;
   const bool dagger = IsDagger(c.method, &queries);
   const int64_t train_size = o.TransitionsFor(c.robot);
-  il::TrainOptions t = il::ResolveTrainOptions(dagger ? "bc_oh" : c.method, "", c.robot, o.iterations);
-  source.Apply(train_size, &t);
+  il::TrainOptions t = config.train;
   t.seed = static_cast<uint64_t>(c.seed);
   MakeDirs(c.dir);
   il::TrainResult tr;
   if (dagger) {
-    il::DaggerOptions d = LoadOptionsFile<il::DaggerOptions>(
-        o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
+    il::DaggerOptions d = config.dagger;
     d.queries = queries;
     d.seed = t.seed;
     d.initial_iterations = o.iterations;
-    t = il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations);
-    t.seed = d.seed;
     auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
     // DAgger's rounds aggregate whole episodes, so it starts from the training size of whole
     // episodes (the first ones of the same recording) under either split.
@@ -177,6 +196,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     t.iterations = t.iterations + d.rounds * d.round_iterations;
     tr.iterations_per_s = t.iterations / tr.seconds;
   } else {
+    source.Apply(train_size, &t);
     tr = TrainCell(demos, t, c.dir + "/policy.ckpt", name, log);
   }
   CellResult r;
@@ -396,13 +416,9 @@ std::vector<GridCell> GridCells(const ExperimentOptions& o, const std::string& o
 }
 
 int64_t CellIterations(const ExperimentOptions& o, const GridCell& c) {
-  int64_t queries = 0;
-  if (!IsDagger(c.method, &queries))
-    return il::ResolveTrainOptions(c.method, "", c.robot, o.iterations).iterations;
-  const il::DaggerOptions d = LoadOptionsFile<il::DaggerOptions>(
-      o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
-  return il::ResolveTrainOptions(d.learner, "", c.robot, o.iterations).iterations +
-         d.rounds * d.round_iterations;
+  const CellConfig config = ResolveCellConfig(o, c.method, c.robot);
+  if (!IsDagger(c.method, nullptr)) return config.train.iterations;
+  return config.train.iterations + config.dagger.rounds * config.dagger.round_iterations;
 }
 
 namespace {
@@ -571,6 +587,12 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
     robots = o.robots;
     summary.skipped = 0;
   }
+  // Every configuration the cells to run need, read now (CellConfig).
+  std::map<std::string, CellConfig> configs;
+  for (const GridCell& c : todo) {
+    const std::string key = c.method + "/" + c.robot;
+    if (configs.count(key) == 0) configs[key] = ResolveCellConfig(o, c.method, c.robot);
+  }
 
   // Per robot: the demonstrations (shared read-only by its cells) and the expert reference,
   // prepared by one process at a time; the others wait for it and then read its files.
@@ -631,8 +653,9 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
           ++late;
           continue;
         }
-        const CellResult r = RunCell(o, source, {c.robot, c.method, c.seed, c.dir}, demos.at(c.robot),
-                                     experts.at(c.robot), name, log);
+        const CellResult r =
+            RunCell(o, source, {c.robot, c.method, c.seed, c.dir}, configs.at(c.method + "/" + c.robot),
+                    demos.at(c.robot), experts.at(c.robot), name, log);
         WriteFileAtomic(c.dir + "/result.json", ToJson(r) + "\n", "cell result");
         std::remove((c.dir + "/failed.txt").c_str());
         ++ran;

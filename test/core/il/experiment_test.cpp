@@ -444,5 +444,35 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   EXPECT_TRUE(FileExists(out + "/hopper/dagger_7/seed0/round2.ckpt"));
 }
 
+// The configurations are read once, when the grid starts: a config broken while the grid runs
+// (here, while its demonstrations are read) does not reach its cells, and a grid started on
+// the broken config fails before it reads any demonstrations.
+TEST(Runner, ReadsItsConfigurationsOnceBeforeTheDemonstrations) {
+  const std::string out = TempDir("configs");
+  ExperimentOptions o = SmallGrid({"dagger_5"}, {0});
+  const std::string yaml = out + "/dagger.yaml";
+  std::ofstream(yaml) << "dagger: {learner: bc_oh, rounds: 1, round_iterations: 10}\n";
+  o.dagger_config = yaml;
+  int demo_calls = 0;
+  ExperimentHooks hooks;
+  hooks.demos = [&](const std::string&, const std::string&, int64_t, uint64_t) {
+    ++demo_calls;
+    std::ofstream(yaml) << "dagger: {learner: bc_oh, no_such_key: 1}\n";
+    return Demos(4, 60);
+  };
+  const ExperimentSummary s = RunExperiment(o, out, hooks);
+  EXPECT_EQ(s.ran, 1);
+  EXPECT_EQ(s.failed, 0);
+  EXPECT_EQ(demo_calls, 1);
+  o.seeds = {1};
+  try {
+    RunExperiment(o, out, hooks);
+    ADD_FAILURE() << "a grid on a broken config ran";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_key"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(demo_calls, 1);
+}
+
 }  // namespace
 }  // namespace copycat::experiment

@@ -186,6 +186,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     d.queries = queries;
     d.seed = t.seed;
     d.initial_iterations = o.iterations;
+    d.learner_normalization = source.options.normalization;  // as the source's offline cells
     auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
     // DAgger's rounds aggregate whole episodes, so it starts from the training size of whole
     // episodes (the first ones of the same recording) under either split.

@@ -178,6 +178,7 @@ void RetrainRound(const DaggerOptions& o, const data::DemoSet& aggregated, int r
                   const std::string& checkpoint) {
   TrainOptions t = ResolveTrainOptions(policy->info().method, "", aggregated.env.robot, o.round_iterations);
   t.seed = MixSeed(o.seed, static_cast<uint64_t>(round));
+  t.normalization = o.learner_normalization;
   t.keep_from = t.iterations + 1;  // only the round's final checkpoint
   t.test_fraction = 0;
   Train(aggregated, t, checkpoint, nullptr, policy);
@@ -196,6 +197,7 @@ std::vector<DaggerRound> RunDagger(
   // from its state if an interrupted run left one; the rounds after it are redone).
   TrainOptions t0 = ResolveTrainOptions(o.learner, "", robot, o.initial_iterations);
   t0.seed = o.seed;
+  t0.normalization = o.learner_normalization;
   DaggerRound r0;
   r0.checkpoint = dir + "/round0.ckpt";
   TrainOrResume(demos, t0, r0.checkpoint);

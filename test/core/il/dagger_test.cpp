@@ -149,6 +149,26 @@ TEST(Dagger, RoundsSpendTheBudgetAndGrowTheDatasetByIt) {
   EXPECT_EQ(final_policy->info().method, "bc_oh");
 }
 
+// The learner normalises its input as told in round 0 and in every round after it (the
+// experiment passes its source's: one scalar for the `paper` source).
+TEST(Dagger, TheLearnerNormalisesItsInputAsToldInEveryRound) {
+  ScaledState expert(3);
+  const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
+  const std::string dir = ::testing::TempDir() + "/copycat_dagger_norm_" + std::to_string(::getpid());
+  for (data::InputNorm norm : {data::InputNorm::kScalar, data::InputNorm::kPerDimension}) {
+    DaggerOptions o = SmallDagger(6, 2, 20);
+    o.learner_normalization = norm;
+    RunDagger(demos, expert, o, dir);
+    for (const char* ckpt : {"/round0.ckpt", "/round2.ckpt"}) {
+      const auto policy = Policy::Load(dir + ckpt);
+      const nn::Mat& std = policy->normalizer().std;
+      const bool one_scalar = (std.array() == std(0, 0)).all();
+      EXPECT_EQ(one_scalar, norm == data::InputNorm::kScalar) << ckpt << "\n" << std.transpose();
+    }
+    std::filesystem::remove_all(dir);
+  }
+}
+
 // Round 0 (the offline training, the bulk of a DAgger cell) interrupted after a report
 // continues from its state: the same run (its id), and the same final policy, bit for bit, as
 // a DAgger run that was never stopped.
@@ -160,6 +180,7 @@ TEST(Dagger, AnInterruptedRoundZeroContinuesFromItsState) {
   RunDagger(demos, expert, o, base + "/whole");
   TrainOptions t0 = ResolveTrainOptions(o.learner, "", "hopper", o.initial_iterations);
   t0.seed = o.seed;
+  t0.normalization = o.learner_normalization;
   MakeDirs(base + "/parts");
   struct Stop {};
   EXPECT_THROW(Train(demos, t0, base + "/parts/round0.ckpt",

@@ -42,8 +42,9 @@ struct DaggerOptions {
   BetaSchedule beta_schedule = BetaSchedule::kExponential;
   double beta0 = 1.0;       // beta of round 1 (Ross et al.: 1, i.e. the first round is expert-driven)
   double beta_decay = 0.5;  // exponential: beta_i = beta0 decay^(i-1); linear: beta0 (1 - (i-1)/rounds)
-  // The learner's input normalisation in every round: the experiment sets its demonstration
-  // source's (the `paper` source: one scalar, as its offline cells).
+  // The learner's input normalisation, fitted in round 0 and kept by the warm-started rounds
+  // after it: the experiment sets its demonstration source's (the `paper` source: one scalar,
+  // as its offline cells).
   data::InputNorm learner_normalization = data::InputNorm::kPerDimension;
   uint64_t seed = 0;
 

@@ -178,7 +178,6 @@ void RetrainRound(const DaggerOptions& o, const data::DemoSet& aggregated, int r
                   const std::string& checkpoint) {
   TrainOptions t = ResolveTrainOptions(policy->info().method, "", aggregated.env.robot, o.round_iterations);
   t.seed = MixSeed(o.seed, static_cast<uint64_t>(round));
-  t.normalization = o.learner_normalization;
   t.keep_from = t.iterations + 1;  // only the round's final checkpoint
   t.test_fraction = 0;
   Train(aggregated, t, checkpoint, nullptr, policy);

@@ -77,6 +77,15 @@ class HistoryActor : public Actor {
   bool first_ = true;
 };
 
+// Appends the recorded actions of every episode of `ev`.
+void AppendActions(const Evaluation& ev, std::vector<Eigen::MatrixXd>* actions) {
+  for (const auto& e : ev.episodes) {
+    COPYCAT_CHECK_ARG(e.actions.cols() == e.length,
+                      "action predictability: the evaluation did not record actions");
+    actions->push_back(e.actions);
+  }
+}
+
 }  // namespace
 
 ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
@@ -134,11 +143,7 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
 double ActionPredictability(const Evaluation& ev, int epochs, uint64_t seed) {
   if (ev.episodes.size() < 2) return std::nan("");
   std::vector<Eigen::MatrixXd> actions;
-  for (const auto& e : ev.episodes) {
-    COPYCAT_CHECK_ARG(e.actions.cols() == e.length,
-                      "action predictability: the evaluation did not record actions");
-    actions.push_back(e.actions);
-  }
+  AppendActions(ev, &actions);
   PredictabilityOptions po;
   po.epochs = epochs;
   po.seed = seed;
@@ -149,13 +154,7 @@ double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluatio
                                  const std::string& pad_with, uint64_t pad_seed, int epochs, uint64_t seed,
                                  const EqualSampleBudget& budget, int* episodes_used) {
   std::vector<Eigen::MatrixXd> actions;
-  for (const Evaluation* ev : evaluations) {
-    for (const auto& e : ev->episodes) {
-      COPYCAT_CHECK_ARG(e.actions.cols() == e.length,
-                        "action predictability: the evaluation did not record actions");
-      actions.push_back(e.actions);
-    }
-  }
+  for (const Evaluation* ev : evaluations) AppendActions(*ev, &actions);
   PredictabilityOptions po;
   po.epochs = epochs;
   po.seed = seed;
@@ -164,7 +163,7 @@ double EqualSamplePredictability(const std::vector<const Evaluation*>& evaluatio
   for (uint64_t round = 0; (train_missing > 0 || test_missing > 0) && actions.size() < 2000; ++round) {
     const Evaluation more =
         EvaluateCheckpoint(pad_with, sim::Protocol::kPaper, 20, MixSeed(pad_seed, round), 1, true);
-    for (const auto& e : more.episodes) actions.push_back(e.actions);
+    AppendActions(more, &actions);
     EqualSampleShortfall(actions, po, budget, &train_missing, &test_missing);
   }
   if (episodes_used != nullptr) *episodes_used = static_cast<int>(actions.size());

@@ -20,6 +20,7 @@ finished=$(($(wc -l <"$out/results.csv") - 1))
 if git diff --cached --quiet; then
   echo "grid_commit: nothing new in $out ($finished cells finished)"
 else
-  git commit -q -m "$(basename "$out"): $finished cells finished"
+  # Only the grid's paths: whatever else is staged stays staged.
+  git commit -q -m "$(basename "$out"): $finished cells finished" -- "$out" ${copy:+"$copy"}
   echo "grid_commit: committed $out ($finished cells finished)"
 fi

@@ -63,7 +63,8 @@ int RunExperiment(const std::vector<std::string>& argv) {
       "re-running resumes. Demonstrations are recorded once per robot into\n"
       "<out>/demos/ (paper protocol, the expert of the grid's demonstration source,\n"
       "experiment.source: config/sources/<name>.yaml; default `paper`). Ends by writing\n"
-      "results.csv, results.json, results.md and the plots, and prints results.md.\n"
+      "results.csv, results.json, results.md and the plots, and prints results.md: the\n"
+      "grid's cells, then any others in <out> (e.g. the DAgger rows of another config).\n"
       "\n"
       "Several processes may share --out (shards on machines with a shared filesystem,\n"
       "Slurm array tasks, a local run): each cell is claimed by a lock file in its\n"
@@ -76,7 +77,7 @@ int RunExperiment(const std::vector<std::string>& argv) {
        {"source", "override experiment.source (config/sources/<name>.yaml)", true, ""},
        {"methods", "override experiment.methods (comma-separated)", true, ""},
        {"iterations", "override experiment.iterations", true, ""},
-       {"report", "run nothing: rebuild the results and plots from the finished cells", false, ""},
+       {"report", "run nothing: rebuild the results and plots from the finished cells in --out", false, ""},
        {"no-plot", "skip scripts/plot_results.py", false, ""},
        {"shard", "K/N: run only the cells whose index is K mod N", true, ""},
        {"cell", "run exactly the cell with this index (what a Slurm array task runs)", true, ""},

@@ -196,7 +196,7 @@ struct ExperimentHooks {
 
 struct ExperimentSummary {
   std::vector<ExpertReference> experts;
-  std::vector<CellResult> cells;         // every finished cell of the grid, in grid order
+  std::vector<CellResult> cells;         // finished cells: the grid's in grid order, then others
   int ran = 0, skipped = 0, failed = 0;  // cells run now / found finished / failed (logged)
   int busy = 0;                          // cells left alone: another live process holds them
 };
@@ -247,8 +247,9 @@ std::string GridListText(const std::vector<CellStatus>& status);
 // times (per method where it has finished cells) at the number of cells running now.
 std::string GridStatusText(const std::vector<CellStatus>& status);
 
-// Reads every finished cell (and expert reference) of the grid under `out` without running
-// anything, and rewrites results.csv/json/md from them.
+// Reads every finished cell (and expert reference) under `out` without running anything, and
+// rewrites results.csv/json/md from them: the grid's own cells in grid order, then any that
+// other grids wrote into the same directory (Table 1's DAgger rows beside its offline ones).
 ExperimentSummary CollectExperiment(const ExperimentOptions& options, const std::string& out_dir);
 
 // One flat JSON object per record (NaN as null), and back.

@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "copycat/common/check.h"
 #include "copycat/common/json.h"
@@ -354,6 +356,51 @@ ExpertReference ExpertFromJson(const std::string& text, const std::string& what)
   return FromJson<ExpertReference>(text, what);
 }
 
+namespace {
+
+// The subdirectories of `dir` in name order, seed<k> ones in the order of k.
+std::vector<std::string> SubdirsInOrder(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (e.is_directory(ec)) names.push_back(e.path().filename().string());
+  }
+  auto key = [](const std::string& n) {
+    const bool seed = n.rfind("seed", 0) == 0 && n.size() > 4 &&
+                      std::all_of(n.begin() + 4, n.end(), [](char c) { return c >= '0' && c <= '9'; });
+    return std::make_tuple(!seed, seed ? std::stoll(n.substr(4)) : 0LL, n);
+  };
+  std::sort(names.begin(), names.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  return names;
+}
+
+// Adds the finished cells (and expert references) under `out` that lie outside the options'
+// grid: what other grids wrote into the same directory (Table 1's DAgger rows beside its
+// offline ones), so that whichever grid reports last leaves the directory's tables whole.
+void AppendOtherCells(const ExperimentOptions& o, const std::string& out, ExperimentSummary* summary) {
+  auto listed = [](const std::vector<std::string>& v, const std::string& x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+  };
+  for (const auto& robot : SubdirsInOrder(out)) {
+    const std::string expert = out + "/" + robot + "/expert.json";
+    if (!listed(o.robots, robot) && FileExists(expert)) {
+      summary->experts.push_back(ExpertFromJson(ReadFile(expert), expert));
+    }
+    for (const auto& method : SubdirsInOrder(out + "/" + robot)) {
+      for (const auto& seed : SubdirsInOrder(out + "/" + robot + "/" + method)) {
+        const std::string cell = StrCat(out, "/", robot, "/", method, "/", seed, "/result.json");
+        if (!FileExists(cell)) continue;
+        const bool in_grid =
+            listed(o.robots, robot) && listed(o.methods, method) &&
+            std::any_of(o.seeds.begin(), o.seeds.end(), [&](int64_t k) { return seed == StrCat("seed", k); });
+        if (!in_grid) summary->cells.push_back(CellFromJson(ReadFile(cell), cell));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::string& out) {
   o.Validate();
   // One process at a time reads the cells and writes the results, so that the last to do it
@@ -371,6 +418,7 @@ ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::strin
       }
     }
   }
+  AppendOtherCells(o, out, &summary);
   WriteFileAtomic(out + "/results.csv", ResultsCsv(summary), "results");
   std::string json = "{\"experts\": [";
   for (size_t i = 0; i < summary.experts.size(); ++i) json += (i ? ", " : "") + ToJson(summary.experts[i]);

@@ -85,17 +85,18 @@ const std::map<std::string, std::map<std::string, PaperValue>>& PaperTable1() {
       {"dagger_100",
        {{"ant", {2090, 34}},
         {"hopper", {978, 216}},
-        {"humanoid", {688, 47}},
         {"reacher", {-52, 4}},
         {"walker2d", {701, 133}},
         {"half_cheetah", {1080, 86}}}},
       {"dagger_1000",
        {{"ant", {2240, 14}},
         {"hopper", {1120, 203}},
-        {"humanoid", {812, 99}},
         {"reacher", {-15, 2}},
         {"walker2d", {2170, 174}},
         {"half_cheetah", {1270, 22}}}},
+      // The paper's footnote: on Humanoid its two DAgger rows used 100k and 500k queries.
+      {"dagger_100000", {{"humanoid", {688, 47}}}},
+      {"dagger_500000", {{"humanoid", {812, 99}}}},
   };
   return t;
 }
@@ -330,15 +331,19 @@ std::string ResultsCsv(const ExperimentSummary& s) {
 std::string ResultsMarkdown(const ExperimentSummary& s) {
   const Grid g(s);
   std::string md;
-  int64_t iterations = 0, checkpoints = 0;
+  int64_t fewest = 0, most = 0, checkpoints = 0;
   for (const auto& c : s.cells) {
-    iterations = std::max(iterations, c.iterations);
+    fewest = fewest == 0 ? c.iterations : std::min(fewest, c.iterations);
+    most = std::max(most, c.iterations);
     checkpoints = std::max(checkpoints, c.checkpoints);
   }
+  const std::string iterations =
+      fewest == most ? Format("%lld", static_cast<long long>(most))
+                     : Format("%lld to %lld", static_cast<long long>(fewest), static_cast<long long>(most));
   md += Format(
       "### Table 1: return per episode (paper protocol), mean ± std over seeds; [the paper's value]\n\n"
-      "Each seed's return is the mean over its last %lld checkpoints (%lld iterations per run).\n\n",
-      static_cast<long long>(checkpoints), static_cast<long long>(iterations));
+      "Each seed's return is the mean over its last %lld checkpoints (%s iterations per run).\n\n",
+      static_cast<long long>(checkpoints), iterations.c_str());
   {
     Table t(Header(g, "method"));
     for (const auto& m : g.methods()) {
@@ -439,7 +444,8 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
   md += "### The paper's claims on these runs\n\n";
   {
     Table t({"robot", "BC-OH more predictable than the expert", "fca above bc_oh (normalized return)",
-             "dagger_1000 above bc_oh", "fca vs dagger_100"});
+             "DAgger, 1k queries (Humanoid 500k), above bc_oh",
+             "fca vs DAgger, 100 queries (Humanoid 100k)"});
     auto compare = [&](const std::string& r, const std::string& a, const std::string& b, const char* yes,
                        const char* no) {
       const Stat sa = g.Of(r, a, &CellResult::normalized_return),
@@ -463,9 +469,12 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
         c1 = Format("%s (%.2e vs %.2e%s)", bp.mean < ep ? "yes" : "no", bp.mean, ep,
                     equal ? ", equal-sample" : "");
       }
-      t.AddRow({r, c1, compare(r, "fca", "bc_oh", "yes", "no"),
-                compare(r, "dagger_1000", "bc_oh", "yes", "no"),
-                compare(r, "fca", "dagger_100", "fca above", "fca below")});
+      // The paper's two DAgger budgets; on Humanoid they are 100k and 500k queries (its footnote).
+      const bool humanoid = r == "humanoid";
+      const std::string few = humanoid ? "dagger_100000" : "dagger_100",
+                        many = humanoid ? "dagger_500000" : "dagger_1000";
+      t.AddRow({r, c1, compare(r, "fca", "bc_oh", "yes", "no"), compare(r, many, "bc_oh", "yes", "no"),
+                compare(r, "fca", few, "fca above", "fca below")});
     }
     md += t.ToMarkdown() + "\n";
   }

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
@@ -32,6 +33,13 @@ std::string TempDir(const std::string& name) {
 }
 
 void Touch(const std::string& path) { std::ofstream(path) << "x"; }
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 TEST(Regressor, LearnsALinearMapAndCannotPredictNoise) {
   Rng rng(5);
@@ -192,7 +200,14 @@ TEST(Results, TablesAndClaimsFromHandMadeCells) {
   };
   s.cells = {cell("bc_oh", 0, 100, 0.001), cell("bc_oh", 1, 300, 0.003), cell("fca", 0, 600, 0.02),
              cell("fca", 1, 800, 0.02)};
+  // A DAgger row trains longer, and on Humanoid the paper's DAgger rows are its 100k-query ones.
+  CellResult dagger = cell("dagger_100000", 0, 700, 0.01);
+  dagger.robot = "humanoid";
+  dagger.iterations = 125;
+  s.cells.push_back(dagger);
   const std::string md = ResultsMarkdown(s);
+  EXPECT_NE(md.find("(100 to 125 iterations per run)"), std::string::npos) << md;
+  EXPECT_NE(md.find("700 ± 0 (n=1) [688 ± 47]"), std::string::npos) << md;
   EXPECT_NE(md.find("200 ± 100 (n=2) [293 ± 83]"), std::string::npos) << md;
   EXPECT_NE(md.find("700 ± 100 (n=2) [1086 ± 262]"), std::string::npos) << md;
   EXPECT_NE(md.find("yes (2.00e-03 vs 1.00e-02)"), std::string::npos) << md;
@@ -202,7 +217,58 @@ TEST(Results, TablesAndClaimsFromHandMadeCells) {
                 .rfind("robot,method,seed,return,normalized_return,action_predictability_mse", 0),
             0u)
       << csv;
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+}
+
+// The report of a directory is every finished cell in it: the grid's own in grid order, then
+// those of other grids (other robots, methods or seeds), seeds in numeric order; directories
+// that hold no result (demonstrations, a cell still running) are passed over.
+TEST(Results, CollectKeepsTheCellsOtherGridsWroteIntoTheDirectory) {
+  const std::string out = TempDir("collect");
+  auto write_cell = [&](const std::string& robot, const std::string& method, int64_t seed) {
+    CellResult c;
+    c.robot = robot;
+    c.method = method;
+    c.seed = seed;
+    c.return_mean = 100.0 * static_cast<double>(seed);
+    const std::string dir = StrCat(out, "/", robot, "/", method, "/seed", seed);
+    MakeDirs(dir);
+    std::ofstream(dir + "/result.json") << ToJson(c);
+  };
+  auto write_expert = [&](const std::string& robot) {
+    ExpertReference e;
+    e.robot = robot;
+    e.return_mean = 1000;
+    MakeDirs(out + "/" + robot);
+    std::ofstream(out + "/" + robot + "/expert.json") << ToJson(e);
+  };
+  write_expert("hopper");
+  write_expert("humanoid");
+  write_cell("hopper", "bc_oh", 1);
+  write_cell("hopper", "bc_oh", 0);
+  write_cell("hopper", "dagger_100", 10);
+  write_cell("hopper", "dagger_100", 2);
+  write_cell("humanoid", "dagger_100000", 0);
+  MakeDirs(out + "/hopper/fca/seed0");  // running: no result yet
+  MakeDirs(out + "/demos");
+  Touch(out + "/demos/hopper.bag");
+
+  ExperimentOptions o;
+  o.robots = {"hopper"};
+  o.methods = {"bc_oh"};
+  o.seeds = {0, 1};
+  const ExperimentSummary s = CollectExperiment(o, out);
+  ASSERT_EQ(s.cells.size(), 5u);
+  const std::vector<std::pair<std::string, int64_t>> order = {
+      {"bc_oh", 0}, {"bc_oh", 1}, {"dagger_100", 2}, {"dagger_100", 10}, {"dagger_100000", 0}};
+  for (size_t i = 0; i < order.size(); ++i) {
+    EXPECT_EQ(s.cells[i].method, order[i].first) << i;
+    EXPECT_EQ(s.cells[i].seed, order[i].second) << i;
+  }
+  ASSERT_EQ(s.experts.size(), 2u);
+  EXPECT_EQ(s.experts[1].robot, "humanoid");
+  const std::string csv = ReadFile(out + "/results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6) << csv;
 }
 
 TEST(Results, BootstrapIntervalOfAMeanDifference) {
@@ -438,8 +504,13 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   o.dagger_config = dagger_yaml;
   const ExperimentSummary d = RunExperiment(o, out, hooks);
   EXPECT_EQ(d.ran, 1);
-  ASSERT_EQ(d.cells.size(), 1u);
+  // Its report keeps the offline cells the first grid left in the directory, after its own.
+  ASSERT_EQ(d.cells.size(), 5u);
   EXPECT_EQ(d.cells[0].method, "dagger_7");
+  EXPECT_EQ(d.cells[1].method, "bc_oh");
+  EXPECT_EQ(d.cells[4].method, "bc_so");
+  const std::string csv = ReadFile(out + "/results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6) << csv;
   EXPECT_TRUE(std::isfinite(d.cells[0].return_mean));
   EXPECT_TRUE(FileExists(out + "/hopper/dagger_7/seed0/round2.ckpt"));
 }

@@ -17,7 +17,7 @@ nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/n
 cd "$COPYCAT_ROOT"
 git add "$out" ${copy:+"$copy"}
 finished=$(($(wc -l <"$out/results.csv") - 1))
-if git diff --cached --quiet; then
+if git diff --cached --quiet -- "$out" ${copy:+"$copy"}; then
   echo "grid_commit: nothing new in $out ($finished cells finished)"
 else
   # Only the grid's paths: whatever else is staged stays staged.

@@ -180,6 +180,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/manifest_test.cpp
     test/core/common/options_test.cpp
     test/core/common/progress_test.cpp
+    test/core/common/table_test.cpp
     test/core/common/thread_pool_test.cpp
     test/core/sim/env_test.cpp
     test/core/sim/gym_semantics_test.cpp

@@ -5,21 +5,30 @@
 #include <cstdio>
 
 namespace copycat {
+namespace {
+
+// Characters as a reader sees them: UTF-8 continuation bytes (10xxxxxx) do not count, so a
+// cell with "±" lines up with the others.
+size_t DisplayWidth(const std::string& s) {
+  return static_cast<size_t>(std::count_if(
+      s.begin(), s.end(), [](char ch) { return (static_cast<unsigned char>(ch) & 0xC0) != 0x80; }));
+}
+
+}  // namespace
 
 std::string Table::ToMarkdown() const {
   std::vector<size_t> width(header_.size(), 3);
-  for (size_t c = 0; c < header_.size(); ++c) width[c] = std::max(width[c], header_[c].size());
+  for (size_t c = 0; c < header_.size(); ++c) width[c] = std::max(width[c], DisplayWidth(header_[c]));
   for (const auto& row : rows_) {
     for (size_t c = 0; c < row.size() && c < width.size(); ++c) {
-      width[c] = std::max(width[c], row[c].size());
+      width[c] = std::max(width[c], DisplayWidth(row[c]));
     }
   }
   auto line = [&](const std::vector<std::string>& cells) {
     std::string out = "|";
     for (size_t c = 0; c < width.size(); ++c) {
-      std::string cell = c < cells.size() ? cells[c] : "";
-      cell.resize(width[c], ' ');
-      out += " " + cell + " |";
+      const std::string cell = c < cells.size() ? cells[c] : "";
+      out += " " + cell + std::string(width[c] - DisplayWidth(cell), ' ') + " |";
     }
     return out + "\n";
   };

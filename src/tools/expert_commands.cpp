@@ -19,9 +19,11 @@
 #include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
+#include "copycat/eval/probe.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/import_expert.h"
 #include "copycat/rl/trpo.h"
+#include "copycat_ros/demo_bag.h"
 
 namespace copycat::cli {
 namespace {
@@ -203,6 +205,13 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         "average over the checkpoints the trainer kept (<stem>.<iteration>.ckpt, the paper's "
         "280k..300k); predictability is of the final one",
         false, ""},
+       {"probe",
+        "also run the adversary probe (paper Table 3) of an imitation policy's final checkpoint on "
+        "the demonstrations in this bag: a_{t-1} from [e_t, a_t] and from a_t alone, on 80/20 of its "
+        "trajectories split with --seed, the probe's error on its own training windows beside it, "
+        "and the policy's test BC loss (the grid's probe columns)",
+        true, ""},
+       {"probe-epochs", "the probe regressor's epochs (the grids use 100)", true, "100"},
        {"json", "print one JSON object instead of a table", false, ""},
        {"trace",
         "write the (final) policy's rollouts to this CSV, one row per step: episode, step, the "
@@ -236,6 +245,17 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const double predictability_equal =
       args.Has("predictability") ? eval::EqualSamplePredictability(averaged, seed, 300, seed, &equal_episodes)
                                  : std::nan("");
+  eval::ProbeResult probe;
+  if (args.Has("probe")) {
+    COPYCAT_CHECK_ARG(ev.kind.rfind("policy/", 0) == 0,
+                      "copycat evaluate: --probe needs an imitation policy (", path, " holds '", ev.kind,
+                      "')");
+    eval::RegressorOptions ro;
+    ro.epochs = static_cast<int>(args.GetInt("probe-epochs"));
+    ro.seed = seed;
+    auto policy = il::Policy::Load(path);
+    probe = eval::ProbeAdversary(*policy, copycat_ros::ReadDemoBag(args.Get("probe")), 0.2, seed, ro);
+  }
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");
@@ -257,6 +277,13 @@ int RunEvaluate(const std::vector<std::string>& argv) {
       j.Add("action_predictability_equal_mse", predictability_equal);
       j.Add("predictability_episodes", static_cast<int64_t>(equal_episodes));
     }
+    if (args.Has("probe")) {
+      j.Add("probe_prev_from_embedding_and_action", probe.prev_from_embedding_and_action);
+      j.Add("probe_prev_from_embedding_and_action_train", probe.prev_from_embedding_and_action_train);
+      j.Add("probe_prev_from_action", probe.prev_from_action).Add("test_bc", probe.test_bc);
+      j.Add("probe_train_windows", static_cast<int64_t>(probe.train_windows));
+      j.Add("probe_test_windows", static_cast<int64_t>(probe.test_windows));
+    }
     std::cout << j.Finish() << "\n";
   } else {
     Table t({"policy", "robot", "protocol", "episodes", "checkpoints",
@@ -270,6 +297,15 @@ int RunEvaluate(const std::vector<std::string>& argv) {
               std::isnan(predictability) ? "-" : Format("%.5f", predictability),
               std::isnan(predictability_equal) ? "-" : Format("%.2e", predictability_equal)});
     std::cout << t.ToMarkdown();
+    if (args.Has("probe")) {
+      Table p({"adversary probe (MSE of a_{t-1})", "from [e_t, a_t], test", "from [e_t, a_t], train",
+               "from a_t alone, test", "policy test BC loss", "windows (train/test)"});
+      p.AddRow({args.Get("probe"), Format("%.3e", probe.prev_from_embedding_and_action),
+                Format("%.3e", probe.prev_from_embedding_and_action_train),
+                Format("%.3e", probe.prev_from_action), Format("%.3e", probe.test_bc),
+                Format("%d/%d", probe.train_windows, probe.test_windows)});
+      std::cout << "\n" << p.ToMarkdown();
+    }
   }
   return 0;
 }

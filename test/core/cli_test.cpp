@@ -284,6 +284,42 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_EQ(r.code, 1);
 }
 
+TEST(Cli, EvaluateRunsTheAdversaryProbeOnABag) {
+  const std::string dir = ::testing::TempDir() + "/cli_probe";
+  const std::string expert = std::string(COPYCAT_SOURCE_DIR) + "/experts/reacher/expert.ckpt";
+  // Reacher's gym episodes are 50 steps: 300 transitions are 6 episodes, 5 of them to fit on.
+  CliRun r = Copycat("record --env reacher --protocol gym --expert " + expert +
+                     " --transitions 300 --seed 1 --out " + dir + "/d.bag");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 100 --out " + dir + "/p.ckpt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string probe = "evaluate --policy " + dir + "/p.ckpt --episodes 1 --probe " + dir + "/d.bag" +
+                            " --probe-epochs 20 --json";
+  r = Copycat(probe);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const YAML::Node j = YAML::Load(r.out);
+  // 6 episodes x 49 windows (the first step has no previous action): 1 episode held out.
+  EXPECT_EQ(j["probe_train_windows"].as<int>(), 5 * 49) << r.out;
+  EXPECT_EQ(j["probe_test_windows"].as<int>(), 49) << r.out;
+  for (const char* key :
+       {"probe_prev_from_embedding_and_action", "probe_prev_from_embedding_and_action_train",
+        "probe_prev_from_action", "test_bc"}) {
+    EXPECT_TRUE(std::isfinite(j[key].as<double>()) && j[key].as<double>() >= 0) << key << ": " << r.out;
+  }
+  // Seeded: the same command gives the same numbers.
+  EXPECT_EQ(Copycat(probe).out, r.out);
+  // Not for an expert, and not on too few episodes.
+  r = Copycat("evaluate --policy " + expert + " --episodes 1 --probe " + dir + "/d.bag");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--probe needs an imitation policy"), std::string::npos) << r.err;
+  r = Copycat("record --env reacher --protocol gym --expert " + expert + " --transitions 50 --seed 1 --out " +
+              dir + "/one.bag");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 1 --probe " + dir + "/one.bag");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("needs at least 2 demonstration episodes"), std::string::npos) << r.err;
+}
+
 std::vector<std::string> Lines(const std::string& path) {
   std::ifstream in(path);
   std::vector<std::string> lines;

@@ -2,8 +2,11 @@
 // much a trained policy's embedding e_t still tells about the previous action. A fresh
 // regressor (eval/regressor.h) learns a_{t-1} from [e_t, a_t] on the windows of the
 // policy's training trajectories and is scored on its held-out trajectories (the trainer's
-// split: same test fraction and seed); the same for a_t alone (the bound: no excess
-// information). High MSE from [e_t, a_t] = little copycat information in e_t.
+// split by trajectory with the given test fraction and seed); the same for a_t alone (the
+// bound: no excess information). High MSE from [e_t, a_t] = little copycat information in
+// e_t, provided the probe generalises: its error on its own training windows is reported
+// too, and a test error far above it and above the a_t-only bound means the probe
+// overfitted, not that e_t lacks the information.
 #pragma once
 
 #include "copycat/data/demonstrations.h"
@@ -13,9 +16,10 @@
 namespace copycat::eval {
 
 struct ProbeResult {
-  double prev_from_embedding_and_action = 0;  // test MSE of a_{t-1} from [e_t, a_t]
-  double prev_from_action = 0;                // test MSE of a_{t-1} from a_t alone
-  double test_bc = 0;                         // test MSE of the policy's a_t
+  double prev_from_embedding_and_action = 0;        // test MSE of a_{t-1} from [e_t, a_t]
+  double prev_from_embedding_and_action_train = 0;  // the same probe on its training windows
+  double prev_from_action = 0;                      // test MSE of a_{t-1} from a_t alone
+  double test_bc = 0;                               // test MSE of the policy's a_t
   int train_windows = 0, test_windows = 0;
 };
 

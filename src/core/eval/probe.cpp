@@ -39,7 +39,10 @@ ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, doubl
   r.train_windows = train.size();
   r.test_windows = test.size();
   const nn::Mat x = EmbeddingAndAction(policy, train), tx = EmbeddingAndAction(policy, test);
-  r.prev_from_embedding_and_action = FitRegressorTestMse(x, train.prev_act, tx, test.prev_act, options);
+  nn::Mat fitted;
+  r.prev_from_embedding_and_action =
+      FitRegressorTestMse(x, train.prev_act, tx, test.prev_act, options, &x, &fitted);
+  r.prev_from_embedding_and_action_train = nn::SquaredErrorLoss(fitted, train.prev_act);
   r.prev_from_action = FitRegressorTestMse(train.act, train.prev_act, test.act, test.prev_act, options);
   r.test_bc = nn::SquaredErrorLoss(policy.Act(test.obs), test.act);
   return r;

@@ -109,6 +109,13 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
   // far below the variance of a_{t-1} (3 x 0.125).
   EXPECT_LT(p.prev_from_action, 0.01);
   EXPECT_LT(p.prev_from_embedding_and_action, 0.05);
+  // The training-window error is the fitted probe's own loss: finite, below the variance
+  // of a_{t-1}, and the same as refitting gives (the regressor is seeded).
+  EXPECT_GE(p.prev_from_embedding_and_action_train, 0.0);
+  EXPECT_LT(p.prev_from_embedding_and_action_train, 0.05);
+  const eval::ProbeResult again = eval::ProbeAdversary(policy, demos, 0.34, 3, ro);
+  EXPECT_EQ(again.prev_from_embedding_and_action_train, p.prev_from_embedding_and_action_train);
+  EXPECT_EQ(again.prev_from_embedding_and_action, p.prev_from_embedding_and_action);
   EXPECT_GT(p.test_bc, 0.0);
   data::DemoSet one = Demos(1, 50);
   EXPECT_THROW(eval::ProbeAdversary(policy, one, 0.2, 3, ro), InvalidArgument);

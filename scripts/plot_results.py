@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Plots `copycat experiment` results the way the paper's figures do: per robot, normalized
 return (y) against action predictability (x, log scale; lower = more copycat), one point per
-method (mean over seeds) with an arrow from BC-OH to each other method, and the expert's
-predictability as a vertical line. The predictability is the equal-sample form, the one the
+method (mean over seeds, with a bar of ± the std of the normalized return over seeds,
+population form as in the tables, so that a gap inside the noise looks like one) with an arrow
+from BC-OH to each other method, and the expert's predictability as a vertical line. The predictability is the equal-sample form, the one the
 claims use (the older form for CSVs without it).
 
 usage: plot_results.py results.csv out_dir   ->  out_dir/predictability_vs_reward.png
@@ -23,6 +24,14 @@ from matplotlib.ticker import NullFormatter  # noqa: E402
 def mean(values):
     values = [v for v in values if not math.isnan(v)]
     return sum(values) / len(values) if values else float("nan")
+
+
+def std(values):
+    values = [v for v in values if not math.isnan(v)]
+    if not values:
+        return float("nan")
+    m = sum(values) / len(values)
+    return math.sqrt(sum((v - m) ** 2 for v in values) / len(values))
 
 
 def number(text):
@@ -58,7 +67,10 @@ def main(csv_path, out_dir):
             x = mean([p for p, _ in cells[robot][m]])
             y = mean([n for _, n in cells[robot][m]])
             points[m] = (x, y)
-            handles[m] = ax.scatter([x], [y], color=colors[i % len(colors)], label=m, zorder=3)
+            color = colors[i % len(colors)]
+            ax.errorbar([x], [y], yerr=[std([n for _, n in cells[robot][m]])], color=color, lw=1, capsize=3,
+                        zorder=2)
+            handles[m] = ax.scatter([x], [y], color=color, label=m, zorder=3)
         if "bc_oh" in points:
             x0, y0 = points["bc_oh"]
             for m, (x, y) in points.items():

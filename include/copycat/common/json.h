@@ -1,9 +1,11 @@
 // Flat JSON objects, written one key at a time: every `--json` output and results file.
-// Non-finite numbers are written as null (JSON has no NaN).
+// Values are strings, numbers or arrays of numbers; non-finite numbers are written as null
+// (JSON has no NaN).
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace copycat {
 
@@ -14,6 +16,7 @@ class JsonObject {
   JsonObject& Add(const char* key, int64_t v);
   JsonObject& Add(const char* key, int v) { return Add(key, static_cast<int64_t>(v)); }
   JsonObject& Add(const char* key, double v);
+  JsonObject& Add(const char* key, const std::vector<double>& v);
   // As a field visitor (T::Fields(record, writer)).
   template <typename T>
   void operator()(const char* key, const T& v) {

@@ -44,6 +44,10 @@ struct ExperimentOptions {
   bool probe = true;                 // adversary probe (needs >= 2 demonstration episodes)
   int probe_epochs = 100;
   int predictability_epochs = 300;
+  // Independent measurements of the expert's equal-sample predictability (measurement k >= 1
+  // on its own evaluation episodes, seeded MixSeed(eval_seed, k)). With 2 or more, claim 1's
+  // interval resamples them as it resamples BC-OH's seeds; 1 treats the expert's value as exact.
+  int expert_repeats = 1;
   std::string dagger_config;   // for dagger_<queries> cells ("": config/online/dagger.yaml)
   double claim_timeout = 900;  // s without a heartbeat after which another host's claim is stale
 
@@ -63,6 +67,7 @@ struct ExperimentOptions {
     v("probe", self.probe);
     v("probe_epochs", self.probe_epochs);
     v("predictability_epochs", self.predictability_epochs);
+    v("expert_repeats", self.expert_repeats);
     v("dagger_config", self.dagger_config);
     v("claim_timeout", self.claim_timeout);
   }
@@ -113,9 +118,13 @@ struct ExpertReference {
   std::string robot;
   double return_mean = 0, return_std = 0;  // over the evaluation episodes
   double action_predictability_mse = 0;
-  double action_predictability_equal_mse = 0;  // equal-sample form (eval::EqualSamplePredictability)
+  double action_predictability_equal_mse = 0;  // equal-sample form (eval::EqualSamplePredictability);
+                                               // with repeats, their mean
   std::string source;                          // the demonstration source whose expert this is
   std::string expert;                          // its checkpoint (experts/<robot>/<name>.ckpt)
+  // The equal-sample measurements, the first on the reference's own evaluation episodes
+  // (ExperimentOptions::expert_repeats); empty in a reference made with one.
+  std::vector<double> action_predictability_equal_repeats;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -126,6 +135,7 @@ struct ExpertReference {
     v("action_predictability_equal_mse", self.action_predictability_equal_mse);
     v("source", self.source);
     v("expert", self.expert);
+    v("action_predictability_equal_repeats", self.action_predictability_equal_repeats);
   }
 };
 

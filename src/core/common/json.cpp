@@ -35,9 +35,23 @@ JsonObject& JsonObject::Add(const char* key, int64_t v) {
   return *this;
 }
 
+namespace {
+
+std::string Number(double v) { return std::isfinite(v) ? Format("%.10g", v) : "null"; }
+
+}  // namespace
+
 JsonObject& JsonObject::Add(const char* key, double v) {
   Key(key);
-  out_ += std::isfinite(v) ? Format("%.10g", v) : "null";
+  out_ += Number(v);
+  return *this;
+}
+
+JsonObject& JsonObject::Add(const char* key, const std::vector<double>& v) {
+  Key(key);
+  out_ += '[';
+  for (size_t i = 0; i < v.size(); ++i) out_ += (i ? ", " : "") + Number(v[i]);
+  out_ += ']';
   return *this;
 }
 

@@ -21,6 +21,7 @@
 #include "copycat/common/json.h"
 #include "copycat/common/options.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/rng.h"
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
@@ -61,8 +62,12 @@ class JsonReader {
   void operator()(const char* key, T& v) {
     const YAML::Node n = node_[key];
     // Keys added after cells were recorded: an older record keeps the default (env_episodes:
-    // no environment episodes, which holds for every method before ccil; gemm_kernel: unknown).
-    if (!n.IsDefined() && (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel")) return;
+    // no environment episodes, which holds for every method before ccil; gemm_kernel: unknown;
+    // an expert reference's action_predictability_equal_repeats: one measurement).
+    if (!n.IsDefined() && (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" ||
+                           std::string(key) == "action_predictability_equal_repeats")) {
+      return;
+    }
     COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
     if constexpr (std::is_same_v<T, double>) {
       if (n.IsNull()) {
@@ -114,6 +119,30 @@ ExpertReference EvaluateExpert(const ExperimentOptions& o, const DemoSource& sou
   r.action_predictability_equal_mse =
       eval::EqualSamplePredictability(ev, path, o.eval_seed, o.predictability_epochs, o.eval_seed);
   return r;
+}
+
+bool HasExpertRepeats(const ExperimentOptions& o, const ExpertReference& r) {
+  return o.expert_repeats <= 1 ||
+         static_cast<int>(r.action_predictability_equal_repeats.size()) >= o.expert_repeats;
+}
+
+// Adds the measurements `r` lacks up to o.expert_repeats; the first is the reference's own.
+// Measurement k >= 1 rolls the expert out on episodes seeded MixSeed(eval_seed, k) and fits
+// its regressor with that seed. The reference's value becomes their mean.
+void MeasureExpertRepeats(const ExperimentOptions& o, const DemoSource& source, ExpertReference* r) {
+  std::vector<double>& m = r->action_predictability_equal_repeats;
+  if (HasExpertRepeats(o, *r)) return;
+  if (m.empty()) m.push_back(r->action_predictability_equal_mse);
+  const std::string path = source.ExpertPath(r->robot);
+  for (int k = static_cast<int>(m.size()); k < o.expert_repeats; ++k) {
+    const uint64_t seed = MixSeed(o.eval_seed, static_cast<uint64_t>(k));
+    const eval::Evaluation ev =
+        eval::EvaluateCheckpoint(path, sim::Protocol::kPaper, o.expert_episodes, seed, o.jobs, true);
+    m.push_back(eval::EqualSamplePredictability(ev, path, seed, o.predictability_epochs, seed));
+  }
+  double sum = 0;
+  for (double v : m) sum += v;
+  r->action_predictability_equal_mse = sum / static_cast<double>(m.size());
 }
 
 // "dagger_<queries>": DAgger with that budget (config/online/dagger.yaml for the rest).
@@ -335,6 +364,7 @@ void ExperimentOptions::Validate() const {
   COPYCAT_CHECK_ARG(episodes >= 1, "experiment.episodes is ", episodes, "; expected >= 1");
   COPYCAT_CHECK_ARG(expert_episodes >= 1, "experiment.expert_episodes is ", expert_episodes,
                     "; expected >= 1");
+  COPYCAT_CHECK_ARG(expert_repeats >= 1, "experiment.expert_repeats is ", expert_repeats, "; expected >= 1");
   COPYCAT_CHECK_ARG(jobs >= 1, "experiment.jobs is ", jobs, "; expected >= 1");
   COPYCAT_CHECK_ARG(probe_epochs >= 1 && predictability_epochs >= 1,
                     "experiment: probe_epochs and predictability_epochs must be >= 1");
@@ -652,8 +682,8 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
     const std::string path = out + "/" + robot + "/expert.json";
     const std::string expert_path = source.ExpertPath(robot);
     const int64_t transitions = source.RecordTransitions(o.TransitionsFor(robot));
-    const bool ready = FileExists(path) && hooks.demos_ready &&
-                       hooks.demos_ready(robot, expert_path, transitions, o.demo_seed);
+    const bool ready = FileExists(path) && HasExpertRepeats(o, ExpertFromJson(ReadFile(path), path)) &&
+                       hooks.demos_ready && hooks.demos_ready(robot, expert_path, transitions, o.demo_seed);
     if (ready && selection.prepare_only) continue;
     std::unique_ptr<ClaimLock> lock;
     if (!ready) {
@@ -670,8 +700,16 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
       log(StrCat("experiment: evaluating the ", robot, " expert of source '", source.name, "' (",
                  o.expert_episodes, " episodes)"));
       experts[robot] = EvaluateExpert(o, source, robot);
-      WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
     }
+    const bool repeats_missing = !HasExpertRepeats(o, experts[robot]);
+    if (repeats_missing) {
+      const int have =
+          std::max<int>(1, static_cast<int>(experts[robot].action_predictability_equal_repeats.size()));
+      log(StrCat("experiment: measuring the ", robot, " expert's predictability ", o.expert_repeats - have,
+                 " more time(s) (expert_repeats ", o.expert_repeats, ")"));
+      MeasureExpertRepeats(o, source, &experts[robot]);
+    }
+    if (!known || repeats_missing) WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
     if (selection.prepare_only) demos.erase(robot);
   }
 

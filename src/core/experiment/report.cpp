@@ -260,10 +260,15 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
       c.measure = "expert minus bc_oh equal-sample predictability MSE";
       c.a = "expert";
       c.b = "bc_oh";
-      c.n_a = 1;
-      c.a_fixed = true;
+      // With repeated measurements of the expert (expert_repeats), their noise enters the
+      // interval; a single one is taken as exact.
+      const std::vector<double>& ep = e->action_predictability_equal_repeats;
+      const bool repeated = ep.size() >= 2;
+      c.n_a = repeated ? static_cast<int>(ep.size()) : 1;
+      c.a_fixed = !repeated;
       c.n_b = static_cast<int>(bp.size());
-      c.difference = BootstrapMeanDifference({e->action_predictability_equal_mse}, bp, 0);
+      c.difference = BootstrapMeanDifference(
+          repeated ? ep : std::vector<double>{e->action_predictability_equal_mse}, bp, 0);
       out.push_back(c);
     }
     const std::vector<double> bn = g.Values(r, "bc_oh", &CellResult::normalized_return);
@@ -380,7 +385,14 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
       const ExpertReference* e = g.Expert(r);
       std::string paper;
       if (PaperTable2().at("expert").count(r)) paper = Format(" [%.2e]", PaperTable2().at("expert").at(r));
-      row.push_back(e && std::isfinite(e->*expert_field) ? Format("%.2e", e->*expert_field) + paper : "-");
+      std::string spread;  // the equal-sample form's repeated measurements, as a policy's seeds
+      if (e && expert_field == &ExpertReference::action_predictability_equal_mse &&
+          e->action_predictability_equal_repeats.size() >= 2) {
+        spread = " ± " + Format("%.2e", Over(e->action_predictability_equal_repeats).std) +
+                 Format(" (n=%zu)", e->action_predictability_equal_repeats.size());
+      }
+      row.push_back(e && std::isfinite(e->*expert_field) ? Format("%.2e", e->*expert_field) + spread + paper
+                                                         : "-");
     }
     t.AddRow(row);
     for (const auto& m : g.methods()) {

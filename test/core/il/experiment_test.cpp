@@ -338,6 +338,51 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
   EXPECT_NE(csv.find("paper,hopper,fca above bc_oh"), std::string::npos) << csv;
 }
 
+// With repeated measurements of the expert's predictability, claim 1's interval resamples
+// them as well (n_a = their number), and the table shows their spread.
+TEST(Results, ClaimOneResamplesTheExpertsRepeatedMeasurements) {
+  ExperimentSummary s;
+  ExpertReference e;
+  e.robot = "hopper";
+  e.return_mean = 1000;
+  e.action_predictability_equal_repeats = {0.004, 0.006, 0.008};
+  e.action_predictability_equal_mse = 0.006;
+  s.experts.push_back(e);
+  std::vector<double> bp;
+  for (int k = 0; k < 5; ++k) {
+    CellResult c;
+    c.robot = "hopper";
+    c.method = "bc_oh";
+    c.seed = k;
+    c.normalized_return = 0.2;
+    c.action_predictability_equal_mse = 0.003 + 0.0005 * k;
+    bp.push_back(c.action_predictability_equal_mse);
+    s.cells.push_back(c);
+  }
+  const std::vector<Claim> c = Claims(s);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].n_a, 3);
+  EXPECT_FALSE(c[0].a_fixed);
+  const Interval want = BootstrapMeanDifference(e.action_predictability_equal_repeats, bp, 0);
+  EXPECT_DOUBLE_EQ(c[0].difference.estimate, 0.006 - 0.004);
+  EXPECT_DOUBLE_EQ(c[0].difference.low, want.low);
+  EXPECT_DOUBLE_EQ(c[0].difference.high, want.high);
+  // The expert's own noise widens the interval against treating 0.006 as exact.
+  const Interval fixed = BootstrapMeanDifference({0.006}, bp, 0);
+  EXPECT_GT(c[0].difference.high - c[0].difference.low, fixed.high - fixed.low);
+  EXPECT_NE(ResultsMarkdown(s).find("6.00e-03 ± 1.63e-03 (n=3) [8.60e-03]"), std::string::npos)
+      << ResultsMarkdown(s);
+  // A reference from before the repeats loads with none; one with them keeps them.
+  std::string json = ToJson(e);
+  EXPECT_NE(json.find("\"action_predictability_equal_repeats\": [0.004, 0.006, 0.008]"), std::string::npos)
+      << json;
+  EXPECT_EQ(ExpertFromJson(json, "new.json").action_predictability_equal_repeats,
+            e.action_predictability_equal_repeats);
+  json.erase(json.find(", \"action_predictability_equal_repeats\""));
+  json += "}";
+  EXPECT_TRUE(ExpertFromJson(json, "old.json").action_predictability_equal_repeats.empty());
+}
+
 TEST(Sources, NamedConfigsAndWhatTheyImply) {
   const DemoSource paper = DemoSource::Load("paper");
   EXPECT_EQ(paper.options.expert, "cs294");
@@ -520,6 +565,49 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6) << csv;
   EXPECT_TRUE(std::isfinite(d.cells[0].return_mean));
   EXPECT_TRUE(FileExists(out + "/hopper/dagger_7/seed0/round2.ckpt"));
+}
+
+// expert_repeats measures the expert's predictability that many times: a grid started with it
+// writes them into the reference, and a reference made with one measurement gets the rest
+// added (its own first) when the grid is prepared again, without touching finished cells.
+TEST(Runner, AddsTheExpertsRepeatedMeasurementsToItsReference) {
+  ExperimentHooks hooks;
+  hooks.demos = [&](const std::string&, const std::string&, int64_t, uint64_t) { return Demos(4, 60); };
+  ExperimentOptions o = SmallGrid({"bc_oh"}, {0});
+  const std::string once = TempDir("repeats_once");
+  RunExperiment(o, once, hooks);
+  const ExpertReference one = ExpertFromJson(ReadFile(once + "/hopper/expert.json"), "one");
+  EXPECT_TRUE(one.action_predictability_equal_repeats.empty());
+  const std::string cell = ReadFile(once + "/hopper/bc_oh/seed0/result.json");
+
+  o.expert_repeats = 3;
+  CellSelection prepare;
+  prepare.prepare_only = true;
+  RunExperiment(o, once, hooks, prepare);
+  const ExpertReference upgraded = ExpertFromJson(ReadFile(once + "/hopper/expert.json"), "upgraded");
+  ASSERT_EQ(upgraded.action_predictability_equal_repeats.size(), 3u);
+  const std::vector<double>& m = upgraded.action_predictability_equal_repeats;
+  EXPECT_DOUBLE_EQ(m[0], one.action_predictability_equal_mse);
+  EXPECT_NE(m[1], m[0]);  // other episodes, another regressor seed
+  // Their mean, as the JSON record keeps it (10 significant digits).
+  EXPECT_NEAR(upgraded.action_predictability_equal_mse, (m[0] + m[1] + m[2]) / 3,
+              1e-9 * upgraded.action_predictability_equal_mse);
+  EXPECT_DOUBLE_EQ(upgraded.return_mean, one.return_mean);
+  EXPECT_EQ(ReadFile(once + "/hopper/bc_oh/seed0/result.json"), cell);
+
+  // The same three from a grid that starts with them.
+  const std::string fresh = TempDir("repeats_fresh");
+  RunExperiment(o, fresh, hooks);
+  EXPECT_EQ(
+      ExpertFromJson(ReadFile(fresh + "/hopper/expert.json"), "fresh").action_predictability_equal_repeats,
+      m);
+  // Fewer asked for than there are: the reference stays as it is.
+  o.expert_repeats = 2;
+  RunExperiment(o, fresh, hooks, prepare);
+  EXPECT_EQ(
+      ExpertFromJson(ReadFile(fresh + "/hopper/expert.json"), "kept").action_predictability_equal_repeats, m);
+  o.expert_repeats = 0;
+  EXPECT_THROW(RunExperiment(o, fresh, hooks), InvalidArgument);
 }
 
 // The configurations are read once, when the grid starts: a config broken while the grid runs

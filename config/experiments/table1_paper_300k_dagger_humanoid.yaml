@@ -18,3 +18,4 @@ experiment:
   probe: true
   probe_epochs: 100
   predictability_epochs: 300
+  expert_repeats: 5      # the expert's predictability measured 5 times, as BC-OH has 5 seeds: claim 1's interval resamples both

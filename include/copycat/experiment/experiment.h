@@ -267,6 +267,9 @@ std::string ToJson(const CellResult& r);
 std::string ToJson(const ExpertReference& r);
 CellResult CellFromJson(const std::string& text, const std::string& what);
 ExpertReference ExpertFromJson(const std::string& text, const std::string& what);
+// Whether <out>/<robot>/expert.json exists with the options' expert_repeats measurements
+// (otherwise the robot still needs its preparation).
+bool ExpertReferenceComplete(const ExperimentOptions& o, const std::string& out, const std::string& robot);
 
 // results.csv: one row per cell with the expert's numbers alongside.
 std::string ResultsCsv(const ExperimentSummary& s);

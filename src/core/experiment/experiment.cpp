@@ -386,6 +386,12 @@ ExpertReference ExpertFromJson(const std::string& text, const std::string& what)
   return FromJson<ExpertReference>(text, what);
 }
 
+bool ExpertReferenceComplete(const ExperimentOptions& o, const std::string& out, const std::string& robot) {
+  const std::string path = out + "/" + robot + "/expert.json";
+  if (!FileExists(path)) return false;
+  return o.expert_repeats <= 1 || HasExpertRepeats(o, ExpertFromJson(ReadFile(path), path));
+}
+
 namespace {
 
 // The subdirectories of `dir` in name order, seed<k> ones in the order of k.
@@ -682,8 +688,8 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
     const std::string path = out + "/" + robot + "/expert.json";
     const std::string expert_path = source.ExpertPath(robot);
     const int64_t transitions = source.RecordTransitions(o.TransitionsFor(robot));
-    const bool ready = FileExists(path) && HasExpertRepeats(o, ExpertFromJson(ReadFile(path), path)) &&
-                       hooks.demos_ready && hooks.demos_ready(robot, expert_path, transitions, o.demo_seed);
+    const bool ready = ExpertReferenceComplete(o, out, robot) && hooks.demos_ready &&
+                       hooks.demos_ready(robot, expert_path, transitions, o.demo_seed);
     if (ready && selection.prepare_only) continue;
     std::unique_ptr<ClaimLock> lock;
     if (!ready) {

@@ -149,7 +149,7 @@ SlurmPlan PlanSlurm(const ExperimentOptions& o, const std::vector<CellStatus>& s
     if (st.state == CellState::kFinished || st.state == CellState::kRunning) continue;
     plan.cells.push_back(st.cell);
     longest = std::max(longest, EstimateCellMinutes(o, st.cell, status, rates));
-    if (!FileExists(s.out + "/" + st.cell.robot + "/expert.json")) plan.prepare = true;
+    if (!ExpertReferenceComplete(o, s.out, st.cell.robot)) plan.prepare = true;
   }
   COPYCAT_CHECK_ARG(!plan.cells.empty(), "slurm: no cell to submit (every cell is finished or running)");
   plan.minutes_per_task =

@@ -103,6 +103,16 @@ TEST(Slurm, ThePlanSubmitsTheUnfinishedCellsWithTheirDirectives) {
             "task\tcell\trobot\tmethod\tseed\n0\t2\thopper\tfca\t0\n1\t3\thopper\tfca\t1\n");
   std::ofstream(out + "/hopper/expert.json") << "{}";
   EXPECT_FALSE(PlanSlurm(o, status, s, Rates()).prepare);
+  // A reference with fewer measurements than expert_repeats asks for is prepared again.
+  ExpertReference e;
+  e.robot = "hopper";
+  std::ofstream(out + "/hopper/expert.json") << ToJson(e);
+  ExperimentOptions repeated = o;
+  repeated.expert_repeats = 3;
+  EXPECT_TRUE(PlanSlurm(repeated, status, s, Rates()).prepare);
+  e.action_predictability_equal_repeats = {1, 2, 3};
+  std::ofstream(out + "/hopper/expert.json") << ToJson(e);
+  EXPECT_FALSE(PlanSlurm(repeated, status, s, Rates()).prepare);
 
   SlurmOptions bad = s;
   bad.account = "a\nb";

@@ -389,6 +389,7 @@ ExpertReference ExpertFromJson(const std::string& text, const std::string& what)
 bool ExpertReferenceComplete(const ExperimentOptions& o, const std::string& out, const std::string& robot) {
   const std::string path = out + "/" + robot + "/expert.json";
   if (!FileExists(path)) return false;
+  // With one measurement any reference will do, and the file need not be read.
   return o.expert_repeats <= 1 || HasExpertRepeats(o, ExpertFromJson(ReadFile(path), path));
 }
 

@@ -254,7 +254,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     ro.epochs = static_cast<int>(args.GetInt("probe-epochs"));
     ro.seed = seed;
     auto policy = il::Policy::Load(path);
-    probe = eval::ProbeAdversary(*policy, copycat_ros::ReadDemoBag(args.Get("probe")), 0.2, seed, ro);
+    probe = eval::ProbeAdversary(*policy, copycat_ros::ReadDemoBag(args.Get("probe")),
+                                 eval::kProbeTestFraction, seed, ro);
   }
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",

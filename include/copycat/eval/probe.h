@@ -23,6 +23,9 @@ struct ProbeResult {
   int train_windows = 0, test_windows = 0;
 };
 
+// The share of trajectories the grids' probe holds out (experiment cells, `copycat evaluate --probe`).
+constexpr double kProbeTestFraction = 0.2;
+
 // Throws InvalidArgument if the demonstrations do not fit the policy or leave no held-out
 // trajectory (fewer than 2 episodes).
 ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,

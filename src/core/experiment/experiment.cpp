@@ -265,7 +265,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     eval::RegressorOptions ro;
     ro.epochs = o.probe_epochs;
     ro.seed = static_cast<uint64_t>(c.seed);
-    const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, 0.2, t.seed, ro);
+    const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, eval::kProbeTestFraction, t.seed, ro);
     r.probe_prev_from_embedding_and_action = p.prev_from_embedding_and_action;
     r.probe_prev_from_action = p.prev_from_action;
     if (!std::isfinite(r.test_bc)) r.test_bc = p.test_bc;

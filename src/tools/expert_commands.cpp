@@ -20,6 +20,7 @@
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/probe.h"
+#include "copycat/experiment/experiment.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/import_expert.h"
 #include "copycat/rl/trpo.h"
@@ -211,7 +212,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         "trajectories split with --seed, the probe's error on its own training windows beside it, "
         "and the policy's test BC loss (the grid's probe columns)",
         true, ""},
-       {"probe-epochs", "the probe regressor's epochs (the grids use 100)", true, "100"},
+       {"probe-epochs", "the probe regressor's epochs (the grids' default)", true,
+        std::to_string(experiment::ExperimentOptions{}.probe_epochs)},
        {"json", "print one JSON object instead of a table", false, ""},
        {"trace",
         "write the (final) policy's rollouts to this CSV, one row per step: episode, step, the "

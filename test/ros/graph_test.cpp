@@ -322,10 +322,18 @@ TEST(HotSwap, RealtimeLoopSwapsAtATickWithoutMissingOrDuplicatingTicks) {
   EXPECT_EQ(s1.rejected_actions, s0.rejected_actions) << s1.last_error;
   EXPECT_GE(s1.reaction_samples, s0.reaction_samples + steps);
   // Every observation in the window answered exactly once; A until the swap, then B only.
+  // Observations and actions reach this tap on two connections, each in order but not in step
+  // with each other: an action may arrive before its observation (so every action counts, also
+  // those before act0), and the newest observations may still wait for theirs (so the window
+  // ends at the last answered observation; every one before it must be answered too).
   std::map<std::pair<uint32_t, uint32_t>, int> answered;
-  for (size_t i = act0; i < tap.actions.size(); ++i)
-    ++answered[{tap.actions[i].episode, tap.actions[i].step}];
-  for (size_t i = obs0; i + 1 < tap.observations.size(); ++i) {
+  for (const auto& a : tap.actions) ++answered[{a.episode, a.step}];
+  size_t end = obs0;
+  for (size_t i = obs0; i < tap.observations.size(); ++i) {
+    if (answered.count(tap.observations[i])) end = i + 1;
+  }
+  EXPECT_GT(end - obs0, steps / 2) << "too few answered observations in the window";
+  for (size_t i = obs0; i < end; ++i) {
     ASSERT_EQ(answered[tap.observations[i]], 1)
         << "observation " << tap.observations[i].first << ":" << tap.observations[i].second;
   }

@@ -53,9 +53,12 @@ class SimClient(unittest.TestCase):
         with self.lock:
             obs = list(self.observations)
             infos = list(self.infos)
+        # Each observation is the next step, the next episode's first, or the same one again:
+        # when no action comes within ~action_timeout (under load this client's first action
+        # can go out before the sim's connection to it is up), the sim publishes it once more.
         for (e0, s0, n0), (e1, s1, _) in zip(obs, obs[1:]):
             self.assertEqual(n0, 5)  # Hopper: qpos[1:6]
-            self.assertTrue((e1 == e0 and s1 == s0 + 1) or (e1 == e0 + 1 and s1 == 0), (e0, s0, e1, s1))
+            self.assertTrue((e1 == e0 and s1 in (s0, s0 + 1)) or (e1 == e0 + 1 and s1 == 0), (e0, s0, e1, s1))
         self.assertTrue(all(math.isfinite(i.reward) for i in infos))
 
         rospy.wait_for_service("sim/reset", 10)

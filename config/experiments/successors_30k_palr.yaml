@@ -14,6 +14,7 @@ experiment:
   demo_seed: 0
   episodes: 10
   expert_episodes: 50
+  expert_repeats: 5      # the expert's predictability measured 5 times, as each method has 5 seeds: claim 1's interval resamples both
   eval_seed: 1000
   jobs: 1
   probe: true

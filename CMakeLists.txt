@@ -17,6 +17,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized
 if(COPYCAT_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Eigen's alignment, pinned so that packages built without -march=native can link the
+# libraries; exported to them through catkin_package's CFG_EXTRAS (the same file).
+include(cmake/copycat_imitation-extras.cmake)
 if(COPYCAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -64,6 +67,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES copycat_core copycat_render copycat_ros
+  CFG_EXTRAS copycat_imitation-extras.cmake
   CATKIN_DEPENDS geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_msgs tf2_ros topic_tools
   DEPENDS EIGEN3
@@ -77,6 +81,7 @@ set_target_properties(copycat::mujoco PROPERTIES
 
 # Core: ROS-free. It never sees catkin's include directories: only src/ros/ adds them.
 add_library(copycat_core
+  src/core/common/abi.cpp
   src/core/common/json.cpp
   src/core/common/subprocess.cpp
   src/core/common/paths.cpp
@@ -200,6 +205,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(fuzz_replay_tests copycat_core)
   target_compile_definitions(fuzz_replay_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  # A consumer built for x86-64's default ISA (the last -march wins) against the native library.
+  catkin_add_gtest(abi_tests test/gtest_main.cpp test/core/common/abi_test.cpp)
+  target_link_libraries(abi_tests copycat_core)
+  target_compile_options(abi_tests PRIVATE -march=x86-64 -mtune=generic)
+
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
   target_link_libraries(rl_tests copycat_core)
 
@@ -251,6 +261,7 @@ install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts
                  scripts/factor_study.sh scripts/factor_table.py scripts/fuzz.sh scripts/import_cs294_experts.py
                  scripts/plot_curve.py scripts/plot_trace.py scripts/run.sh
                  scripts/grid_commit.sh scripts/setup.sh scripts/slurm_local.sh scripts/summarize_tests.py
+                 scripts/table1_300k.sh
                  scripts/train_experts.sh
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

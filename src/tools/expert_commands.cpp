@@ -202,6 +202,11 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         "also report action predictability (paper Tables 2 and 4), today's form and the equal-sample one "
         "(8,000 + 2,000 samples)",
         false, ""},
+       {"predictability-seed",
+        "seed of the predictability measurement itself (its 80/20 split, the equal-sample draw, the "
+        "regressor's initialisation and minibatches); --seed when not given, as the grids do. With "
+        "--seed fixed, it separates the regressor's noise from that of the episodes",
+        true, ""},
        {"average",
         "average over the checkpoints the trainer kept (<stem>.<iteration>.ckpt, the paper's "
         "280k..300k); predictability is of the final one",
@@ -221,6 +226,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         true, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
+  COPYCAT_CHECK_ARG(!args.Has("predictability-seed") || args.Has("predictability"),
+                    "copycat evaluate: --predictability-seed needs --predictability");
   const bool record = args.Has("predictability") || args.Has("trace");
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
@@ -240,13 +247,16 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     std::cerr << "copycat evaluate: trace of " << ev.episodes.size() << " episodes -> " << trace << "\n";
   }
   const std::string& robot = ev.robot;
+  const uint64_t predictability_seed =
+      args.Has("predictability-seed") ? static_cast<uint64_t>(args.GetInt("predictability-seed")) : seed;
   const double predictability =
-      args.Has("predictability") ? eval::ActionPredictability(ev, 300, seed) : std::nan("");
+      args.Has("predictability") ? eval::ActionPredictability(ev, 300, predictability_seed) : std::nan("");
   // The equal-sample form over every evaluated checkpoint's episodes (padded from the last).
   int equal_episodes = 0;
   const double predictability_equal =
-      args.Has("predictability") ? eval::EqualSamplePredictability(averaged, seed, 300, seed, &equal_episodes)
-                                 : std::nan("");
+      args.Has("predictability")
+          ? eval::EqualSamplePredictability(averaged, seed, 300, predictability_seed, &equal_episodes)
+          : std::nan("");
   eval::ProbeResult probe;
   if (args.Has("probe")) {
     COPYCAT_CHECK_ARG(ev.kind.rfind("policy/", 0) == 0,
@@ -279,6 +289,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
       j.Add("action_predictability_mse", predictability);
       j.Add("action_predictability_equal_mse", predictability_equal);
       j.Add("predictability_episodes", static_cast<int64_t>(equal_episodes));
+      j.Add("predictability_seed", static_cast<int64_t>(predictability_seed));
     }
     if (args.Has("probe")) {
       j.Add("probe_prev_from_embedding_and_action", probe.prev_from_embedding_and_action);

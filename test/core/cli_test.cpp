@@ -243,6 +243,26 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_EQ(j["episodes"].as<int>(), 2);
   EXPECT_TRUE(std::isfinite(j["mean_forward_speed"].as<double>())) << r.out;
   EXPECT_TRUE(std::isfinite(j["action_predictability_mse"].as<double>())) << r.out;
+  EXPECT_EQ(j["predictability_seed"].as<int>(), 0);
+  // The measurement's own seed: --seed's by default; another one moves the predictability of
+  // the very same episodes, never the return.
+  const YAML::Node same =
+      YAML::Load(Copycat("evaluate --policy " + dir +
+                         "/p.ckpt --episodes 2 --predictability --predictability-seed 0 --json")
+                     .out);
+  EXPECT_EQ(same["action_predictability_equal_mse"].as<double>(),
+            j["action_predictability_equal_mse"].as<double>());
+  const YAML::Node other =
+      YAML::Load(Copycat("evaluate --policy " + dir +
+                         "/p.ckpt --episodes 2 --predictability --predictability-seed 5 --json")
+                     .out);
+  EXPECT_EQ(other["predictability_seed"].as<int>(), 5);
+  EXPECT_EQ(other["mean_return"].as<double>(), j["mean_return"].as<double>());
+  EXPECT_NE(other["action_predictability_equal_mse"].as<double>(),
+            j["action_predictability_equal_mse"].as<double>());
+  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --predictability-seed 5");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--predictability-seed needs --predictability"), std::string::npos) << r.err;
   // The training run left its curve (and its PNG) beside the policy.
   std::ifstream curve(dir + "/p.curve.csv");
   std::string header;

@@ -219,6 +219,11 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         true, ""},
        {"probe-epochs", "the probe regressor's epochs (the grids' default)", true,
         std::to_string(experiment::ExperimentOptions{}.probe_epochs)},
+       {"probe-standardize",
+        "standardise each embedding dimension (the training windows' mean and std) before the probe; the "
+        "grids' probe takes the raw embedding, which makes it underfit when the embedding's scale swamps "
+        "a_t's (a training error above the a_t-only bound tells)",
+        false, ""},
        {"json", "print one JSON object instead of a table", false, ""},
        {"trace",
         "write the (final) policy's rollouts to this CSV, one row per step: episode, step, the "
@@ -228,6 +233,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
   COPYCAT_CHECK_ARG(!args.Has("predictability-seed") || args.Has("predictability"),
                     "copycat evaluate: --predictability-seed needs --predictability");
+  COPYCAT_CHECK_ARG(!args.Has("probe-standardize") || args.Has("probe"),
+                    "copycat evaluate: --probe-standardize needs --probe");
   const bool record = args.Has("predictability") || args.Has("trace");
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
@@ -267,7 +274,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     ro.seed = seed;
     auto policy = il::Policy::Load(path);
     probe = eval::ProbeAdversary(*policy, copycat_ros::ReadDemoBag(args.Get("probe")),
-                                 eval::kProbeTestFraction, seed, ro);
+                                 eval::kProbeTestFraction, seed, ro, args.Has("probe-standardize"));
   }
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
@@ -297,6 +304,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
       j.Add("probe_prev_from_action", probe.prev_from_action).Add("test_bc", probe.test_bc);
       j.Add("probe_train_windows", static_cast<int64_t>(probe.train_windows));
       j.Add("probe_test_windows", static_cast<int64_t>(probe.test_windows));
+      j.Add("probe_embedding_standardized", args.Has("probe-standardize"));
     }
     std::cout << j.Finish() << "\n";
   } else {

@@ -328,6 +328,19 @@ TEST(Cli, EvaluateRunsTheAdversaryProbeOnABag) {
   }
   // Seeded: the same command gives the same numbers.
   EXPECT_EQ(Copycat(probe).out, r.out);
+  EXPECT_FALSE(j["probe_embedding_standardized"].as<bool>()) << r.out;
+  // The standardised embedding: another fit from [e_t, a_t], the same a_t-only bound and BC loss.
+  const CliRun st = Copycat(probe + " --probe-standardize");
+  ASSERT_EQ(st.code, 0) << st.err;
+  const YAML::Node js = YAML::Load(st.out);
+  EXPECT_TRUE(js["probe_embedding_standardized"].as<bool>()) << st.out;
+  EXPECT_NE(js["probe_prev_from_embedding_and_action"].as<double>(),
+            j["probe_prev_from_embedding_and_action"].as<double>());
+  EXPECT_EQ(js["probe_prev_from_action"].as<double>(), j["probe_prev_from_action"].as<double>());
+  EXPECT_EQ(js["test_bc"].as<double>(), j["test_bc"].as<double>());
+  r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 1 --probe-standardize");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--probe-standardize needs --probe"), std::string::npos) << r.err;
   // Not for an expert, and not on too few episodes.
   r = Copycat("evaluate --policy " + expert + " --episodes 1 --probe " + dir + "/d.bag");
   EXPECT_EQ(r.code, 1);

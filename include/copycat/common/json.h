@@ -1,5 +1,5 @@
 // Flat JSON objects, written one key at a time: every `--json` output and results file.
-// Values are strings, numbers or arrays of numbers; non-finite numbers are written as null
+// Values are strings, numbers, booleans or arrays of numbers; non-finite numbers are written as null
 // (JSON has no NaN).
 #pragma once
 
@@ -16,6 +16,7 @@ class JsonObject {
   JsonObject& Add(const char* key, int64_t v);
   JsonObject& Add(const char* key, int v) { return Add(key, static_cast<int64_t>(v)); }
   JsonObject& Add(const char* key, double v);
+  JsonObject& Add(const char* key, bool v);
   JsonObject& Add(const char* key, const std::vector<double>& v);
   // As a field visitor (T::Fields(record, writer)).
   template <typename T>

@@ -26,9 +26,15 @@ struct ProbeResult {
 // The share of trajectories the grids' probe holds out (experiment cells, `copycat evaluate --probe`).
 constexpr double kProbeTestFraction = 0.2;
 
+// standardize_embedding: each embedding dimension is shifted and scaled by the training
+// windows' mean and std before the probe sees it (a_t is left raw, as in the bound's probe).
+// The grids' probe takes the raw embedding; an embedding whose scale swamps a_t's (TCA's,
+// docs/results.md §4) makes that probe underfit, and standardising makes the probe invariant
+// to the embedding's scale and offset per dimension.
 // Throws InvalidArgument if the demonstrations do not fit the policy or leave no held-out
 // trajectory (fewer than 2 episodes).
 ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
-                           uint64_t split_seed, const RegressorOptions& options);
+                           uint64_t split_seed, const RegressorOptions& options,
+                           bool standardize_embedding = false);
 
 }  // namespace copycat::eval

@@ -35,6 +35,12 @@ JsonObject& JsonObject::Add(const char* key, int64_t v) {
   return *this;
 }
 
+JsonObject& JsonObject::Add(const char* key, bool v) {
+  Key(key);
+  out_ += v ? "true" : "false";
+  return *this;
+}
+
 namespace {
 
 std::string Number(double v) { return std::isfinite(v) ? Format("%.10g", v) : "null"; }

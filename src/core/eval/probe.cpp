@@ -1,5 +1,7 @@
 #include "copycat/eval/probe.h"
 
+#include <cmath>
+
 #include "copycat/common/check.h"
 #include "copycat/data/windows.h"
 #include "copycat/nn/loss.h"
@@ -18,10 +20,23 @@ nn::Mat EmbeddingAndAction(il::Policy& policy, const data::Windows& w) {
   return out;
 }
 
+// Standardises the first `rows` rows of x and tx by x's mean and std per row (a constant
+// row is only centred).
+void StandardizeTopRows(Eigen::Index rows, nn::Mat* x, nn::Mat* tx) {
+  const Eigen::Index n = x->cols();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const double mean = x->row(i).cast<double>().sum() / static_cast<double>(n);
+    const double var = (x->row(i).cast<double>().array() - mean).square().sum() / static_cast<double>(n);
+    const double inv = var > 0 ? 1.0 / std::sqrt(var) : 1.0;
+    x->row(i) = ((x->row(i).cast<double>().array() - mean) * inv).cast<nn::Scalar>().matrix();
+    tx->row(i) = ((tx->row(i).cast<double>().array() - mean) * inv).cast<nn::Scalar>().matrix();
+  }
+}
+
 }  // namespace
 
 ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
-                           uint64_t split_seed, const RegressorOptions& options) {
+                           uint64_t split_seed, const RegressorOptions& options, bool standardize_embedding) {
   const il::PolicyInfo& info = policy.info();
   COPYCAT_CHECK_ARG(demos.episodes.size() >= 2,
                     "adversary probe: needs at least 2 demonstration episodes (one ", "held out), got ",
@@ -38,7 +53,8 @@ ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, doubl
   ProbeResult r;
   r.train_windows = train.size();
   r.test_windows = test.size();
-  const nn::Mat x = EmbeddingAndAction(policy, train), tx = EmbeddingAndAction(policy, test);
+  nn::Mat x = EmbeddingAndAction(policy, train), tx = EmbeddingAndAction(policy, test);
+  if (standardize_embedding) StandardizeTopRows(x.rows() - train.act.rows(), &x, &tx);
   nn::Mat fitted;
   r.prev_from_embedding_and_action =
       FitRegressorTestMse(x, train.prev_act, tx, test.prev_act, options, &x, &fitted);

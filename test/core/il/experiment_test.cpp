@@ -121,6 +121,46 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
   EXPECT_THROW(eval::ProbeAdversary(policy, one, 0.2, 3, ro), InvalidArgument);
 }
 
+TEST(AdversaryProbe, StandardisedEmbeddingIsBlindToItsScaleAndOffset) {
+  const data::DemoSet demos = Demos(6, 200);
+  il::PolicyInfo info;
+  info.method = "bc_oh";
+  info.robot = "hopper";
+  info.obs_dim = 5;
+  info.act_dim = 3;
+  il::FcaOptions fo;
+  il::ApplyMethod("bc_oh", &fo);
+  fo.width = 32;
+  fo.embedding = 8;
+  eval::RegressorOptions ro;
+  ro.epochs = 100;
+  ro.batch = 64;
+  il::Policy plain(info, fo, 1), scaled(info, fo, 1);
+  // E ends with a Linear layer: e' = 100 e + 50 in every dimension.
+  std::vector<nn::Param> last = scaled.model().encoder().Params();
+  ASSERT_GE(last.size(), 2u);
+  nn::Param& weight = last[last.size() - 2];
+  nn::Param& bias = last.back();
+  ASSERT_NE(weight.name.find("weight"), std::string::npos) << weight.name;
+  ASSERT_NE(bias.name.find("bias"), std::string::npos) << bias.name;
+  *weight.value *= 100.0f;
+  *bias.value = (*bias.value * 100.0f).array() + 50.0f;
+  const eval::ProbeResult raw = eval::ProbeAdversary(plain, demos, 0.34, 3, ro);
+  const eval::ProbeResult raw_scaled = eval::ProbeAdversary(scaled, demos, 0.34, 3, ro);
+  const eval::ProbeResult st = eval::ProbeAdversary(plain, demos, 0.34, 3, ro, true);
+  const eval::ProbeResult st_scaled = eval::ProbeAdversary(scaled, demos, 0.34, 3, ro, true);
+  // The raw probe sees the scale: far from the unscaled fit.
+  EXPECT_GT(raw_scaled.prev_from_embedding_and_action, 10.0 * raw.prev_from_embedding_and_action);
+  // The standardised probe gets the same inputs up to rounding, so the same fit.
+  EXPECT_NEAR(st_scaled.prev_from_embedding_and_action, st.prev_from_embedding_and_action,
+              1e-3 * st.prev_from_embedding_and_action);
+  EXPECT_NEAR(st_scaled.prev_from_embedding_and_action_train, st.prev_from_embedding_and_action_train,
+              1e-3 * st.prev_from_embedding_and_action_train);
+  // a_t is never standardised: the bound's probe is the raw one.
+  EXPECT_EQ(st.prev_from_action, raw.prev_from_action);
+  EXPECT_EQ(st_scaled.test_bc, raw_scaled.test_bc);
+}
+
 TEST(CheckpointAveraging, KeptCheckpointsInIterationOrderThenTheFinalOne) {
   const std::string dir = TempDir("kept");
   for (const char* f : {"p.ckpt", "p.100.ckpt", "p.20.ckpt", "p.x.ckpt", "pp.5.ckpt", "p.30.ckpt.tmp"}) {

@@ -320,7 +320,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
               std::isnan(predictability_equal) ? "-" : Format("%.2e", predictability_equal)});
     std::cout << t.ToMarkdown();
     if (args.Has("probe")) {
-      Table p({"adversary probe (MSE of a_{t-1})", "from [e_t, a_t], test", "from [e_t, a_t], train",
+      const std::string e_t = args.Has("probe-standardize") ? "[e_t standardised, a_t]" : "[e_t, a_t]";
+      Table p({"adversary probe (MSE of a_{t-1})", "from " + e_t + ", test", "from " + e_t + ", train",
                "from a_t alone, test", "policy test BC loss", "windows (train/test)"});
       p.AddRow({args.Get("probe"), Format("%.3e", probe.prev_from_embedding_and_action),
                 Format("%.3e", probe.prev_from_embedding_and_action_train),

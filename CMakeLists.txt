@@ -17,8 +17,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized
 if(COPYCAT_NATIVE)
   add_compile_options(-march=native)
 endif()
-# Eigen's alignment, pinned so that packages built without -march=native can link the
-# libraries; exported to them through catkin_package's CFG_EXTRAS (the same file).
+# Eigen's settings that every translation unit must share (its alignment, its stack limit),
+# for this package and, through catkin_package's CFG_EXTRAS, for the packages that link it.
 include(cmake/copycat_imitation-extras.cmake)
 if(COPYCAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -138,10 +138,6 @@ set_source_files_properties(src/core/nn/adam.cpp PROPERTIES COMPILE_OPTIONS "-fn
 # -ffast-math; compile-only, so the flush-to-zero start-up code is not linked in.
 set_source_files_properties(src/core/nn/random.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
 target_link_libraries(copycat_core PRIVATE mvec)
-# Eigen's GEMM packs blocks on the stack below this size; above it, it would allocate on
-# the heap inside every product of the 300-wide layers. 1 MiB keeps training steps
-# allocation-free (tested). PUBLIC: every translation unit must agree.
-target_compile_definitions(copycat_core PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 target_compile_definitions(copycat_core PRIVATE
   COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COPYCAT_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"
@@ -226,7 +222,7 @@ if(CATKIN_ENABLE_TESTING)
     src/core/nn/gemm.cpp src/core/nn/hscic.cpp src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/random.cpp)
   target_include_directories(copycat_nn_f64 PUBLIC include)
   target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB mvec)
-  target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+  target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE)
   catkin_add_gtest(nn_gradcheck_tests test/gtest_main.cpp test/core/nn/gradcheck_test.cpp)
   target_link_libraries(nn_gradcheck_tests copycat_nn_f64)
 

@@ -4,7 +4,8 @@
 
 namespace copycat {
 
-// EIGEN_MAX_ALIGN_BYTES as the library saw it.
+// EIGEN_MAX_ALIGN_BYTES and EIGEN_STACK_ALLOCATION_LIMIT as the library saw them.
 int LibraryEigenMaxAlignBytes();
+long LibraryEigenStackAllocationLimit();
 
 }  // namespace copycat

@@ -25,9 +25,11 @@ TEST(Abi, ThisTranslationUnitIsBuiltWithoutAvx) {
   SUCCEED();
 }
 
-TEST(Abi, EigenAlignmentAgreesWithTheLibrary) {
+TEST(Abi, EigenSettingsAgreeWithTheLibrary) {
   EXPECT_EQ(LibraryEigenMaxAlignBytes(), EIGEN_MAX_ALIGN_BYTES);
   EXPECT_EQ(EIGEN_MAX_ALIGN_BYTES, 64);
+  EXPECT_EQ(LibraryEigenStackAllocationLimit(), EIGEN_STACK_ALLOCATION_LIMIT);
+  EXPECT_EQ(EIGEN_STACK_ALLOCATION_LIMIT, 1048576);
 }
 
 TEST(Abi, MatricesCrossTheLibraryBoundaryBothWays) {

@@ -205,6 +205,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(abi_tests test/gtest_main.cpp test/core/common/abi_test.cpp)
   target_link_libraries(abi_tests copycat_core)
   target_compile_options(abi_tests PRIVATE -march=x86-64 -mtune=generic)
+  target_compile_definitions(abi_tests PRIVATE COPYCAT_DEVEL_PREFIX="${CATKIN_DEVEL_PREFIX}")
+  add_dependencies(abi_tests copycat_core)
 
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
   target_link_libraries(rl_tests copycat_core)

@@ -201,6 +201,33 @@ il::TrainResult TrainCell(const data::DemoSet& demos, const il::TrainOptions& t,
   return tr;
 }
 
+// DAgger's round 0 is its learner trained on the offline demonstrations: it depends on the
+// robot, the seed and the learner, not on the query budget. A cell of the grid's other budget
+// with the same seed leaves (or is writing) its state in round0.state.ckpt, and this cell
+// starts from a copy. il::RunDagger resumes from it only if its options and demonstrations
+// are this cell's (the trainer's resume check) and otherwise trains round 0 itself, so the
+// copy saves the round's time and never changes a result. The state is copied before the
+// curve: the trainer cuts the curve back to the state's iteration.
+void ShareDaggerRoundZero(const ExperimentOptions& o, const Cell& c, const std::string& name,
+                          const LogFn& log) {
+  namespace fs = std::filesystem;
+  const fs::path dir(c.dir);
+  if (fs::exists(dir / "round0.state.ckpt")) return;  // its own, from an interrupted run
+  for (const std::string& m : o.methods) {
+    const fs::path sibling = dir.parent_path().parent_path() / m / dir.filename();
+    if (m == c.method || !IsDagger(m, nullptr) || !fs::exists(sibling / "round0.state.ckpt")) continue;
+    for (const char* file : {"round0.state.ckpt", "round0.curve.csv"}) {
+      if (!fs::exists(sibling / file)) continue;
+      const fs::path part = dir / (std::string(file) + ".part");
+      fs::copy_file(sibling / file, part, fs::copy_options::overwrite_existing);
+      fs::rename(part, dir / file);
+    }
+    log(StrCat("experiment: ", name, ": round 0 starts from the state of ", m, " ", dir.filename().string(),
+               " (the same learner, seed and demonstrations)"));
+    return;
+  }
+}
+
 CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const Cell& c,
                    const CellConfig& config, const data::DemoSet& demos, const ExpertReference& expert,
                    const std::string& name, const LogFn& log) {
@@ -219,6 +246,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     d.initial_iterations = o.iterations;
     d.learner_normalization = source.options.normalization;  // as the source's offline cells
     auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
+    ShareDaggerRoundZero(o, c, name, log);
     // DAgger's rounds aggregate whole episodes, so it starts from the training size of whole
     // episodes (the first ones of the same recording) under either split.
     il::RunDagger(data::FirstEpisodes(demos, train_size), *expert_policy, d, c.dir);

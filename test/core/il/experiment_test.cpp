@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "copycat/eval/regressor.h"
 #include "copycat/experiment/source.h"
 #include "copycat/il/trainer.h"
+#include "copycat/nn/checkpoint.h"
 #include "copycat/nn/gemm.h"
 #include "copycat/nn/random.h"
 
@@ -605,6 +607,52 @@ TEST(Runner, ResumesWithoutRedoingFinishedCells) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6) << csv;
   EXPECT_TRUE(std::isfinite(d.cells[0].return_mean));
   EXPECT_TRUE(FileExists(out + "/hopper/dagger_7/seed0/round2.ckpt"));
+}
+
+// Two DAgger budgets of one seed train the same round 0: the second cell starts from the
+// first one's state (the same run, by its run id) and ends exactly where it ends alone.
+TEST(Runner, DaggerCellsOfOneSeedShareRoundZero) {
+  ExperimentHooks hooks;
+  hooks.demos = [](const std::string&, const std::string&, int64_t, uint64_t) { return Demos(4, 60); };
+  std::vector<std::string> lines;
+  hooks.log = [&](const std::string& line) { lines.push_back(line); };
+  const std::string both = TempDir("dagger_share"), alone = TempDir("dagger_alone");
+  const std::string yaml = both + "/dagger.yaml";
+  std::ofstream(yaml) << "dagger: {learner: bc_oh, rounds: 1, round_iterations: 10}\n";
+  ExperimentOptions o = SmallGrid({"dagger_5", "dagger_9"}, {0});
+  o.dagger_config = yaml;
+  o.jobs = 1;
+  const ExperimentSummary s = RunExperiment(o, both, hooks);
+  ASSERT_EQ(s.ran, 2);
+  const auto run_id = [](const std::string& path) {
+    return YAML::Load(nn::Checkpoint::Load(path).metadata)["extra"]["run_id"].as<std::string>();
+  };
+  const std::string first = both + "/hopper/dagger_5/seed0/round0.ckpt";
+  const std::string second = both + "/hopper/dagger_9/seed0/round0.ckpt";
+  EXPECT_EQ(run_id(second), run_id(first));
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                          [](const std::string& l) {
+                            return l.find("round 0 starts from the state of dagger_5 seed0") !=
+                                   std::string::npos;
+                          }),
+            1);
+  // Alone, the second budget trains its round 0 itself: another run, the same numbers.
+  o.methods = {"dagger_9"};
+  const ExperimentSummary a = RunExperiment(o, alone, hooks);
+  ASSERT_EQ(a.ran, 1);
+  EXPECT_NE(run_id(alone + "/hopper/dagger_9/seed0/round0.ckpt"), run_id(second));
+  EXPECT_DOUBLE_EQ(a.cells[0].return_mean, s.cells[1].return_mean);
+  EXPECT_DOUBLE_EQ(a.cells[0].action_predictability_equal_mse, s.cells[1].action_predictability_equal_mse);
+  EXPECT_DOUBLE_EQ(a.cells[0].probe_prev_from_embedding_and_action,
+                   s.cells[1].probe_prev_from_embedding_and_action);
+  // Another seed shares nothing.
+  lines.clear();
+  o.methods = {"dagger_5", "dagger_9"};
+  o.seeds = {1};
+  RunExperiment(o, both, hooks);
+  EXPECT_NE(run_id(both + "/hopper/dagger_9/seed1/round0.ckpt"), run_id(first));
+  EXPECT_EQ(run_id(both + "/hopper/dagger_9/seed1/round0.ckpt"),
+            run_id(both + "/hopper/dagger_5/seed1/round0.ckpt"));
 }
 
 // expert_repeats measures the expert's predictability that many times: a grid started with it

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "copycat/common/check.h"
@@ -88,8 +89,8 @@ data::DemoSet Demos(int episodes, int length) {
   return s;
 }
 
-TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
-  const data::DemoSet demos = Demos(6, 200);
+// An untrained BC-OH policy of the Demos() shapes, small: E 32 wide, an 8-d embedding.
+std::unique_ptr<il::Policy> SmallPolicy() {
   il::PolicyInfo info;
   info.method = "bc_oh";
   info.robot = "hopper";
@@ -99,7 +100,13 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
   il::ApplyMethod("bc_oh", &fo);
   fo.width = 32;
   fo.embedding = 8;
-  il::Policy policy(info, fo, 1);
+  return std::make_unique<il::Policy>(info, fo, 1);
+}
+
+TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
+  const data::DemoSet demos = Demos(6, 200);
+  const std::unique_ptr<il::Policy> small = SmallPolicy();
+  il::Policy& policy = *small;
   eval::RegressorOptions ro;
   ro.epochs = 200;
   ro.batch = 64;
@@ -125,19 +132,11 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
 
 TEST(AdversaryProbe, StandardisedEmbeddingIsBlindToItsScaleAndOffset) {
   const data::DemoSet demos = Demos(6, 200);
-  il::PolicyInfo info;
-  info.method = "bc_oh";
-  info.robot = "hopper";
-  info.obs_dim = 5;
-  info.act_dim = 3;
-  il::FcaOptions fo;
-  il::ApplyMethod("bc_oh", &fo);
-  fo.width = 32;
-  fo.embedding = 8;
   eval::RegressorOptions ro;
   ro.epochs = 100;
   ro.batch = 64;
-  il::Policy plain(info, fo, 1), scaled(info, fo, 1);
+  const std::unique_ptr<il::Policy> plain_policy = SmallPolicy(), scaled_policy = SmallPolicy();
+  il::Policy &plain = *plain_policy, &scaled = *scaled_policy;
   // E ends with a Linear layer: e' = 100 e + 50 in every dimension.
   std::vector<nn::Param> last = scaled.model().encoder().Params();
   ASSERT_GE(last.size(), 2u);

@@ -218,7 +218,7 @@ void ShareDaggerRoundZero(const ExperimentOptions& o, const Cell& c, const std::
     if (m == c.method || !IsDagger(m, nullptr) || !fs::exists(sibling / "round0.state.ckpt")) continue;
     for (const char* file : {"round0.state.ckpt", "round0.curve.csv"}) {
       if (!fs::exists(sibling / file)) continue;
-      const fs::path part = dir / (std::string(file) + ".part");
+      const fs::path part = dir / (std::string(file) + ".partial");
       fs::copy_file(sibling / file, part, fs::copy_options::overwrite_existing);
       fs::rename(part, dir / file);
     }

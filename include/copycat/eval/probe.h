@@ -4,9 +4,11 @@
 // policy's training trajectories and is scored on its held-out trajectories (the trainer's
 // split by trajectory with the given test fraction and seed); the same for a_t alone (the
 // bound: no excess information). High MSE from [e_t, a_t] = little copycat information in
-// e_t, provided the probe generalises: its error on its own training windows is reported
-// too, and a test error far above it and above the a_t-only bound means the probe
-// overfitted, not that e_t lacks the information.
+// e_t, provided the probe fits: its error on its own training windows is reported too. A
+// test error above the a_t-only bound means the probe failed, not that e_t lacks the
+// information: it overfitted if its training error is far below the test error (Reacher), and
+// it underfitted if its training error is above the bound too (TCA's large raw embedding on
+// Hopper; standardize_embedding below).
 #pragma once
 
 #include "copycat/data/demonstrations.h"

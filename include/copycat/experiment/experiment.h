@@ -253,8 +253,15 @@ std::vector<CellStatus> GridStatus(const ExperimentOptions& options, const std::
 const char* CellStateName(CellState state);
 // `--list`: one line per cell, "index robot method seed state [detail]".
 std::string GridListText(const std::vector<CellStatus>& status);
-// `--status`: the counts, the running and failed cells, and an ETA from the finished cells'
-// times (per method where it has finished cells) at the number of cells running now.
+// The seconds a cell of (robot, method) should take, from the finished cells' times: the mean
+// of the pair's own finished cells; without any, the method's mean on the other robots times
+// the robot's factor (the geometric mean, over the methods finished both on it and elsewhere,
+// of its time over theirs; 1 without such a method); for a method with no finished cell, the
+// mean of all. 0 when no cell has finished.
+double EstimatedCellSeconds(const std::vector<CellStatus>& status, const std::string& robot,
+                            const std::string& method);
+// `--status`: the counts, the running and failed cells, and an ETA (EstimatedCellSeconds of
+// every unfinished cell) at the number of cells running now.
 std::string GridStatusText(const std::vector<CellStatus>& status);
 
 // Reads every finished cell (and expert reference) under `out` without running anything, and

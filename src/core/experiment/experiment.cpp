@@ -623,17 +623,50 @@ std::string GridListText(const std::vector<CellStatus>& status) {
   return text;
 }
 
+double EstimatedCellSeconds(const std::vector<CellStatus>& status, const std::string& robot,
+                            const std::string& method) {
+  // Sum and count of the finished cells' seconds per (robot, method).
+  std::map<std::pair<std::string, std::string>, std::pair<double, int>> pair;
+  double all = 0;
+  int finished = 0;
+  for (const auto& s : status) {
+    if (s.state != CellState::kFinished) continue;
+    auto& p = pair[{s.cell.robot, s.cell.method}];
+    p.first += s.result.cell_seconds;
+    ++p.second;
+    all += s.result.cell_seconds;
+    ++finished;
+  }
+  if (finished == 0) return 0;
+  const auto mean = [](const std::pair<double, int>& p) { return p.first / p.second; };
+  if (const auto it = pair.find({robot, method}); it != pair.end()) return mean(it->second);
+  // The mean of `m` on the robots other than `robot`, or -1 without any.
+  const auto elsewhere = [&](const std::string& m) {
+    std::pair<double, int> sum{0, 0};
+    for (const auto& [key, p] : pair) {
+      if (key.second != m || key.first == robot) continue;
+      sum.first += p.first;
+      sum.second += p.second;
+    }
+    return sum.second > 0 ? mean(sum) : -1.0;
+  };
+  const double base = elsewhere(method);
+  if (base < 0) return all / finished;
+  double log_factor = 0;
+  int methods = 0;
+  for (const auto& [key, p] : pair) {
+    if (key.first != robot) continue;
+    const double other = elsewhere(key.second);
+    if (other <= 0 || mean(p) <= 0) continue;
+    log_factor += std::log(mean(p) / other);
+    ++methods;
+  }
+  return base * (methods > 0 ? std::exp(log_factor / methods) : 1.0);
+}
+
 std::string GridStatusText(const std::vector<CellStatus>& status) {
   int count[4] = {0, 0, 0, 0};
-  std::map<std::string, std::pair<double, int>> by_method;
-  double all_seconds = 0;
-  for (const auto& s : status) {
-    ++count[static_cast<int>(s.state)];
-    if (s.state != CellState::kFinished) continue;
-    by_method[s.cell.method].first += s.result.cell_seconds;
-    ++by_method[s.cell.method].second;
-    all_seconds += s.result.cell_seconds;
-  }
+  for (const auto& s : status) ++count[static_cast<int>(s.state)];
   const int finished = count[0], running = count[1], failed = count[2], left = count[3];
   std::string text = Format("%zu cells: %d finished, %d running, %d failed, %d left\n", status.size(),
                             finished, running, failed, left);
@@ -648,14 +681,14 @@ std::string GridStatusText(const std::vector<CellStatus>& status) {
   } else if (finished < static_cast<int>(status.size())) {
     double seconds = 0;
     for (const auto& s : status) {
-      if (s.state == CellState::kFinished) continue;
-      const auto it = by_method.find(s.cell.method);
-      seconds += it != by_method.end() ? it->second.first / it->second.second : all_seconds / finished;
+      if (s.state != CellState::kFinished)
+        seconds += EstimatedCellSeconds(status, s.cell.robot, s.cell.method);
     }
     const int parallel = std::max(1, running);
-    text +=
-        Format("ETA: %.1f h for the %zu unfinished cells at %d at once (from the finished cells' times)\n",
-               seconds / parallel / 3600, status.size() - finished, parallel);
+    text += Format(
+        "ETA: %.1f h for the %zu unfinished cells at %d at once (from the finished cells' times per "
+        "robot and method)\n",
+        seconds / parallel / 3600, status.size() - finished, parallel);
   }
   return text;
 }

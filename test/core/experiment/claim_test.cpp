@@ -171,6 +171,40 @@ TEST(Claim, TheGridTakesOverAStaleCellClaimAndReportsStates) {
       << GridListText(status);
 }
 
+// The ETA's estimate per cell: the pair's own mean, else the method's mean elsewhere scaled by
+// how slow the robot's cells were, else the mean of all.
+TEST(Claim, EstimatesACellFromItsRobotAndMethod) {
+  std::vector<CellStatus> status;
+  const auto add = [&](const std::string& robot, const std::string& method, CellState state, double seconds) {
+    CellStatus s;
+    s.cell.robot = robot;
+    s.cell.method = method;
+    s.state = state;
+    s.result.cell_seconds = seconds;
+    status.push_back(s);
+  };
+  EXPECT_EQ(EstimatedCellSeconds(status, "hopper", "bc_oh"), 0.0);
+  add("hopper", "bc_oh", CellState::kFinished, 100);
+  add("hopper", "bc_oh", CellState::kFinished, 120);
+  add("hopper", "fca", CellState::kFinished, 200);
+  add("walker2d", "bc_oh", CellState::kFinished, 330);
+  add("walker2d", "fca", CellState::kLeft, 0);
+  add("ant", "bc_oh_rnn", CellState::kLeft, 0);
+  EXPECT_DOUBLE_EQ(EstimatedCellSeconds(status, "hopper", "bc_oh"), 110);
+  EXPECT_DOUBLE_EQ(EstimatedCellSeconds(status, "walker2d", "bc_oh"), 330);
+  // Walker2d's cells take 330 / 110 = 3 times Hopper's.
+  EXPECT_NEAR(EstimatedCellSeconds(status, "walker2d", "fca"), 600, 1e-9);
+  // Hopper's factor against Walker2d: 110 / 330.
+  add("walker2d", "dropout_bc", CellState::kFinished, 90);
+  EXPECT_NEAR(EstimatedCellSeconds(status, "hopper", "dropout_bc"), 30, 1e-9);
+  // A robot with no finished cell: the method's mean; a method with none: the mean of all.
+  EXPECT_DOUBLE_EQ(EstimatedCellSeconds(status, "ant", "fca"), 200);
+  EXPECT_DOUBLE_EQ(EstimatedCellSeconds(status, "ant", "bc_oh_rnn"), (100 + 120 + 200 + 330 + 90) / 5.0);
+  // Unfinished cells, nothing running: walker2d fca 600 s + ant rnn 168 s.
+  const std::string text = GridStatusText(status);
+  EXPECT_NE(text.find("ETA: 0.2 h for the 2 unfinished cells at 1 at once"), std::string::npos) << text;
+}
+
 TEST(Claim, ShardsAndCellsSelectByIndex) {
   EXPECT_EQ(ParseShard("1/3").shard, 1);
   EXPECT_EQ(ParseShard("1/3").shards, 3);

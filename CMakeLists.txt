@@ -19,7 +19,7 @@ if(COPYCAT_NATIVE)
 endif()
 # Eigen's settings that every translation unit must share (its alignment, its stack limit),
 # for this package and, through catkin_package's CFG_EXTRAS, for the packages that link it.
-include(cmake/copycat_imitation-extras.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/copycat_imitation-extras.cmake)
 if(COPYCAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

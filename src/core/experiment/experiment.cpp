@@ -211,16 +211,23 @@ il::TrainResult TrainCell(const data::DemoSet& demos, const il::TrainOptions& t,
 void ShareDaggerRoundZero(const ExperimentOptions& o, const Cell& c, const std::string& name,
                           const LogFn& log) {
   namespace fs = std::filesystem;
+  // The files the trainer keeps beside round 0's checkpoint (il::RunDagger names it round0.ckpt).
+  const auto files = [](const fs::path& dir) {
+    const std::string ckpt = (dir / "round0.ckpt").string();
+    return std::vector<fs::path>{il::TrainStatePath(ckpt), il::TrainCurvePath(ckpt)};
+  };
   const fs::path dir(c.dir);
-  if (fs::exists(dir / "round0.state.ckpt")) return;  // its own, from an interrupted run
+  const std::vector<fs::path> mine = files(dir);
+  if (fs::exists(mine[0])) return;  // its own, from an interrupted run
   for (const std::string& m : o.methods) {
     const fs::path sibling = dir.parent_path().parent_path() / m / dir.filename();
-    if (m == c.method || !IsDagger(m, nullptr) || !fs::exists(sibling / "round0.state.ckpt")) continue;
-    for (const char* file : {"round0.state.ckpt", "round0.curve.csv"}) {
-      if (!fs::exists(sibling / file)) continue;
-      const fs::path part = dir / (std::string(file) + ".partial");
-      fs::copy_file(sibling / file, part, fs::copy_options::overwrite_existing);
-      fs::rename(part, dir / file);
+    const std::vector<fs::path> theirs = files(sibling);
+    if (m == c.method || !IsDagger(m, nullptr) || !fs::exists(theirs[0])) continue;
+    for (size_t k = 0; k < theirs.size(); ++k) {  // the state first
+      if (!fs::exists(theirs[k])) continue;
+      const fs::path part = mine[k].string() + ".partial";
+      fs::copy_file(theirs[k], part, fs::copy_options::overwrite_existing);
+      fs::rename(part, mine[k]);
     }
     log(StrCat("experiment: ", name, ": round 0 starts from the state of ", m, " ", dir.filename().string(),
                " (the same learner, seed and demonstrations)"));

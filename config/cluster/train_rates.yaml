@@ -26,4 +26,6 @@ train_rates:
     palr: 2
     palr_b64: 383
     ccil: 438
+    # Not measured: fca_no_ib's rate, for the same E, F and D (D without the a_t input).
+    fca_no_ib_no_tca: 1123
   overhead_seconds: 300

@@ -20,7 +20,16 @@
 #include "demo_source.h"
 
 namespace copycat::cli {
-namespace {}  // namespace
+namespace {
+
+// The offline methods, comma-separated, for --help (il::MethodNames is the one list).
+std::string MethodList() {
+  std::string list;
+  for (const auto& m : il::MethodNames()) list += (list.empty() ? "" : ", ") + m;
+  return list;
+}
+
+}  // namespace
 
 std::string DefaultExpertPath(const std::string& robot) {
   sim::EnvOptions env;
@@ -158,10 +167,7 @@ int RunTrain(const std::vector<std::string>& argv) {
       "per-robot D learning rate and embedding noise of the paper's Table 6 come from\n"
       "config/methods/robots/<robot>.yaml when present. Writes --out and, from\n"
       "train.keep_from on, <out>.<iteration>.ckpt at every report (for averaging).",
-      {{"method",
-        "bc_so, bc_oh, bc_oh_rnn, dropout_bc, fca, fca_no_adversary, fca_no_tca, fca_no_ib, fca_joint, "
-        "fca_frozen_encoder, keyframe, rap, palr, palr_b64, ccil (docs/methods.md), dagger",
-        true, "fca"},
+      {{"method", MethodList() + " (docs/methods.md), dagger", true, "fca"},
        {"demos", "demonstration bag", true, ""},
        {"config", "YAML with a `train:` section (dagger: a `dagger:` section)", true, ""},
        {"out", "policy checkpoint to write", true, "policy.ckpt"},

@@ -30,9 +30,9 @@ double Now() {
 
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
-      "bc_so",      "bc_oh",     "bc_oh_rnn", "dropout_bc",         "fca",      "fca_no_adversary",
-      "fca_no_tca", "fca_no_ib", "fca_joint", "fca_frozen_encoder", "keyframe", "rap",
-      "palr",       "palr_b64",  "ccil"};
+      "bc_so",      "bc_oh",     "bc_oh_rnn",        "dropout_bc",         "fca",      "fca_no_adversary",
+      "fca_no_tca", "fca_no_ib", "fca_no_ib_no_tca", "fca_joint", "fca_frozen_encoder", "keyframe",
+      "rap",        "palr",      "palr_b64",         "ccil"};
   return kNames;
 }
 
@@ -68,6 +68,10 @@ void ApplyMethod(const std::string& m, FcaOptions* o) {
   if (m == "fca_no_adversary") o->adversary = false;
   if (m == "fca_no_tca") o->target_conditioned = false;
   if (m == "fca_no_ib") o->bottleneck = false;
+  if (m == "fca_no_ib_no_tca") {  // the paper's Table 4 "w/o IB & TCA": the unconditioned adversary alone
+    o->bottleneck = false;
+    o->target_conditioned = false;
+  }
   // The bottleneck methods follow the appendix's two stages (TCA, then IB-F on its E);
   // fca_joint is the one-stage variant, fca_frozen_encoder keeps E fixed in stage 2.
   if (m == "fca" || m == "fca_no_adversary" || m == "fca_no_tca" || m == "fca_frozen_encoder") {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <utility>
 
@@ -314,6 +315,29 @@ TEST(Methods, UnknownMethodListsTheKnownOnes) {
     FAIL();
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("fca_no_tca"), std::string::npos);
+  }
+}
+
+// Each ablation of the paper's §5 switches off exactly its own parts of FCA.
+TEST(Methods, EachAblationSwitchesOffItsOwnParts) {
+  struct Parts {
+    bool bottleneck, adversary, target_conditioned, two_stage;
+  };
+  const std::map<std::string, Parts> expected = {
+      {"fca", {true, true, true, true}},
+      {"fca_joint", {true, true, true, false}},
+      {"fca_no_adversary", {true, false, true, true}},
+      {"fca_no_tca", {true, true, false, true}},
+      {"fca_no_ib", {false, true, true, false}},
+      {"fca_no_ib_no_tca", {false, true, false, false}},
+      {"bc_oh", {false, false, true, false}}};
+  for (const auto& [method, parts] : expected) {
+    FcaOptions o;
+    ApplyMethod(method, &o);
+    EXPECT_EQ(o.bottleneck, parts.bottleneck) << method;
+    EXPECT_EQ(o.adversary, parts.adversary) << method;
+    EXPECT_EQ(o.target_conditioned, parts.target_conditioned) << method;
+    EXPECT_EQ(o.two_stage(), parts.two_stage) << method;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "bench_util.h"
@@ -11,6 +12,7 @@
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/predictability.h"
 #include "copycat/eval/probe.h"
+#include "copycat/experiment/experiment.h"
 #include "copycat/experiment/slurm.h"
 #include "copycat/il/trainer.h"
 
@@ -45,13 +47,11 @@ il::TrainOptions Options(const std::string& method, int64_t iterations) {
   return o;
 }
 
-// The eight offline rows of the paper's Table 1, which the row estimate adds up.
+// The eight offline rows of the paper's Table 1 (the experiment grid's default methods),
+// which the row estimate adds up.
 bool InTable1(const std::string& m) {
-  for (const char* t :
-       {"bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"}) {
-    if (m == t) return true;
-  }
-  return false;
+  const std::vector<std::string> rows = experiment::ExperimentOptions().methods;
+  return std::find(rows.begin(), rows.end(), m) != rows.end();
 }
 
 }  // namespace

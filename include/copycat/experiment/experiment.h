@@ -31,7 +31,7 @@ namespace copycat::experiment {
 struct ExperimentOptions {
   std::string source = "paper";  // demonstration source, config/sources/<source>.yaml (experiment/source.h)
   std::vector<std::string> robots = {"hopper", "walker2d", "half_cheetah", "reacher"};
-  std::vector<std::string> methods = {
+  std::vector<std::string> methods = {  // the eight offline rows of the paper's Table 1
       "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib"};
   std::vector<int64_t> seeds = {0, 1, 2, 3, 4};
   int64_t iterations = 0;            // per run; 0: each method config's own (the paper: 300000)

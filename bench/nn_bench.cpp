@@ -212,9 +212,11 @@ Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
 
 // PALR's penalty at its batch: HSCIC(x, y | z) with the gradient in x, x 100 x 1024 (E's
 // output), y and z 3 x 1024 (Hopper's actions, a_{t-1} correlated with a_t), as
-// torch_peer.py --mode hscic builds them. Evaluations per second.
+// torch_peer.py --mode hscic builds them. Evaluations per second. `keep_buffers`: one
+// nn::HscicWorkspace for every call, as the trainer keeps it; else every call allocates its
+// n x n matrices afresh.
 constexpr int kHscicBatch = 1024;
-double OursHscicPerSecond(bool double_precision, double seconds) {
+double OursHscicPerSecond(bool double_precision, bool keep_buffers, double seconds) {
   Rng rng(7);
   Mat x(100, kHscicBatch), y(kAct, kHscicBatch), z(kAct, kHscicBatch), grad;
   for (int j = 0; j < kHscicBatch; ++j) {
@@ -226,11 +228,13 @@ double OursHscicPerSecond(bool double_precision, double seconds) {
   }
   nn::HscicOptions o;
   o.double_precision = double_precision;
-  nn::Hscic(x, y, z, o, &grad);
+  nn::HscicWorkspace kept;
+  nn::HscicWorkspace* workspace = keep_buffers ? &kept : nullptr;
+  nn::Hscic(x, y, z, o, &grad, 1.0, workspace);
   int evals = 0;
   const double start = NowSeconds();
   while (NowSeconds() - start < seconds || evals < 3) {
-    nn::Hscic(x, y, z, o, &grad);
+    nn::Hscic(x, y, z, o, &grad, 1.0, workspace);
     ++evals;
   }
   return evals / (NowSeconds() - start);
@@ -270,21 +274,24 @@ struct TorchConfig {
 Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
   const std::string extra =
       "--batch " + std::to_string(kHscicBatch) + " --emb 100 --act " + std::to_string(kAct);
-  std::vector<double> ours[2], peer[2];  // [0] float32, [1] float64
+  std::vector<double> ours[2], fresh[2], peer[2];  // [0] float32, [1] float64
   for (int r = 0; r < o.repeats; ++r) {
     log << "bench nn: HSCIC at n = " << kHscicBatch << ", repeat " << r + 1 << "/" << o.repeats << " ..."
         << std::endl;
     for (int d = 0; d < 2; ++d) {
-      ours[d].push_back(OursHscicPerSecond(d == 1, o.seconds));
+      ours[d].push_back(OursHscicPerSecond(d == 1, true, o.seconds));
+      fresh[d].push_back(OursHscicPerSecond(d == 1, false, o.seconds));
       if (o.torch)
         peer[d].push_back(TorchRun("hscic", 1, false, o.seconds, "evals_per_s", nullptr,
                                    extra + (d == 1 ? " --dtype float64" : " --dtype float32")));
     }
   }
-  Table t({"precision", "ours eval+grad/s", "PyTorch eval+grad/s (autograd, 1 thread)", "ours vs PyTorch"});
+  Table t({"precision", "ours eval+grad/s", "ours, buffers allocated per call", "kept vs per call",
+           "PyTorch eval+grad/s (autograd, 1 thread)", "ours vs PyTorch"});
   for (int d = 0; d < 2; ++d) {
-    const double a = Median(ours[d]), b = o.torch ? Median(peer[d]) : 0;
+    const double a = Median(ours[d]), b = o.torch ? Median(peer[d]) : 0, c = Median(fresh[d]);
     t.AddRow({d == 1 ? "float64" : "float32", Format("%.2f [%.2f..%.2f]", a, Min(ours[d]), Max(ours[d])),
+              Format("%.2f [%.2f..%.2f]", c, Min(fresh[d]), Max(fresh[d])), Format("%.2f", a / c),
               o.torch ? Format("%.2f [%.2f..%.2f]", b, Min(peer[d]), Max(peer[d])) : "-",
               o.torch ? Format("%.2f", a / b) : "-"});
     if (d == 0) *speedup = o.torch ? a / b : 0;

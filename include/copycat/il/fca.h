@@ -18,6 +18,7 @@
 #include "copycat/nn/adam.h"
 #include "copycat/nn/bottleneck.h"
 #include "copycat/nn/checkpoint.h"
+#include "copycat/nn/hscic.h"
 #include "copycat/nn/mlp.h"
 
 namespace copycat::il {
@@ -212,6 +213,7 @@ class FcaModel {
   int stage_ = 1;
   nn::Mat d_in_, noise_, grad_f_, grad_d_, demb_, dh_, masked_, stage_tensor_, residual_, grad_r_, current_,
       f_in_, act_mean_, act_std_, std_act_, std_prev_, grad_penalty_, deploy_mask_, graph_in_;
+  nn::HscicWorkspace hscic_workspace_;  // PALR's penalty: its n x n matrices, kept between steps
 };
 
 }  // namespace copycat::il

@@ -11,6 +11,8 @@
 // precision (PALR's code runs it in PyTorch's float32), about twice as fast.
 #pragma once
 
+#include <memory>
+
 #include "copycat/nn/types.h"
 
 namespace copycat::nn {
@@ -21,8 +23,24 @@ struct HscicOptions {
   bool double_precision = true;  // false: every step in float32
 };
 
-// x: dx x n, y: dy x n, z: dz x n (n >= 2). With `grad_x`, writes scale * dHSCIC/dx.
+// The estimate's n x n matrices (a dozen of them: 48 MB in float32 at PALR's n = 1024), kept
+// from one call to the next so that a training loop allocates them once. A copy starts empty.
+class HscicWorkspace {
+ public:
+  HscicWorkspace();
+  ~HscicWorkspace();
+  HscicWorkspace(const HscicWorkspace&);
+  HscicWorkspace& operator=(const HscicWorkspace&);
+  struct Buffers;
+
+ private:
+  friend double Hscic(const Mat&, const Mat&, const Mat&, const HscicOptions&, Mat*, double, HscicWorkspace*);
+  std::unique_ptr<Buffers> buffers_;
+};
+
+// x: dx x n, y: dy x n, z: dz x n (n >= 2). With `grad_x`, writes scale * dHSCIC/dx. With
+// `workspace`, its buffers are used (and no matrix is allocated once they have the size).
 double Hscic(const Mat& x, const Mat& y, const Mat& z, const HscicOptions& options, Mat* grad_x = nullptr,
-             double scale = 1.0);
+             double scale = 1.0, HscicWorkspace* workspace = nullptr);
 
 }  // namespace copycat::nn

@@ -140,7 +140,7 @@ class BatchNorm : public Layer {
 
  private:
   Mat gamma_, beta_, dgamma_, dbeta_, running_mean_, running_var_;
-  Vec mean_, inv_std_;
+  Vec mean_, inv_std_, scale_;
   Mat xhat_;
   Mode last_mode_ = Mode::kEval;
 };
@@ -180,6 +180,7 @@ class Gru : public Layer {
   std::vector<Mat> h_;                // h_[0] = 0, h_[t+1] after step t
   std::vector<Mat> r_, z_, n_, ghn_;  // per step
   Mat gi_, gh_, dh_, dgi_, dgh_, tmp_, prod_;
+  Mat dwh_step_;  // a step's share of dwh (its own buffer: prod_ has the shape of dh)
   TransAScratch scratch_;
 };
 

@@ -289,7 +289,8 @@ FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, con
     ho.sigma2 = options_.hscic_sigma2;
     ho.double_precision = options_.hscic_double;
     out.penalty =
-        nn::Hscic(*emb, std_prev_, std_act_, ho, backward ? &grad_penalty_ : nullptr, options_.hscic_weight);
+        nn::Hscic(*emb, std_prev_, std_act_, ho, backward ? &grad_penalty_ : nullptr, options_.hscic_weight,
+                  &hscic_workspace_);
   }
   out.total = out.bc + options_.kl_weight * out.kl - options_.alpha * out.adversary +
               options_.hscic_weight * out.penalty;

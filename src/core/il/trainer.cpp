@@ -30,9 +30,11 @@ double Now() {
 
 const std::vector<std::string>& MethodNames() {
   static const std::vector<std::string> kNames = {
-      "bc_so",      "bc_oh",     "bc_oh_rnn",        "dropout_bc",         "fca",      "fca_no_adversary",
-      "fca_no_tca", "fca_no_ib", "fca_no_ib_no_tca", "fca_joint", "fca_frozen_encoder", "keyframe",
-      "rap",        "palr",      "palr_b64",         "ccil"};
+      // the paper's baselines, FCA and its ablations
+      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib",
+      "fca_no_ib_no_tca", "fca_joint", "fca_frozen_encoder",
+      // the methods after FCA (docs/methods.md)
+      "keyframe", "rap", "palr", "palr_b64", "ccil"};
   return kNames;
 }
 

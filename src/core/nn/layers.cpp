@@ -199,10 +199,14 @@ const Mat& BatchNorm::Backward(const Mat& dy, bool need_input_grad, bool need_pa
       dx_ = static_cast<Scalar>(n) * dy;
       dx_.colwise() -= dbeta_.col(0);
       dx_.array() -= xhat_.array().colwise() * dgamma_.col(0).array();
-      dx_.array().colwise() *= (gamma_.col(0).array() * inv_std_.array()) / static_cast<Scalar>(n);
+      // The per-row factor into a vector of its own: as an expression, Eigen would evaluate it
+      // into a temporary on the heap at every call.
+      scale_ = (gamma_.col(0).array() * inv_std_.array()) / static_cast<Scalar>(n);
+      dx_.array().colwise() *= scale_.array();
     } else {
       dx_ = dy;
-      dx_.array().colwise() *= gamma_.col(0).array() * inv_std_.array();
+      scale_ = gamma_.col(0).array() * inv_std_.array();
+      dx_.array().colwise() *= scale_.array();
     }
   }
   (void)need_param_grads;
@@ -365,8 +369,8 @@ const Mat& Gru::Backward(const Mat& dy, bool need_input_grad, bool need_param_gr
       dwi_.noalias() += dgi_ * x_->middleRows(t * step_dim_, step_dim_).transpose();
       dbi_.noalias() += dgi_.rowwise().sum();
       if (t > 0) {  // dgh h_0' = 0
-        MatMulTransB(dgh_, h_[t], &prod_);
-        dwh_ += prod_;
+        MatMulTransB(dgh_, h_[t], &dwh_step_);
+        dwh_ += dwh_step_;
       }
       dbh_.noalias() += dgh_.rowwise().sum();
     }

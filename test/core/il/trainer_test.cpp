@@ -323,14 +323,13 @@ TEST(Methods, EachAblationSwitchesOffItsOwnParts) {
   struct Parts {
     bool bottleneck, adversary, target_conditioned, two_stage;
   };
-  const std::map<std::string, Parts> expected = {
-      {"fca", {true, true, true, true}},
-      {"fca_joint", {true, true, true, false}},
-      {"fca_no_adversary", {true, false, true, true}},
-      {"fca_no_tca", {true, true, false, true}},
-      {"fca_no_ib", {false, true, true, false}},
-      {"fca_no_ib_no_tca", {false, true, false, false}},
-      {"bc_oh", {false, false, true, false}}};
+  const std::map<std::string, Parts> expected = {{"fca", {true, true, true, true}},
+                                                 {"fca_joint", {true, true, true, false}},
+                                                 {"fca_no_adversary", {true, false, true, true}},
+                                                 {"fca_no_tca", {true, true, false, true}},
+                                                 {"fca_no_ib", {false, true, true, false}},
+                                                 {"fca_no_ib_no_tca", {false, true, false, false}},
+                                                 {"bc_oh", {false, false, true, false}}};
   for (const auto& [method, parts] : expected) {
     FcaOptions o;
     ApplyMethod(method, &o);

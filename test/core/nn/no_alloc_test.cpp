@@ -100,6 +100,14 @@ void ExpectNoAllocationAfterWarmUp(const FcaOptions& options, bool with_weights 
             0);
 }
 
+// The model without FCA's parts: what BC-OH trains, and what the other methods add theirs to.
+FcaOptions Bc() {
+  FcaOptions o;
+  o.bottleneck = false;
+  o.adversary = false;
+  return o;
+}
+
 TEST_F(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
   EXPECT_GE(AllocationsOf([] {
               nn::Mat m(300, 300);
@@ -122,40 +130,26 @@ TEST_F(NoAllocation, FcaWithEmbeddingNoise) {
   ExpectNoAllocationAfterWarmUp(o);
 }
 
-TEST_F(NoAllocation, BcStep) {
-  FcaOptions o;
-  o.bottleneck = false;
-  o.adversary = false;
-  ExpectNoAllocationAfterWarmUp(o);
-}
+TEST_F(NoAllocation, BcStep) { ExpectNoAllocationAfterWarmUp(Bc()); }
 
-TEST_F(NoAllocation, KeyframeWeightedBcStep) {
-  FcaOptions o;
-  o.bottleneck = false;
-  o.adversary = false;
-  ExpectNoAllocationAfterWarmUp(o, /*with_weights=*/true);
-}
+TEST_F(NoAllocation, KeyframeWeightedBcStep) { ExpectNoAllocationAfterWarmUp(Bc(), /*with_weights=*/true); }
 
 TEST_F(NoAllocation, TwoStageRecipeInBothStages) {
   FcaOptions o;
   o.ib_recipe = IbRecipe::kTwoStage;
-  ExpectNoAllocationAfterWarmUp(o);                                     // stage 1
+  ExpectNoAllocationAfterWarmUp(o);                                              // stage 1
   ExpectNoAllocationAfterWarmUp(o, /*with_weights=*/false, /*stage2_after=*/2);  // stage 2
 }
 
 TEST_F(NoAllocation, GruEncoderStep) {
-  FcaOptions o;
-  o.bottleneck = false;
-  o.adversary = false;
+  FcaOptions o = Bc();
   o.encoder = EncoderType::kGru;
   ExpectNoAllocationAfterWarmUp(o);
 }
 
 TEST_F(NoAllocation, PalrStepInBothPrecisions) {
   for (bool double_precision : {true, false}) {
-    FcaOptions o;
-    o.bottleneck = false;
-    o.adversary = false;
+    FcaOptions o = Bc();
     o.hscic_weight = 10;
     o.hscic_double = double_precision;
     ExpectNoAllocationAfterWarmUp(o);
@@ -165,19 +159,16 @@ TEST_F(NoAllocation, PalrStepInBothPrecisions) {
 // The baselines' and the successors' own parts: BC-SO's mask, Dropout-BC's dropout, RAP's
 // two branches, CCIL's graph mask.
 TEST_F(NoAllocation, TheOtherMethodsParts) {
-  FcaOptions bc;
-  bc.bottleneck = false;
-  bc.adversary = false;
-  FcaOptions o = bc;
+  FcaOptions o = Bc();
   o.mask_history = true;
   ExpectNoAllocationAfterWarmUp(o);
-  o = bc;
+  o = Bc();
   o.input_dropout = 0.5;
   ExpectNoAllocationAfterWarmUp(o);
-  o = bc;
+  o = Bc();
   o.residual_branches = true;
   ExpectNoAllocationAfterWarmUp(o);
-  o = bc;
+  o = Bc();
   o.graph_mask = true;
   ExpectNoAllocationAfterWarmUp(o);
 }

@@ -260,7 +260,8 @@ std::string GridListText(const std::vector<CellStatus>& status);
 // mean of all. 0 when no cell has finished.
 double EstimatedCellSeconds(const std::vector<CellStatus>& status, const std::string& robot,
                             const std::string& method);
-// `--status`: the counts, the running and failed cells, and an ETA (EstimatedCellSeconds of
+// `--status`: the counts, the finished cells per method and robot, the running and failed
+// cells, and an ETA (EstimatedCellSeconds of
 // every unfinished cell) at the number of cells running now.
 std::string GridStatusText(const std::vector<CellStatus>& status);
 

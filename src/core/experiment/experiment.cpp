@@ -671,12 +671,43 @@ double EstimatedCellSeconds(const std::vector<CellStatus>& status, const std::st
   return base * (methods > 0 ? std::exp(log_factor / methods) : 1.0);
 }
 
+namespace {
+
+// Finished cells over all cells, one row per method and one column per robot, in grid order.
+std::string FinishedPerMethodAndRobot(const std::vector<CellStatus>& status) {
+  std::vector<std::string> robots, methods;
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> count;  // finished, all
+  for (const auto& s : status) {
+    if (std::find(robots.begin(), robots.end(), s.cell.robot) == robots.end()) robots.push_back(s.cell.robot);
+    if (std::find(methods.begin(), methods.end(), s.cell.method) == methods.end())
+      methods.push_back(s.cell.method);
+    auto& c = count[{s.cell.method, s.cell.robot}];
+    c.first += s.state == CellState::kFinished;
+    ++c.second;
+  }
+  std::vector<std::string> header = {"finished"};
+  header.insert(header.end(), robots.begin(), robots.end());
+  Table t(header);
+  for (const auto& m : methods) {
+    std::vector<std::string> row = {m};
+    for (const auto& r : robots) {
+      const auto it = count.find({m, r});
+      row.push_back(it == count.end() ? "-" : Format("%d/%d", it->second.first, it->second.second));
+    }
+    t.AddRow(row);
+  }
+  return t.ToMarkdown();
+}
+
+}  // namespace
+
 std::string GridStatusText(const std::vector<CellStatus>& status) {
   int count[4] = {0, 0, 0, 0};
   for (const auto& s : status) ++count[static_cast<int>(s.state)];
   const int finished = count[0], running = count[1], failed = count[2], left = count[3];
   std::string text = Format("%zu cells: %d finished, %d running, %d failed, %d left\n", status.size(),
                             finished, running, failed, left);
+  if (!status.empty()) text += FinishedPerMethodAndRobot(status);
   for (const auto& s : status) {
     if (s.state != CellState::kRunning && s.state != CellState::kFailed) continue;
     text += Format("  %s [%lld] %s %s seed %lld: %s\n", CellStateName(s.state),

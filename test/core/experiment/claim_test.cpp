@@ -166,6 +166,8 @@ TEST(Claim, TheGridTakesOverAStaleCellClaimAndReportsStates) {
   const std::string text = GridStatusText(status);
   EXPECT_NE(text.find("3 cells: 0 finished, 1 running, 1 failed, 1 left"), std::string::npos) << text;
   EXPECT_NE(text.find("ETA: unknown"), std::string::npos) << text;
+  EXPECT_NE(text.find("| finished | hopper |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| bc_oh    | 0/3    |"), std::string::npos) << text;
   EXPECT_NE(GridListText(status).find("   2  hopper        bc_oh             seed 2   left"),
             std::string::npos)
       << GridListText(status);
@@ -203,6 +205,11 @@ TEST(Claim, EstimatesACellFromItsRobotAndMethod) {
   // Unfinished cells, nothing running: walker2d fca 600 s + ant rnn 168 s.
   const std::string text = GridStatusText(status);
   EXPECT_NE(text.find("ETA: 0.2 h for the 2 unfinished cells at 1 at once"), std::string::npos) << text;
+  // Finished over all, per method and robot; "-" where the grid has no such cell.
+  EXPECT_NE(text.find("| finished   | hopper | walker2d | ant |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| bc_oh      | 2/2    | 1/1      | -   |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| fca        | 1/1    | 0/1      | -   |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| bc_oh_rnn  | -      | -        | 0/1 |"), std::string::npos) << text;
 }
 
 TEST(Claim, ShardsAndCellsSelectByIndex) {

@@ -261,8 +261,8 @@ std::string GridListText(const std::vector<CellStatus>& status);
 double EstimatedCellSeconds(const std::vector<CellStatus>& status, const std::string& robot,
                             const std::string& method);
 // `--status`: the counts, the finished cells per method and robot, the running and failed
-// cells, and an ETA (EstimatedCellSeconds of
-// every unfinished cell) at the number of cells running now.
+// cells, and an ETA (EstimatedCellSeconds of every unfinished cell) at the number of cells
+// running now.
 std::string GridStatusText(const std::vector<CellStatus>& status);
 
 // Reads every finished cell (and expert reference) under `out` without running anything, and

@@ -31,9 +31,9 @@ class HscicWorkspace {
   ~HscicWorkspace();
   HscicWorkspace(const HscicWorkspace&);
   HscicWorkspace& operator=(const HscicWorkspace&);
-  struct Buffers;
 
  private:
+  struct Buffers;
   friend double Hscic(const Mat&, const Mat&, const Mat&, const HscicOptions&, Mat*, double, HscicWorkspace*);
   std::unique_ptr<Buffers> buffers_;
 };

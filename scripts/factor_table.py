@@ -59,7 +59,7 @@ def main(argv):
         factor, value = FACTOR.get(src, ("?", src))
         with open(root / src / "claims.csv") as f:
             for c in csv.DictReader(f):
-                pred = c["claim"].startswith("bc_oh more predictable")
+                pred = "predictability" in c["measure"]
                 fmt = "%.2e" if pred else "%.3f"
                 d, lo, hi = (float(c[k]) for k in ("difference", "ci95_low", "ci95_high"))
                 out.append(f"| {factor} | {value} (`{src}`) | {c['claim']} | {fmt % d} | "

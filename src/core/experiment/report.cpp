@@ -287,6 +287,21 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
       c.difference = BootstrapMeanDifference(mn, bn, 0);
       out.push_back(c);
     }
+    // The paper's Table 5 and its arrow figure: FCA's actions are less predictable from its own
+    // past than BC-OH's (a higher equal-sample predictability MSE).
+    const std::vector<double> fp = g.Values(r, "fca", &CellResult::action_predictability_equal_mse);
+    if (!fp.empty() && !bp.empty()) {
+      Claim c;
+      c.robot = r;
+      c.claim = "fca less predictable than bc_oh";
+      c.measure = "fca minus bc_oh equal-sample predictability MSE";
+      c.a = "fca";
+      c.b = "bc_oh";
+      c.n_a = static_cast<int>(fp.size());
+      c.n_b = static_cast<int>(bp.size());
+      c.difference = BootstrapMeanDifference(fp, bp, 0);
+      out.push_back(c);
+    }
   }
   return out;
 }
@@ -496,7 +511,7 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
   {
     Table t({"robot", "claim", "difference", "95% interval", "seeds", "holds"});
     for (const Claim& c : Claims(s)) {
-      const bool pred = c.b == "bc_oh" && c.a == "expert";
+      const bool pred = c.measure.find("predictability") != std::string::npos;
       const char* fmt = pred ? "%.2e" : "%.3f";
       t.AddRow({c.robot, c.claim, Format(fmt, c.difference.estimate),
                 "[" + Format(fmt, c.difference.low) + ", " + Format(fmt, c.difference.high) + "]",

@@ -359,7 +359,11 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
   }
   s.cells.push_back(cell("rap", 0, 0.9, 0.002));  // one seed so far: no verdict yet
   const std::vector<Claim> c = Claims(s);
-  ASSERT_EQ(c.size(), 5u);
+  ASSERT_EQ(c.size(), 6u);
+  // The paper's Table 5: FCA's actions less predictable than BC-OH's (0.02 against 0.0022).
+  EXPECT_EQ(c[5].claim, "fca less predictable than bc_oh");
+  EXPECT_NEAR(c[5].difference.estimate, 0.02 - 0.0022, 1e-12);
+  EXPECT_EQ(c[5].Verdict(), "yes");
   EXPECT_EQ(c[4].claim, "rap above bc_oh");
   EXPECT_NEAR(c[4].difference.estimate, 0.9 - 0.22, 1e-12);
   EXPECT_EQ(c[4].Verdict(), "too few seeds (1 vs 5)");
@@ -377,6 +381,9 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
   const std::string csv = ClaimsCsv(s);
   EXPECT_EQ(csv.rfind("source,robot,claim", 0), 0u);
   EXPECT_NE(csv.find("paper,hopper,fca above bc_oh"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("paper,hopper,fca less predictable than bc_oh,fca minus bc_oh equal-sample"),
+            std::string::npos)
+      << csv;
 }
 
 // With repeated measurements of the expert's predictability, claim 1's interval resamples

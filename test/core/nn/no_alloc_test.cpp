@@ -109,12 +109,15 @@ FcaOptions Bc() {
 }
 
 TEST_F(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
+  // The volatile sinks keep the compiler from eliding the allocations.
+  static volatile float value_sink = 0;
   EXPECT_GE(AllocationsOf([] {
               nn::Mat m(300, 300);
-              m.setZero();
+              m.setConstant(2);
+              value_sink = m.sum();
             }),
             1);
-  static std::vector<int>* volatile sink = nullptr;  // volatile: the compiler may not elide the pair
+  static std::vector<int>* volatile sink = nullptr;
   EXPECT_GE(AllocationsOf([] {
               sink = new std::vector<int>(100);
               delete sink;

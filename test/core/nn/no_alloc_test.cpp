@@ -117,6 +117,7 @@ TEST_F(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
               value_sink = m.sum();
             }),
             1);
+  EXPECT_EQ(value_sink, 2.0f * 300 * 300);
   static std::vector<int>* volatile sink = nullptr;
   EXPECT_GE(AllocationsOf([] {
               sink = new std::vector<int>(100);

@@ -162,6 +162,60 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   EXPECT_NE(source.err.find("unknown robot 'hopperx'"), std::string::npos) << source.err;
 }
 
+// The cells of the markdown row whose first cell is `first` (trimmed), or none.
+std::vector<std::string> MarkdownRow(const std::string& text, const std::string& first) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    std::string cell;
+    std::getline(row, cell, '|');  // before the first bar
+    while (std::getline(row, cell, '|')) {
+      const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    }
+    if (!cells.empty() && cells[0] == first) return cells;
+  }
+  return {};
+}
+
+// The main job's in-process pipeline on a tiny schedule: the comparison table has the expert,
+// BC-OH and FCA, and each of the paper's claims reads the table's own numbers and says yes
+// exactly when they point the paper's way.
+TEST(Cli, PipelinePrintsTheComparisonAndClaimsFromItsOwnNumbers) {
+  const std::string dir = ::testing::TempDir() + "/cli_pipeline_" + std::to_string(::getpid());
+  const CliRun r = Copycat("pipeline --env hopper --transitions 2000 --iterations 200 --episodes 2 --out " +
+                           ShellQuote(dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto expert = MarkdownRow(r.out, "expert"), bc = MarkdownRow(r.out, "bc_oh"),
+             fca = MarkdownRow(r.out, "fca");
+  ASSERT_GE(expert.size(), 5u) << r.out;
+  ASSERT_GE(bc.size(), 5u) << r.out;
+  ASSERT_GE(fca.size(), 5u) << r.out;
+  EXPECT_EQ(expert[2], "1.000");
+  // Columns: policy, return, normalized return, predictability, equal-sample predictability.
+  const double e_pred = std::stod(expert[4]), b_pred = std::stod(bc[4]), f_pred = std::stod(fca[4]);
+  const double b_norm = std::stod(bc[2]), f_norm = std::stod(fca[2]);
+  const auto claim = [&](const std::string& start) {
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("| " + start) == 0) return line;
+    }
+    return std::string();
+  };
+  const std::string c1 = claim("1. bc_oh is more predictable than the expert"),
+                    c2 = claim("2. fca has a higher normalized return than bc_oh"),
+                    c3 = claim("3. fca's actions are less predictable than bc_oh's");
+  ASSERT_FALSE(c1.empty() || c2.empty() || c3.empty()) << r.out;
+  const auto says = [](const std::string& line, bool yes, const std::string& numbers) {
+    return line.find(std::string(yes ? "| yes (" : "| no (") + numbers + ")") != std::string::npos;
+  };
+  EXPECT_TRUE(says(c1, b_pred < e_pred, bc[4] + " vs " + expert[4])) << c1;
+  EXPECT_TRUE(says(c2, f_norm > b_norm, fca[2] + " vs " + bc[2])) << c2;
+  EXPECT_TRUE(says(c3, f_pred > b_pred, fca[4] + " vs " + bc[4])) << c3;
+  std::system(("rm -rf " + ShellQuote(dir)).c_str());
+}
+
 TEST(Cli, AnyIterationCountFromOneTrainsAndAnEmptyTestSplitIsAWarning) {
   const std::string dir = ::testing::TempDir() + "/cli_iters_" + std::to_string(::getpid());
   std::system(("mkdir -p " + ShellQuote(dir)).c_str());

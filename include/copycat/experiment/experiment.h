@@ -94,8 +94,9 @@ class ExpertComparison {
   void AddPolicy(const std::string& name, const std::vector<std::string>& kept,
                  const std::vector<std::string>& extra = {});
   std::string ToMarkdown() const;
-  // "BC-OH more predictable than the expert" and "<fca> above BC-OH" on the rows named
-  // `bc_oh` and `fca` (a claim whose rows are missing is left out).
+  // "BC-OH more predictable than the expert", "<fca> above BC-OH" and "<fca> less predictable
+  // than BC-OH" (the paper's Table 5) on the rows named `bc_oh` and `fca` (a claim whose rows
+  // are missing is left out).
   std::string ClaimsMarkdown(const std::string& bc_oh = "bc_oh", const std::string& fca = "fca") const;
 
  private:

@@ -374,6 +374,11 @@ std::string ExpertComparison::ClaimsMarkdown(const std::string& bc_oh, const std
         {"2. " + fca + " has a higher normalized return than " + bc_oh,
          Format("%s (%.3f vs %.3f)", f->second.normalized_return > b->second.normalized_return ? "yes" : "no",
                 f->second.normalized_return, b->second.normalized_return)});
+    t.AddRow({"3. " + fca + "'s actions are less predictable than " + bc_oh +
+                  "'s (equal-sample MSE higher; Table 5)",
+              Format("%s (%.2e vs %.2e)",
+                     f->second.predictability_equal > b->second.predictability_equal ? "yes" : "no",
+                     f->second.predictability_equal, b->second.predictability_equal)});
   }
   return t.ToMarkdown();
 }

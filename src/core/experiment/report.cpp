@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "copycat/common/rng.h"
 #include "copycat/common/table.h"
@@ -247,6 +248,25 @@ Interval BootstrapMeanDifference(const std::vector<double>& a, const std::vector
   return r;
 }
 
+namespace {
+
+// The claim that a's mean is above b's, both sampled over seeds.
+Claim SeedsClaim(const std::string& robot, const std::string& a, const std::string& b, std::string claim,
+                 std::string measure, const std::vector<double>& va, const std::vector<double>& vb) {
+  Claim c;
+  c.robot = robot;
+  c.claim = std::move(claim);
+  c.measure = std::move(measure);
+  c.a = a;
+  c.b = b;
+  c.n_a = static_cast<int>(va.size());
+  c.n_b = static_cast<int>(vb.size());
+  c.difference = BootstrapMeanDifference(va, vb, 0);
+  return c;
+}
+
+}  // namespace
+
 std::vector<Claim> Claims(const ExperimentSummary& s) {
   const Grid g(s);
   std::vector<Claim> out;
@@ -276,31 +296,14 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
       if (il::IsBaseline(m) || bn.empty()) continue;
       const std::vector<double> mn = g.Values(r, m, &CellResult::normalized_return);
       if (mn.empty()) continue;
-      Claim c;
-      c.robot = r;
-      c.claim = m + " above bc_oh";
-      c.measure = m + " minus bc_oh normalized return";
-      c.a = m;
-      c.b = "bc_oh";
-      c.n_a = static_cast<int>(mn.size());
-      c.n_b = static_cast<int>(bn.size());
-      c.difference = BootstrapMeanDifference(mn, bn, 0);
-      out.push_back(c);
+      out.push_back(SeedsClaim(r, m, "bc_oh", m + " above bc_oh", m + " minus bc_oh normalized return", mn, bn));
     }
     // The paper's Table 5 and its arrow figure: FCA's actions are less predictable from its own
     // past than BC-OH's (a higher equal-sample predictability MSE).
     const std::vector<double> fp = g.Values(r, "fca", &CellResult::action_predictability_equal_mse);
     if (!fp.empty() && !bp.empty()) {
-      Claim c;
-      c.robot = r;
-      c.claim = "fca less predictable than bc_oh";
-      c.measure = "fca minus bc_oh equal-sample predictability MSE";
-      c.a = "fca";
-      c.b = "bc_oh";
-      c.n_a = static_cast<int>(fp.size());
-      c.n_b = static_cast<int>(bp.size());
-      c.difference = BootstrapMeanDifference(fp, bp, 0);
-      out.push_back(c);
+      out.push_back(SeedsClaim(r, "fca", "bc_oh", "fca less predictable than bc_oh",
+                               "fca minus bc_oh equal-sample predictability MSE", fp, bp));
     }
   }
   return out;

@@ -7,8 +7,9 @@
 //   HSCIC = (1/n) sum_i [ w_i' (Kx o Ky) w_i - 2 w_i' ((Kx w_i) o (Ky w_i)) + (w_i' Kx w_i)(w_i' Ky w_i) ].
 // Only X carries a gradient: dL/dKx = (1/n)[Ky o WW' - 2 (W o KyW) W' + W diag(b) W'] with
 // b_i = w_i' Ky w_i, then dL/dx_j = sum_k (G_jk + G_kj)(-2 / sigma2)(x_j - x_k) Kx_jk.
-// One n x n Cholesky solve and a few n^3 products: in double precision by default, or in single
-// precision (PALR's code runs it in PyTorch's float32), about twice as fast.
+// One n x n Cholesky factorisation, W from its inverse (W = I - lambda n (Kz + lambda n I)^{-1},
+// symmetric), and three n^3 products: in double precision by default, or in single precision
+// (PALR's code runs it in PyTorch's float32), about twice as fast.
 #pragma once
 
 #include <memory>
@@ -23,7 +24,7 @@ struct HscicOptions {
   bool double_precision = true;  // false: every step in float32
 };
 
-// The estimate's n x n matrices (a dozen of them: 48 MB in float32 at PALR's n = 1024), kept
+// The estimate's n x n matrices (thirteen of them: 52 MB in float32 at PALR's n = 1024), kept
 // from one call to the next so that a training loop allocates them once. A copy starts empty.
 class HscicWorkspace {
  public:

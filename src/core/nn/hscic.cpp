@@ -1,6 +1,7 @@
 #include "copycat/nn/hscic.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <optional>
 #include <type_traits>
 
@@ -17,7 +18,7 @@ using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 // One precision's matrices of the estimate, named as in the comments of HscicIn.
 template <typename T>
 struct BuffersT {
-  MatT<T> x, y, z, kx, ky, kz, a, w, kyw, wwt, m, g, s, grad;
+  MatT<T> x, y, z, kx, ky, kz, a, linv, w, kyw, wwt, m, g, s, grad;
   Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic> w_kyw;
   VecT<T> sq, b, row_sums;
   Eigen::LLT<MatT<T>> llt;
@@ -31,6 +32,36 @@ void GaussianKernel(const MatT<T>& u, T sigma2, VecT<T>* sq, MatT<T>* k) {
   k->colwise() += *sq;
   k->rowwise() += sq->transpose();
   *k = (-k->array().max(T(0)) / sigma2).exp().matrix();
+}
+
+// W = Kz (Kz + c I)^{-1} from B.llt, the Cholesky factor L of Kz + c I. Kz and (Kz + c I)^{-1}
+// commute, so W is symmetric and equals I - c P with P = (Kz + c I)^{-1} = L^{-T} L^{-1}.
+// Both triangular steps skip the blocks that are known to be zero: L^{-1} one block of columns
+// at a time (block j is zero above its diagonal block), then P as a sum over L^{-1}'s blocks of
+// rows (block k is zero right of its diagonal block). About n^3 flops with the factorisation,
+// against 2.3 n^3 for solving L L' W = Kz with n right-hand sides.
+template <typename T>
+void ConditionalMeanWeights(BuffersT<T>& B, T c) {
+  constexpr Eigen::Index kBlock = 128;
+  const Eigen::Index n = B.kz.rows();
+  const auto& l = B.llt.matrixLLT();
+  B.linv.setZero(n, n);
+  for (Eigen::Index j = 0; j < n; j += kBlock) {
+    const Eigen::Index rest = n - j, cols = std::min(kBlock, rest);
+    B.linv.block(j, j, cols, cols).setIdentity();
+    l.block(j, j, rest, rest)
+        .template triangularView<Eigen::Lower>()
+        .solveInPlace(B.linv.block(j, j, rest, cols));
+  }
+  B.w.setZero(n, n);
+  for (Eigen::Index k = 0; k < n; k += kBlock) {
+    const Eigen::Index rows = std::min(kBlock, n - k), cols = k + rows;
+    B.w.topLeftCorner(cols, cols)
+        .template selfadjointView<Eigen::Lower>()
+        .rankUpdate(B.linv.block(k, 0, rows, cols).transpose(), -c);
+  }
+  B.w.template triangularView<Eigen::StrictlyUpper>() = B.w.transpose();
+  B.w.diagonal().array() += T(1);
 }
 
 // The estimate and its gradient with every step in T; x, y and z are B's.
@@ -47,7 +78,7 @@ double HscicIn(BuffersT<T>& B, const HscicOptions& o, Mat* grad_x, double scale)
   COPYCAT_CHECK_ARG(B.llt.info() == Eigen::Success, "hscic: Kz + lambda n I is not positive definite in ",
                     o.double_precision ? "double" : "single", " precision (lambda ", o.lambda, ", n ", n,
                     ")");
-  B.w = B.llt.solve(B.kz);
+  ConditionalMeanWeights(B, static_cast<T>(o.lambda * static_cast<double>(n)));
   // The estimate is linear in Kx: HSCIC = <Kx, G> / n with
   // G = Ky o WW' - 2 (W o KyW) W' + W diag(b) W', b_i = w_i' Ky w_i (the three terms of the
   // sum above, each rewritten as sum_jk Kx_jk (...)_jk); G is also n dHSCIC/dKx.

@@ -296,18 +296,25 @@ Interval BootstrapMeanDifference(const std::vector<double>& a, const std::vector
                                  int resamples = 10000);
 
 // The paper's claims per robot, each a difference that is positive when the claim holds:
-// "bc_oh more predictable than the expert" (expert minus bc_oh, equal-sample predictability)
-// and "<m> above bc_oh" (normalized return) for every fca* and dagger* method of the grid.
+// "bc_oh more predictable than the expert" (expert minus bc_oh, equal-sample predictability),
+// "<m> above bc_oh" (normalized return) for every method that is not a BC baseline, "fca less
+// predictable than bc_oh" (its Table 5), and, once the grid has all eight of the paper's offline
+// methods on a robot, "fca best or tied best among the paper's offline methods" (its §5):
+// fca minus the runner-up, the other method with the highest mean normalized return.
 struct Claim {
   std::string robot, claim, measure, a, b;
   int n_a = 0, n_b = 0;
-  bool a_fixed = false;  // a is one reference value (the expert's), not a sample over seeds
+  bool a_fixed = false;    // a is one reference value (the expert's), not a sample over seeds
+  bool tie_holds = false;  // the claim is "a at least level with b": it holds unless reversed
   Interval difference;
   // "yes" (interval above 0), "no (reversed)" (below 0), "... (interval spans 0)", or "too few
   // seeds (n_a vs n_b)" while a side sampled over seeds has fewer than 2: the bootstrap of one
-  // seed is a constant, so its interval would hold only the other side's spread.
+  // seed is a constant, so its interval would hold only the other side's spread. With
+  // tie_holds: "yes (best)", "yes (tied)" or "no (below <b>)".
   std::string Verdict() const;
 };
+// The paper's offline methods of its Table 1 (top half), in its order.
+const std::vector<std::string>& PaperOfflineMethods();
 std::vector<Claim> Claims(const ExperimentSummary& s);
 // claims.csv: source, robot, claim, measure, difference, ci95_low, ci95_high, n_a, n_b, verdict.
 std::string ClaimsCsv(const ExperimentSummary& s);

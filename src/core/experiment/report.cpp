@@ -296,7 +296,8 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
       if (il::IsBaseline(m) || bn.empty()) continue;
       const std::vector<double> mn = g.Values(r, m, &CellResult::normalized_return);
       if (mn.empty()) continue;
-      out.push_back(SeedsClaim(r, m, "bc_oh", m + " above bc_oh", m + " minus bc_oh normalized return", mn, bn));
+      out.push_back(
+          SeedsClaim(r, m, "bc_oh", m + " above bc_oh", m + " minus bc_oh normalized return", mn, bn));
     }
     // The paper's Table 5 and its arrow figure: FCA's actions are less predictable from its own
     // past than BC-OH's (a higher equal-sample predictability MSE).
@@ -305,13 +306,42 @@ std::vector<Claim> Claims(const ExperimentSummary& s) {
       out.push_back(SeedsClaim(r, "fca", "bc_oh", "fca less predictable than bc_oh",
                                "fca minus bc_oh equal-sample predictability MSE", fp, bp));
     }
+    // The paper's §5: "Our full method performs best, or tied best across all six
+    // environments, among purely offline imitation methods". Tested against the runner-up
+    // by mean, once every one of the paper's offline methods has a cell on the robot.
+    const std::vector<double> fn = g.Values(r, "fca", &CellResult::normalized_return);
+    std::string runner_up;
+    std::vector<double> rn;
+    bool all = !fn.empty();
+    for (const auto& m : PaperOfflineMethods()) {
+      if (m == "fca") continue;
+      const std::vector<double> v = g.Values(r, m, &CellResult::normalized_return);
+      all = all && !v.empty();
+      if (!v.empty() && (rn.empty() || Mean(v) > Mean(rn))) runner_up = m, rn = v;
+    }
+    if (all) {
+      Claim c = SeedsClaim(r, "fca", runner_up, "fca best or tied best among the paper's offline methods",
+                           "fca minus the runner-up " + runner_up + " normalized return", fn, rn);
+      c.tie_holds = true;
+      out.push_back(c);
+    }
   }
   return out;
+}
+
+const std::vector<std::string>& PaperOfflineMethods() {
+  static const std::vector<std::string> m = {
+      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca_no_adversary", "fca_no_tca", "fca_no_ib", "fca"};
+  return m;
 }
 
 std::string Claim::Verdict() const {
   if (!std::isfinite(difference.estimate)) return "-";
   if (n_b < 2 || (!a_fixed && n_a < 2)) return Format("too few seeds (%d vs %d)", n_a, n_b);
+  if (tie_holds) {
+    if (difference.low > 0) return "yes (best)";
+    return difference.high < 0 ? "no (below " + b + ")" : "yes (tied)";
+  }
   if (difference.low > 0) return "yes";
   if (difference.high < 0) return "no (reversed)";
   return difference.estimate > 0 ? "not shown (interval spans 0)" : "no (interval spans 0)";
@@ -391,6 +421,30 @@ std::string ResultsMarkdown(const ExperimentSummary& s) {
       std::vector<std::string> row = {m};
       for (const auto& r : g.robots())
         row.push_back(Cell(g.Of(r, m, &CellResult::normalized_return), "%.3f"));
+      t.AddRow(row);
+    }
+    md += t.ToMarkdown() + "\n";
+  }
+  // Where FCA stands against each other method, ablations included (the paper's reading of its
+  // ablations rests on these differences).
+  if (std::find(g.methods().begin(), g.methods().end(), "fca") != g.methods().end()) {
+    md +=
+        "### fca minus each other method: normalized return, 95% bootstrap interval over seeds "
+        "(10,000 resamples)\n\n";
+    Table t(Header(g, "fca minus"));
+    for (const auto& m : g.methods()) {
+      if (m == "fca") continue;
+      std::vector<std::string> row = {m};
+      for (const auto& r : g.robots()) {
+        const std::vector<double> a = g.Values(r, "fca", &CellResult::normalized_return),
+                                  b = g.Values(r, m, &CellResult::normalized_return);
+        const Interval d = BootstrapMeanDifference(a, b, 0);
+        row.push_back(
+            a.size() < 2 || b.size() < 2
+                ? "-"
+                : Format("%+.3f [%+.3f, %+.3f]", d.estimate, d.low, d.high) +
+                      (a.size() < 5 || b.size() < 5 ? Format(" (n=%zu vs %zu)", a.size(), b.size()) : ""));
+      }
       t.AddRow(row);
     }
     md += t.ToMarkdown() + "\n";

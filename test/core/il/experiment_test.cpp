@@ -386,6 +386,50 @@ TEST(Results, ClaimsWithIntervalsAndVerdicts) {
       << csv;
 }
 
+// The paper's §5 claim (FCA best or tied best among its offline methods) appears once all
+// eight have cells, is tested against the runner-up by mean, and holds unless reversed.
+TEST(Results, FcaBestOrTiedBestAgainstTheRunnerUp) {
+  auto summary = [](double fca_offset, double spread) {
+    ExperimentSummary s;
+    const std::vector<std::string>& methods = PaperOfflineMethods();
+    for (size_t i = 0; i < methods.size(); ++i) {
+      // The others' means: 0.1, 0.2, ..., fca_no_ib's 0.7 the highest.
+      const double base = methods[i] == "fca" ? 0.7 + fca_offset : 0.1 * static_cast<double>(i + 1);
+      for (int k = 0; k < 5; ++k) {
+        CellResult c;
+        c.robot = "hopper";
+        c.method = methods[i];
+        c.seed = k;
+        c.normalized_return = base + spread * (k - 2);
+        s.cells.push_back(c);
+      }
+    }
+    return s;
+  };
+  auto best = [](const ExperimentSummary& s) {
+    for (const Claim& c : Claims(s)) {
+      if (c.claim == "fca best or tied best among the paper's offline methods") return c;
+    }
+    return Claim();
+  };
+  const Claim above = best(summary(0.2, 0.01));
+  EXPECT_EQ(above.b, "fca_no_ib");
+  EXPECT_NEAR(above.difference.estimate, 0.2, 1e-12);
+  EXPECT_EQ(above.Verdict(), "yes (best)");
+  EXPECT_EQ(best(summary(0.0, 0.1)).Verdict(), "yes (tied)");
+  EXPECT_EQ(best(summary(-0.2, 0.01)).Verdict(), "no (below fca_no_ib)");
+  // Without one of the eight (here Dropout-BC) there is no such claim.
+  ExperimentSummary partial = summary(0.2, 0.01);
+  partial.cells.erase(std::remove_if(partial.cells.begin(), partial.cells.end(),
+                                     [](const CellResult& c) { return c.method == "dropout_bc"; }),
+                      partial.cells.end());
+  EXPECT_EQ(best(partial).claim, "");
+  // The report's table of fca minus each other method: constant seeds give exact intervals.
+  const std::string md = ResultsMarkdown(summary(0.2, 0.0));
+  EXPECT_NE(md.find("| fca_no_ib        | +0.200 [+0.200, +0.200] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| bc_so            | +0.800 [+0.800, +0.800] |"), std::string::npos) << md;
+}
+
 // With repeated measurements of the expert's predictability, claim 1's interval resamples
 // them as well (n_a = their number), and the table shows their spread.
 TEST(Results, ClaimOneResamplesTheExpertsRepeatedMeasurements) {

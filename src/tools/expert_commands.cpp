@@ -224,6 +224,12 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         "grids' probe takes the raw embedding, which makes it underfit when the embedding's scale swamps "
         "a_t's (a training error above the a_t-only bound tells)",
         false, ""},
+       {"history-ablation",
+        "with --probe: the policy's test BC loss on the probe's held-out windows as served, with the older "
+        "observations at their training mean (what BC-SO sees), and, for a policy trained with input "
+        "dropout (Dropout-BC), with this many dropout masks on them as in training (per draw and "
+        "averaged over draws, seeded by --seed)",
+        true, ""},
        {"json", "print one JSON object instead of a table", false, ""},
        {"trace",
         "write the (final) policy's rollouts to this CSV, one row per step: episode, step, the "
@@ -235,6 +241,8 @@ int RunEvaluate(const std::vector<std::string>& argv) {
                     "copycat evaluate: --predictability-seed needs --predictability");
   COPYCAT_CHECK_ARG(!args.Has("probe-standardize") || args.Has("probe"),
                     "copycat evaluate: --probe-standardize needs --probe");
+  COPYCAT_CHECK_ARG(!args.Has("history-ablation") || args.Has("probe"),
+                    "copycat evaluate: --history-ablation needs --probe (its bag and split)");
   const bool record = args.Has("predictability") || args.Has("trace");
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
@@ -265,6 +273,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
           ? eval::EqualSamplePredictability(averaged, seed, 300, predictability_seed, &equal_episodes)
           : std::nan("");
   eval::ProbeResult probe;
+  eval::HistoryAblation ablation;
   if (args.Has("probe")) {
     COPYCAT_CHECK_ARG(ev.kind.rfind("policy/", 0) == 0,
                       "copycat evaluate: --probe needs an imitation policy (", path, " holds '", ev.kind,
@@ -273,8 +282,13 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     ro.epochs = static_cast<int>(args.GetInt("probe-epochs"));
     ro.seed = seed;
     auto policy = il::Policy::Load(path);
-    probe = eval::ProbeAdversary(*policy, copycat_ros::ReadDemoBag(args.Get("probe")),
-                                 eval::kProbeTestFraction, seed, ro, args.Has("probe-standardize"));
+    const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("probe"));
+    probe = eval::ProbeAdversary(*policy, demos, eval::kProbeTestFraction, seed, ro,
+                                 args.Has("probe-standardize"));
+    if (args.Has("history-ablation")) {
+      ablation = eval::AblateHistory(*policy, demos, eval::kProbeTestFraction, seed,
+                                     static_cast<int>(args.GetInt("history-ablation")), seed);
+    }
   }
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
@@ -306,6 +320,12 @@ int RunEvaluate(const std::vector<std::string>& argv) {
       j.Add("probe_test_windows", static_cast<int64_t>(probe.test_windows));
       j.Add("probe_embedding_standardized", args.Has("probe-standardize"));
     }
+    if (args.Has("history-ablation")) {
+      j.Add("test_bc_older_at_mean", ablation.older_at_mean);
+      j.Add("test_bc_dropout_per_draw", ablation.dropout_per_draw);
+      j.Add("test_bc_dropout_mc_average", ablation.dropout_mc_average);
+      j.Add("dropout_draws", static_cast<int64_t>(ablation.draws));
+    }
     std::cout << j.Finish() << "\n";
   } else {
     Table t({"policy", "robot", "protocol", "episodes", "checkpoints",
@@ -328,6 +348,15 @@ int RunEvaluate(const std::vector<std::string>& argv) {
                 Format("%.3e", probe.prev_from_action), Format("%.3e", probe.test_bc),
                 Format("%d/%d", probe.train_windows, probe.test_windows)});
       std::cout << "\n" << p.ToMarkdown();
+    }
+    if (args.Has("history-ablation")) {
+      auto cell = [](double v) { return std::isnan(v) ? std::string("-") : Format("%.3e", v); };
+      Table h({"policy test BC loss (held-out windows)", "as served", "older observations at their mean",
+               "input dropout, per draw", "input dropout, averaged over draws"});
+      h.AddRow({Format("%d windows, %d draws", ablation.test_windows, ablation.draws),
+                cell(ablation.as_served), cell(ablation.older_at_mean), cell(ablation.dropout_per_draw),
+                cell(ablation.dropout_mc_average)});
+      std::cout << "\n" << h.ToMarkdown();
     }
   }
   return 0;

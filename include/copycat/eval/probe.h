@@ -11,6 +11,8 @@
 // Hopper; standardize_embedding below).
 #pragma once
 
+#include <cmath>
+
 #include "copycat/data/demonstrations.h"
 #include "copycat/eval/regressor.h"
 #include "copycat/il/policy.h"
@@ -38,5 +40,24 @@ constexpr double kProbeTestFraction = 0.2;
 ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
                            uint64_t split_seed, const RegressorOptions& options,
                            bool standardize_embedding = false);
+
+// How much a policy's a_t rests on its older observations (all of the window but o_t), on the
+// held-out windows of the probe's split: its test BC loss as served (= ProbeResult::test_bc),
+// with the older observations at the normalizer's mean (normalised 0: the input BC-SO sees), and,
+// for a policy trained with input dropout on them (Dropout-BC), with `draws` dropout masks of
+// its training rate applied to them as in training, the loss of each draw's a_t averaged over
+// draws and the loss of the a_t averaged over draws (Monte-Carlo dropout). Served, such a
+// policy sees every older observation at once, unscaled, which training never showed it.
+struct HistoryAblation {
+  double as_served = 0;
+  double older_at_mean = 0;
+  double dropout_per_draw = std::nan("");    // NaN without input dropout
+  double dropout_mc_average = std::nan("");  // NaN without input dropout
+  int draws = 0, test_windows = 0;
+};
+// Throws InvalidArgument as ProbeAdversary does, and for a policy without older observations
+// (history 1) or draws < 1.
+HistoryAblation AblateHistory(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
+                              uint64_t split_seed, int draws, uint64_t seed);
 
 }  // namespace copycat::eval

@@ -162,6 +162,61 @@ TEST(AdversaryProbe, StandardisedEmbeddingIsBlindToItsScaleAndOffset) {
   EXPECT_EQ(st_scaled.test_bc, raw_scaled.test_bc);
 }
 
+// The history ablation: the served loss is the probe's test BC loss; a policy blind to its
+// older observations (their weights zeroed) loses nothing by any change to them; one that sees
+// them does; the Monte-Carlo average of the dropout draws never does worse than a draw does
+// on average (the squared error is convex).
+TEST(HistoryAblation, MeasuresWhatTheOlderObservationsAreWorthToThePolicy) {
+  const data::DemoSet demos = Demos(6, 200);
+  auto make = [](double dropout) {
+    il::PolicyInfo info;
+    info.method = dropout > 0 ? "dropout_bc" : "bc_oh";
+    info.robot = "hopper";
+    info.obs_dim = 5;
+    info.act_dim = 3;
+    il::FcaOptions fo;
+    il::ApplyMethod(info.method, &fo);
+    fo.input_dropout = dropout;
+    fo.width = 32;
+    fo.embedding = 8;
+    auto p = std::make_unique<il::Policy>(info, fo, 1);
+    p->normalizer().mean.col(0) << 0.3f, -0.2f, 0.1f, 0.2f, 0.5f, 0.3f, -0.2f, 0.1f, 0.2f, 0.5f;
+    return p;
+  };
+  // The first Linear's weight columns of o_{t-1} (the window's first 5 rows), zeroed.
+  auto blind = [](il::Policy& p) {
+    for (nn::Param& w : p.model().encoder().Params()) {
+      if (w.name.find("weight") == std::string::npos) continue;
+      ASSERT_EQ(w.value->cols(), 10);
+      w.value->leftCols(5).setZero();
+      return;
+    }
+    FAIL() << "no weight";
+  };
+  const std::unique_ptr<il::Policy> sees = make(0), dropout = make(0.5), dropout_blind = make(0.5);
+  blind(*dropout_blind);
+  eval::RegressorOptions ro;
+  ro.epochs = 1;
+  const eval::HistoryAblation a = eval::AblateHistory(*sees, demos, 0.34, 3, 4, 7);
+  EXPECT_EQ(a.as_served, eval::ProbeAdversary(*sees, demos, 0.34, 3, ro).test_bc);
+  EXPECT_EQ(a.test_windows, 2 * 199);
+  EXPECT_NE(a.older_at_mean, a.as_served);
+  EXPECT_TRUE(std::isnan(a.dropout_per_draw) && std::isnan(a.dropout_mc_average));
+  EXPECT_EQ(a.draws, 0);
+  const eval::HistoryAblation b = eval::AblateHistory(*dropout_blind, demos, 0.34, 3, 4, 7);
+  EXPECT_EQ(b.older_at_mean, b.as_served);
+  EXPECT_EQ(b.dropout_mc_average, b.as_served);
+  EXPECT_FLOAT_EQ(b.dropout_per_draw, b.as_served);  // a sum of 4 equal terms / 4
+  EXPECT_EQ(b.draws, 4);
+  const eval::HistoryAblation c = eval::AblateHistory(*dropout, demos, 0.34, 3, 4, 7);
+  EXPECT_NE(c.dropout_per_draw, c.as_served);
+  EXPECT_LE(c.dropout_mc_average, c.dropout_per_draw);
+  EXPECT_EQ(eval::AblateHistory(*dropout, demos, 0.34, 3, 4, 7).dropout_mc_average, c.dropout_mc_average);
+  EXPECT_NE(eval::AblateHistory(*dropout, demos, 0.34, 3, 4, 8).dropout_mc_average, c.dropout_mc_average);
+  EXPECT_THROW(eval::AblateHistory(*dropout, demos, 0.34, 3, 0, 7), InvalidArgument);
+  EXPECT_THROW(eval::AblateHistory(*dropout, Demos(1, 50), 0.34, 3, 4, 7), InvalidArgument);
+}
+
 TEST(CheckpointAveraging, KeptCheckpointsInIterationOrderThenTheFinalOne) {
   const std::string dir = TempDir("kept");
   for (const char* f : {"p.ckpt", "p.100.ckpt", "p.20.ckpt", "p.x.ckpt", "pp.5.ckpt", "p.30.ckpt.tmp"}) {

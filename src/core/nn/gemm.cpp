@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <vector>
 
 #include "copycat/common/check.h"
 
@@ -143,6 +144,32 @@ void RunBlock(int mv, int nr, int last_rows, Eigen::Index K, const float* a, Eig
   }
 }
 
+// A block reads its MV x L rows of A in place, one column of A per step of K. With A's columns
+// 4 KB or more apart (lda >= 1024 floats: HSCIC's n x n products, MatMulTransA at a batch of
+// 1024) every step lands on another page (and likewise for B's rows in A B^T, below). Such an A is first
+// copied into panels of MV x L rows by K, each column's rows contiguous and zero below M, which the blocks
+// then read in order: 1024^3 went from 47 to 90-95 GFLOP/s on the AVX2 EPYC VM (docs/performance.md). The
+// FMAs and their order are unchanged, so the result is the same to the bit.
+constexpr Eigen::Index kPackStride = 1024;
+
+// The panels of A for Tiled: panel p holds rows [p R, p R + R) with R = MV x L, column k at
+// offset k R. The buffer is the calling thread's, kept from one product to the next.
+const float* PackedPanels(Eigen::Index M, Eigen::Index K, const float* a, Eigen::Index lda, int R) {
+  thread_local std::vector<float> panels;
+  const Eigen::Index count = (M + R - 1) / R;
+  if (static_cast<Eigen::Index>(panels.size()) < count * R * K) panels.resize(count * R * K);
+  for (Eigen::Index p = 0; p < count; ++p) {
+    const Eigen::Index rows = std::min<Eigen::Index>(R, M - p * R);
+    float* out = panels.data() + p * R * K;
+    for (Eigen::Index k = 0; k < K; ++k, out += R) {
+      const float* in = a + p * R + k * lda;
+      std::copy(in, in + rows, out);
+      std::fill(out + rows, out + R, 0.0f);
+    }
+  }
+  return panels.data();
+}
+
 // C (M x N) = A (M x K) * B, tiled into blocks of MV vectors of rows by NR columns, with
 // smaller blocks at the bottom and right edges. Each column panel of B (K x NR) stays in L1
 // while A's row blocks pass over it.
@@ -150,14 +177,29 @@ template <class Isa, int MV, int NR>
 void Tiled(Eigen::Index M, Eigen::Index N, Eigen::Index K, const float* a, Eigen::Index lda, const float* b,
            Eigen::Index bsk, Eigen::Index bsj, float* c, Eigen::Index csi, Eigen::Index csj) {
   constexpr int L = Isa::kLanes;
+  constexpr int R = MV * L;
+  const float* panels = lda >= kPackStride ? PackedPanels(M, K, a, lda, R) : nullptr;
+  // B read with its rows 4 KB or more apart (B^T stored: A B^T of n x n matrices) is copied
+  // too, one column panel at a time: K x NR, each row's NR entries contiguous.
+  thread_local std::vector<float> b_panel;
+  if (bsk >= kPackStride && static_cast<Eigen::Index>(b_panel.size()) < K * NR) b_panel.resize(K * NR);
   for (Eigen::Index j0 = 0; j0 < N; j0 += NR) {
     const int nr = static_cast<int>(std::min<Eigen::Index>(NR, N - j0));
-    for (Eigen::Index i0 = 0; i0 < M; i0 += MV * L) {
-      const int rows = static_cast<int>(std::min<Eigen::Index>(MV * L, M - i0));
+    const float* bj = b + j0 * bsj;
+    Eigen::Index bk = bsk, bc = bsj;
+    if (bsk >= kPackStride) {
+      for (Eigen::Index k = 0; k < K; ++k) {
+        for (int j = 0; j < NR; ++j) b_panel[k * NR + j] = j < nr ? bj[k * bsk + j * bsj] : 0.0f;
+      }
+      bj = b_panel.data(), bk = NR, bc = 1;
+    }
+    for (Eigen::Index i0 = 0; i0 < M; i0 += R) {
+      const int rows = static_cast<int>(std::min<Eigen::Index>(R, M - i0));
       const int mv = (rows + L - 1) / L;
       const int in_last = rows - L * (mv - 1);
-      RunBlock<Isa, MV, NR>(mv, nr, in_last, K, a + i0, lda, b + j0 * bsj, bsk, bsj, c + i0 * csi + j0 * csj,
-                            csi, csj);
+      const float* ai = panels != nullptr ? panels + (i0 / R) * R * K : a + i0;
+      RunBlock<Isa, MV, NR>(mv, nr, in_last, K, ai, panels != nullptr ? R : lda, bj, bk, bc,
+                            c + i0 * csi + j0 * csj, csi, csj);
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "copycat/common/check.h"
+#include "copycat/nn/gemm.h"
 
 namespace copycat::nn {
 namespace {
@@ -32,6 +33,17 @@ void GaussianKernel(const MatT<T>& u, T sigma2, VecT<T>* sq, MatT<T>* k) {
   k->colwise() += *sq;
   k->rowwise() += sq->transpose();
   *k = (-k->array().max(T(0)) / sigma2).exp().matrix();
+}
+
+// c = a b, on the own kernel (nn/gemm.h) in the build's Scalar, else Eigen's product: at
+// n = 1024 in float32 the own kernel runs 1.4x Eigen's rate (docs/performance.md).
+template <typename T>
+void Product(const MatT<T>& a, const MatT<T>& b, MatT<T>* c) {
+  if constexpr (std::is_same_v<MatT<T>, Mat>) {
+    MatMul(a, b, c);
+  } else {
+    c->noalias() = a * b;
+  }
 }
 
 // W = Kz (Kz + c I)^{-1} from B.llt, the Cholesky factor L of Kz + c I. Kz and (Kz + c I)^{-1}
@@ -82,14 +94,14 @@ double HscicIn(BuffersT<T>& B, const HscicOptions& o, Mat* grad_x, double scale)
   // The estimate is linear in Kx: HSCIC = <Kx, G> / n with
   // G = Ky o WW' - 2 (W o KyW) W' + W diag(b) W', b_i = w_i' Ky w_i (the three terms of the
   // sum above, each rewritten as sum_jk Kx_jk (...)_jk); G is also n dHSCIC/dKx.
-  B.kyw.noalias() = B.ky * B.w;
+  Product(B.ky, B.w, &B.kyw);
   B.w_kyw = B.w.array() * B.kyw.array();
   B.b = B.w_kyw.colwise().sum().transpose();
   B.wwt.setZero(n, n);
   B.wwt.template selfadjointView<Eigen::Lower>().rankUpdate(B.w);
   B.wwt.template triangularView<Eigen::StrictlyUpper>() = B.wwt.transpose();
   B.m = T(-2) * B.w_kyw.matrix() + B.w * B.b.asDiagonal();
-  B.g.noalias() = B.m * B.w.transpose();
+  Product(B.m, B.w, &B.g);  // = M W': W is symmetric
   B.g.array() += B.ky.array() * B.wwt.array();
   const double nd = static_cast<double>(n);
   const double value = static_cast<double>((B.kx.array() * B.g.array()).sum()) / nd;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
+#include <vector>
 
 #include "copycat/nn/layers.h"
 #include "copycat/nn/random.h"
@@ -75,6 +77,40 @@ TEST_F(EachKernel, EveryShapeMatchesTheReference) {
         }
       }
     }
+  }
+}
+
+// An A whose columns lie 1024 floats or more apart is copied into panels before the blocks
+// read it (HSCIC's n x n products; A^T B at a batch of 1024). The tails of every block shape
+// against the reference, and the rows the panels hold bit-identical to the same rows of A read
+// in place (from a copy with fewer rows, below the packing stride).
+TEST_F(EachKernel, PackedPanelsOfALargeAMatchTheReferenceAndTheUnpackedBits) {
+  for (GemmKernel kernel : AvailableGemmKernels()) {
+    SetGemmKernel(kernel);
+    SCOPED_TRACE(Name(kernel));
+    // m >= 1024: A packed in A B and A B^T; n >= 1024: B^T packed in A B^T, and A^T B's
+    // transposed product packs its A.
+    for (const auto& [m, n] : std::vector<std::pair<int, int>>{
+             {1024, 5}, {1031, 13}, {1087, 5}, {17, 1024}, {40, 1031}, {1030, 1030}}) {
+      CheckShape(m, n, 37);
+      if (HasFatalFailure()) return;
+    }
+    const Mat a = RandomMat(1031, 300, 11), b = RandomMat(300, 13, 12);
+    const Mat top = a.topRows(1000);  // lda 1000: read in place
+    Mat packed, in_place;
+    MatMul(a, b, &packed);
+    MatMul(top, b, &in_place);
+    ASSERT_EQ(in_place.rows(), 1000);
+    Mat rows = packed.topRows(1000);
+    EXPECT_EQ(0, std::memcmp(rows.data(), in_place.data(), sizeof(Scalar) * in_place.size()));
+    // The same for B^T's rows in A B^T.
+    const Mat x = RandomMat(40, 300, 13), bt = RandomMat(1031, 300, 14);
+    const Mat bt_top = bt.topRows(1000);
+    MatMulTransB(x, bt, &packed);
+    MatMulTransB(x, bt_top, &in_place);
+    ASSERT_EQ(in_place.cols(), 1000);
+    rows = packed.leftCols(1000);
+    EXPECT_EQ(0, std::memcmp(rows.data(), in_place.data(), sizeof(Scalar) * in_place.size()));
   }
 }
 

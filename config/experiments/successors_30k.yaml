@@ -3,7 +3,7 @@
 # {keyframe, rap, palr_b64, ccil, bc_oh, fca} x 5 seeds on the `paper` demonstration source, at
 # 30k iterations (the 300k Table-1 grid has not finished; every method's schedule scales with
 # it). palr_b64 is PALR at this protocol's batch of 64: PALR's own batch of 1024 costs about
-# 0.18 s per iteration here (the n^3 HSCIC estimate in float32), 1.5 h per 30k-iteration cell; its
+# 0.17 s per iteration here (the n^3 HSCIC estimate in float32), 1.4 h per 30k-iteration cell; its
 # cells run from successors_30k_palr.yaml (docs/results/successors_30k_palr/). This one runs
 # into docs/results/successors_30k/ (result files committed, checkpoints and bags ignored):
 #   nice -n 19 copycat experiment --config config/experiments/successors_30k.yaml \

@@ -1,6 +1,6 @@
 # PALR at its own batch of 1024 and beta 10 (config/methods/palr.yaml) on the robots and seeds
-# of successors_30k.yaml, into its own directory. About 1.5 h per cell on one core of the 2-core
-# VM of 2026-12-18 (30 core-hours for the 20; docs/methods.md), so it runs where there is time
+# of successors_30k.yaml, into its own directory. About 1.4 h per cell on one core of the 2-core
+# VM of 2026-12-18 (28 core-hours for the 20; docs/methods.md), so it runs where there is time
 # (a cluster: docs/cluster.md):
 #   nice -n 19 copycat experiment --config config/experiments/successors_30k_palr.yaml \
 #       --out docs/results/successors_30k_palr

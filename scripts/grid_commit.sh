@@ -2,25 +2,43 @@
 # Rebuilds a grid's tables and plots from its finished cells and commits the small result files
 # (result.json, expert.json, results.*, claims.csv, curves; checkpoints and bags are ignored
 # by git), so that the next machine resumes from the repository.
-#   scripts/grid_commit.sh CONFIG OUT [COPY_CSV_TO]
+#   scripts/grid_commit.sh [--every MINUTES] CONFIG OUT [COPY_CSV_TO]
+# With --every it commits that often until it is killed (the grid scripts start it in the
+# background beside their runner and kill it when the runner ends).
 # e.g. scripts/grid_commit.sh config/experiments/table1_paper_300k.yaml \
 #        docs/results/table1_paper_300k docs/results/table1_paper_300k.csv
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
-[[ $# -ge 2 ]] || { echo "usage: $0 CONFIG OUT [COPY_CSV_TO]" >&2; exit 2; }
+every=""
+if [[ "${1:-}" == "--every" ]]; then
+  [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || { echo "grid_commit: --every needs whole minutes >= 1, got '${2:-}'" >&2; exit 2; }
+  every="$2"
+  shift 2
+fi
+[[ $# -ge 2 ]] || { echo "usage: $0 [--every MINUTES] CONFIG OUT [COPY_CSV_TO]" >&2; exit 2; }
 config="$1" out="$2" copy="${3:-}"
 copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
-nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/null  # tables and plots
-[[ -z "$copy" ]] || cp "$out/results.csv" "$copy"
-cd "$COPYCAT_ROOT"
-git add "$out" ${copy:+"$copy"}
-finished=$(($(wc -l <"$out/results.csv") - 1))
-if git diff --cached --quiet -- "$out" ${copy:+"$copy"}; then
-  echo "grid_commit: nothing new in $out ($finished cells finished)"
-else
-  # Only the grid's paths: whatever else is staged stays staged.
-  git commit -q -m "$(basename "$out"): $finished cells finished" -- "$out" ${copy:+"$copy"}
-  echo "grid_commit: committed $out ($finished cells finished)"
+
+commit_once() {
+  nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/null  # tables and plots
+  [[ -z "$copy" ]] || cp "$out/results.csv" "$copy"
+  cd "$COPYCAT_ROOT"
+  git add "$out" ${copy:+"$copy"}
+  local finished=$(($(wc -l <"$out/results.csv") - 1))
+  if git diff --cached --quiet -- "$out" ${copy:+"$copy"}; then
+    echo "grid_commit: nothing new in $out ($finished cells finished)"
+  else
+    # Only the grid's paths: whatever else is staged stays staged.
+    git commit -q -m "$(basename "$out"): $finished cells finished" -- "$out" ${copy:+"$copy"}
+    echo "grid_commit: committed $out ($finished cells finished)"
+  fi
+}
+
+if [[ -z "$every" ]]; then
+  commit_once
+  exit
 fi
+# A failed commit (a lock held by a manual commit, say) is retried at the next tick.
+while sleep "$((every * 60))"; do (commit_once) || true; done

@@ -17,12 +17,10 @@ bash "$here/table1_300k.sh" "$@"
 
 palr=config/experiments/successors_30k_palr.yaml
 out=docs/results/successors_30k_palr
-commit() { bash "$here/grid_commit.sh" "$palr" "$out" || true; }
 if [[ -n "${COMMIT_EVERY:-}" ]]; then
-  (while sleep "$((COMMIT_EVERY * 60))"; do commit; done) &
-  committer=$!
-  trap 'kill "$committer" 2>/dev/null || true' EXIT
+  bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "$palr" "$out" &
+  trap "kill $! 2>/dev/null || true" EXIT
 fi
 "$copycat" experiment --config "$palr" --out "$out" --no-plot --jobs 2 "$@" ||
   echo "grids: the palr grid ended with exit $?" >&2
-[[ -z "${COMMIT_EVERY:-}" ]] || commit
+[[ -z "${COMMIT_EVERY:-}" ]] || bash "$here/grid_commit.sh" "$palr" "$out" || true

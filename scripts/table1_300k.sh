@@ -16,12 +16,10 @@ copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
 cd "$COPYCAT_ROOT"
 grid=config/experiments/table1_paper_300k.yaml
 out=docs/results/table1_paper_300k
-commit() { bash "$here/grid_commit.sh" "$grid" "$out" docs/results/table1_paper_300k.csv || true; }
-
+files=("$grid" "$out" docs/results/table1_paper_300k.csv)
 if [[ -n "${COMMIT_EVERY:-}" ]]; then
-  (while sleep "$((COMMIT_EVERY * 60))"; do commit; done) &
-  committer=$!
-  trap 'kill "$committer" 2>/dev/null || true' EXIT
+  bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "${files[@]}" &
+  trap "kill $! 2>/dev/null || true" EXIT
 fi
 
 # A stage with a failed cell goes on to the next (the failure is in the cell's directory and
@@ -33,4 +31,4 @@ run --config config/experiments/table1_paper_300k_table4.yaml "$@"
 run --config "$grid" "$@"
 run --config config/experiments/table1_paper_300k_dagger.yaml "$@"
 run --config config/experiments/table1_paper_300k_dagger_humanoid.yaml "$@"
-[[ -z "${COMMIT_EVERY:-}" ]] || commit
+[[ -z "${COMMIT_EVERY:-}" ]] || bash "$here/grid_commit.sh" "${files[@]}" || true

@@ -3,8 +3,8 @@
 # (result.json, expert.json, results.*, claims.csv, curves; checkpoints and bags are ignored
 # by git), so that the next machine resumes from the repository.
 #   scripts/grid_commit.sh [--every MINUTES] CONFIG OUT [COPY_CSV_TO]
-# With --every it commits that often until it is killed (the grid scripts start it in the
-# background beside their runner and kill it when the runner ends).
+# With --every it commits that often, and once more when it gets SIGTERM (the grid scripts
+# start it in the background beside their runner and stop it, and wait for it, when they end).
 # e.g. scripts/grid_commit.sh config/experiments/table1_paper_300k.yaml \
 #        docs/results/table1_paper_300k docs/results/table1_paper_300k.csv
 set -euo pipefail
@@ -40,5 +40,15 @@ if [[ -z "$every" ]]; then
   commit_once
   exit
 fi
-# A failed commit (a lock held by a manual commit, say) is retried at the next tick.
-while sleep "$((every * 60))"; do (commit_once) || true; done
+# A failed commit (a lock held by a manual commit, say) is retried at the next tick. SIGTERM
+# (the grid script's exit) ends the loop with one last commit, made after the signal, so the
+# grid's final cells are in it; a commit in progress when the signal comes finishes first.
+stop=""
+trap 'stop=1' TERM
+while [[ -z "$stop" ]]; do
+  sleep "$((every * 60))" &
+  wait $! || true
+  kill $! 2>/dev/null || true
+  [[ -n "$stop" ]] || (commit_once) || true
+done
+commit_once

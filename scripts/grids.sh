@@ -19,8 +19,7 @@ palr=config/experiments/successors_30k_palr.yaml
 out=docs/results/successors_30k_palr
 if [[ -n "${COMMIT_EVERY:-}" ]]; then
   bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "$palr" "$out" &
-  trap "kill $! 2>/dev/null || true" EXIT
+  trap "kill $! 2>/dev/null && wait $! || true" EXIT  # its last commit
 fi
 "$copycat" experiment --config "$palr" --out "$out" --no-plot --jobs 2 "$@" ||
   echo "grids: the palr grid ended with exit $?" >&2
-[[ -z "${COMMIT_EVERY:-}" ]] || bash "$here/grid_commit.sh" "$palr" "$out" || true

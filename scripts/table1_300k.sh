@@ -19,7 +19,7 @@ out=docs/results/table1_paper_300k
 files=("$grid" "$out" docs/results/table1_paper_300k.csv)
 if [[ -n "${COMMIT_EVERY:-}" ]]; then
   bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "${files[@]}" &
-  trap "kill $! 2>/dev/null || true" EXIT
+  trap "kill $! 2>/dev/null && wait $! || true" EXIT  # its last commit
 fi
 
 # A stage with a failed cell goes on to the next (the failure is in the cell's directory and
@@ -31,4 +31,3 @@ run --config config/experiments/table1_paper_300k_table4.yaml "$@"
 run --config "$grid" "$@"
 run --config config/experiments/table1_paper_300k_dagger.yaml "$@"
 run --config config/experiments/table1_paper_300k_dagger_humanoid.yaml "$@"
-[[ -z "${COMMIT_EVERY:-}" ]] || bash "$here/grid_commit.sh" "${files[@]}" || true

@@ -820,7 +820,13 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
                  " more time(s) (expert_repeats ", o.expert_repeats, ")"));
       MeasureExpertRepeats(o, source, &experts[robot]);
     }
-    if (!known || repeats_missing) WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
+    if (!known || repeats_missing) {
+      WriteFileAtomic(path, ToJson(experts[robot]) + "\n", "expert reference");
+      // The cells use the reference as the file holds it (ten digits), as every later process,
+      // Slurm task or resumed run reads it: otherwise the cells of the process that measured
+      // it would differ from the others' in the last digits of their normalized return.
+      experts[robot] = ExpertFromJson(ToJson(experts[robot]), path);
+    }
     if (selection.prepare_only) demos.erase(robot);
   }
 

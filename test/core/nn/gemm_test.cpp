@@ -83,7 +83,9 @@ TEST_F(EachKernel, EveryShapeMatchesTheReference) {
 // An A whose columns lie 1024 floats or more apart is copied into panels before the blocks
 // read it (HSCIC's n x n products; A^T B at a batch of 1024). The tails of every block shape
 // against the reference, and the rows the panels hold bit-identical to the same rows of A read
-// in place (from a copy with fewer rows, below the packing stride).
+// in place (from a copy with fewer rows, below the packing stride). The bits are the own
+// kernels' promise: Eigen's product packs nothing of ours, and its cache blocking depends on
+// the sizes (built for AVX-512, its 1031-row and 1000-row products sum in different orders).
 TEST_F(EachKernel, PackedPanelsOfALargeAMatchTheReferenceAndTheUnpackedBits) {
   for (GemmKernel kernel : AvailableGemmKernels()) {
     SetGemmKernel(kernel);
@@ -95,6 +97,7 @@ TEST_F(EachKernel, PackedPanelsOfALargeAMatchTheReferenceAndTheUnpackedBits) {
       CheckShape(m, n, 37);
       if (HasFatalFailure()) return;
     }
+    if (kernel == GemmKernel::kEigen) continue;
     const Mat a = RandomMat(1031, 300, 11), b = RandomMat(300, 13, 12);
     const Mat top = a.topRows(1000);  // lda 1000: read in place
     Mat packed, in_place;

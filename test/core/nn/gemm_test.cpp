@@ -84,8 +84,8 @@ TEST_F(EachKernel, EveryShapeMatchesTheReference) {
 // read it (HSCIC's n x n products; A^T B at a batch of 1024). The tails of every block shape
 // against the reference, and the rows the panels hold bit-identical to the same rows of A read
 // in place (from a copy with fewer rows, below the packing stride). The bits are the own
-// kernels' promise: Eigen's product packs nothing of ours, and its cache blocking depends on
-// the sizes (built for AVX-512, its 1031-row and 1000-row products sum in different orders).
+// kernels' promise: Eigen's product packs nothing of ours and promises no such bits (built for
+// AVX-512, its 1031-row and 1000-row products differed in the last bits).
 TEST_F(EachKernel, PackedPanelsOfALargeAMatchTheReferenceAndTheUnpackedBits) {
   for (GemmKernel kernel : AvailableGemmKernels()) {
     SetGemmKernel(kernel);

@@ -579,6 +579,15 @@ TEST(TfLinks, EveryUrdfLinkResolvesFromWorldAtTheFirstObservation) {
   if (lockstep) {
     ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30)));
   }
+  // A stamp taken before the publisher's first transforms can never resolve (in view.launch
+  // robot_state_publisher may start after the sim's first observation, as above), so now() is
+  // read once every link resolves at its latest data.
+  for (const auto& link : links) {
+    if (link->name == "world") continue;
+    std::string error;
+    ASSERT_TRUE(buffer.canTransform("world", link->name, ros::Time(0), ros::Duration(30), &error))
+        << link->name << " (latest): " << error;
+  }
   for (const auto& link : links) {
     if (link->name == "world") continue;
     std::string error;

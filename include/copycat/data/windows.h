@@ -69,6 +69,16 @@ Windows SelectWindows(const Windows& w, const std::vector<int>& columns);
 // if there are fewer than n_train + n_test windows.
 void SplitWindows(const Windows& all, int n_train, int n_test, uint64_t seed, Windows* train, Windows* test);
 
+// A one-window sample: the shortest episode that yields exactly one training window for a
+// history (MakeWindows' rule), i.e. max(history, 2) steps. DAgger aggregates its data as such
+// samples (il/dagger.h).
+int SampleLength(int history);
+// Each of `windows` (made from `set` for `history`) as a one-window sample: the
+// SampleLength(history) steps of its source episode ending at its step, everything the episode
+// holds at those steps (positions, full state, actions, rewards) copied. MakeWindows of the
+// result gives back `windows`, in the same order.
+DemoSet WindowSamples(const DemoSet& set, const Windows& windows, int history);
+
 // One mean and one std over every element of `sample` columns of x drawn at random (seeded;
 // all columns if x has fewer), written into every row of mean and std (x.rows() x 1).
 void ScalarStatistics(const nn::Mat& x, int sample, uint64_t seed, nn::Mat* mean, nn::Mat* std);

@@ -24,7 +24,29 @@
 #include <string>
 #include <vector>
 
+#include "copycat/common/options.h"
 #include "copycat/data/demonstrations.h"
+
+namespace copycat::experiment {
+
+// What a dagger_<queries> cell's round 0 trains on (docs/methods.md, DAgger):
+//   windows:  exactly the source's offline cell of its learner: the same recording, split,
+//             training windows, normalisation and seed, so round 0 is that cell's training;
+//             the later rounds aggregate onto its training windows (il::InitialAggregate).
+//   episodes: the first whole episodes of the recording that hold the training size, split
+//             and aggregated as whole episodes (the rows measured before 2026-12-20). The two
+//             differ only under a window-split source (`paper`); under `smooth` they coincide.
+enum class DaggerStart { kWindows, kEpisodes };
+
+}  // namespace copycat::experiment
+
+namespace copycat {
+template <>
+struct EnumNames<experiment::DaggerStart> {
+  static constexpr std::pair<experiment::DaggerStart, const char*> kValues[] = {
+      {experiment::DaggerStart::kWindows, "windows"}, {experiment::DaggerStart::kEpisodes, "episodes"}};
+};
+}  // namespace copycat
 
 namespace copycat::experiment {
 
@@ -49,6 +71,7 @@ struct ExperimentOptions {
   // interval resamples them as it resamples BC-OH's seeds; 1 treats the expert's value as exact.
   int expert_repeats = 1;
   std::string dagger_config;   // for dagger_<queries> cells ("": config/online/dagger.yaml)
+  DaggerStart dagger_start = DaggerStart::kWindows;  // their round 0's data
   double claim_timeout = 900;  // s without a heartbeat after which another host's claim is stale
 
   template <typename Self, typename V>
@@ -69,6 +92,7 @@ struct ExperimentOptions {
     v("predictability_epochs", self.predictability_epochs);
     v("expert_repeats", self.expert_repeats);
     v("dagger_config", self.dagger_config);
+    v("dagger_start", self.dagger_start);
     v("claim_timeout", self.claim_timeout);
   }
   void Validate() const;
@@ -164,6 +188,9 @@ struct CellResult {
   // The GEMM kernel of the process that finished the cell (nn/gemm.h): the same seed gives the
   // same bits only on the same kernel. Empty in records from before it was kept.
   std::string gemm_kernel;
+  // dagger_<queries> cells: their round 0's data ("windows" or "episodes", DaggerStart); empty
+  // for the other methods, and in DAgger records from before it was kept (those are "episodes").
+  std::string dagger_start;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -188,6 +215,7 @@ struct CellResult {
     v("predictability_episodes", self.predictability_episodes);
     v("env_episodes", self.env_episodes);
     v("gemm_kernel", self.gemm_kernel);
+    v("dagger_start", self.dagger_start);
   }
 };
 

@@ -1,6 +1,7 @@
 // DAgger (Ross et al. 2011) on the partially observed robot: the learner is any offline
 // method of the trainer (histories included) acting on positions; the expert labels the
-// full state. Round 0 trains on the offline demonstrations; each later round rolls out the
+// full state. Round 0 trains on the offline demonstrations (InitialAggregate: what of them the
+// later rounds keep); each later round rolls out the
 // beta-mixture of expert and learner (per step: the expert acts with probability beta_i),
 // labels every visited state with the expert's action (one query each), aggregates with all
 // earlier data, and retrains the same policy further (warm start). The query budget is
@@ -119,10 +120,27 @@ void Aggregate(data::DemoSet* into, const data::DemoSet& more);
 void RetrainRound(const DaggerOptions& options, const data::DemoSet& aggregated, int round, Policy* policy,
                   const std::string& checkpoint);
 
+// Round 0's training when the caller gives none: the learner's config at initial_iterations
+// (0: its own), seeded and normalised as the options say, split as the learner's config says.
+TrainOptions InitialTrainOptions(const DaggerOptions& options, const std::string& robot);
+
+// The data the later rounds aggregate onto: round 0's training data. Under the window split
+// (the authors' protocol) exactly its training windows, each a one-window sample
+// (data::WindowSamples), so the held-out windows stay out as they do offline; under the
+// trajectory split every demonstration (the held-out episodes too: DAgger keeps all it has).
+data::DemoSet InitialAggregate(const data::DemoSet& demos, const TrainOptions& initial);
+
+using RoundFn = std::function<void(const DaggerRound&, const data::DemoSet&)>;
+
 // The whole loop; writes `<dir>/round<i>.ckpt` and `<dir>/policy.ckpt` (the final one).
-// `on_round` (optional) sees each round and the aggregated data (e.g. to save it).
-std::vector<DaggerRound> RunDagger(
-    const data::DemoSet& demos, Labeller& expert, const DaggerOptions& options, const std::string& dir,
-    const std::function<void(const DaggerRound&, const data::DemoSet&)>& on_round = nullptr);
+// Round 0 is TrainOrResume(demos, initial, <dir>/round0.ckpt): with the options of an offline
+// cell it is that cell's training, bit for bit. `on_round` (optional) sees each round and the
+// aggregated data (e.g. to save it).
+std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, const TrainOptions& initial, Labeller& expert,
+                                   const DaggerOptions& options, const std::string& dir,
+                                   const RoundFn& on_round = nullptr);
+// The same with InitialTrainOptions(options, the demonstrations' robot).
+std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, Labeller& expert, const DaggerOptions& options,
+                                   const std::string& dir, const RoundFn& on_round = nullptr);
 
 }  // namespace copycat::il

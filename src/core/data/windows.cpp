@@ -110,6 +110,34 @@ void SplitWindows(const Windows& all, int n_train, int n_test, uint64_t seed, Wi
   *test = SelectWindows(all, std::vector<int>(order.begin() + n_train, order.begin() + n_train + n_test));
 }
 
+int SampleLength(int history) { return std::max(history, 2); }
+
+DemoSet WindowSamples(const DemoSet& set, const Windows& windows, int history) {
+  const int len = SampleLength(history);
+  DemoSet out;
+  out.env = set.env;
+  out.seed = set.seed;
+  out.expert_checksum = set.expert_checksum;
+  out.expert_path = set.expert_path;
+  out.episodes.reserve(static_cast<size_t>(windows.size()));
+  for (int k = 0; k < windows.size(); ++k) {
+    const int e = windows.episode[static_cast<size_t>(k)], t = windows.step[static_cast<size_t>(k)];
+    COPYCAT_CHECK_ARG(e >= 0 && e < static_cast<int>(set.episodes.size()), "windows: window ", k,
+                      " comes from episode ", e, ", which the set does not have");
+    const Episode& src = set.episodes[static_cast<size_t>(e)];
+    COPYCAT_CHECK_ARG(t >= len - 1 && t < src.length(), "windows: window ", k, " ends at step ", t,
+                      " of episode ", e, "; expected ", len - 1, "..", src.length() - 1);
+    Episode ep;
+    const int from = t - len + 1;
+    ep.positions = src.positions.middleCols(from, len);
+    ep.full = src.full.middleCols(from, len);
+    ep.actions = src.actions.middleCols(from, len);
+    ep.rewards = src.rewards.segment(from, len);
+    out.episodes.push_back(std::move(ep));
+  }
+  return out;
+}
+
 void ScalarStatistics(const nn::Mat& x, int sample, uint64_t seed, nn::Mat* mean, nn::Mat* std) {
   COPYCAT_CHECK_ARG(x.cols() >= 1 && sample >= 1, "scalar statistics: need at least one column");
   std::vector<int> cols = Permutation(static_cast<int>(x.cols()), seed);

@@ -254,9 +254,13 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     d.learner_normalization = source.options.normalization;  // as the source's offline cells
     auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
     ShareDaggerRoundZero(o, c, name, log);
-    // DAgger's rounds aggregate whole episodes, so it starts from the training size of whole
-    // episodes (the first ones of the same recording) under either split.
-    il::RunDagger(data::FirstEpisodes(demos, train_size), *expert_policy, d, c.dir);
+    if (o.dagger_start == DaggerStart::kWindows) {
+      il::TrainOptions t0 = t;  // the learner's offline cell, as the branch below trains it
+      source.Apply(train_size, &t0);
+      il::RunDagger(demos, t0, *expert_policy, d, c.dir);
+    } else {
+      il::RunDagger(data::FirstEpisodes(demos, train_size), *expert_policy, d, c.dir);
+    }
     tr.kept = {c.dir + "/policy.ckpt"};
     tr.final_test_bc = std::nan("");
     tr.seconds = Now() - start;
@@ -280,6 +284,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.test_bc = tr.final_test_bc;
   r.env_episodes = tr.env_episodes;
   r.gemm_kernel = nn::Name(nn::ActiveGemmKernel());
+  if (dagger) r.dagger_start = EnumToString(o.dagger_start);
 
   const eval::AveragedEvaluation av =
       eval::EvaluateAveraged(tr.kept, sim::Protocol::kPaper, o.episodes, o.eval_seed, 1, true);

@@ -58,7 +58,7 @@ Eigen::VectorXd LabelOf(Labeller& expert, const Eigen::VectorXd& full, int nu) {
 // The labelled sample of step k: a short episode of the window's steps (edge-padded at the
 // episode start, as the policy sees it), actions = what was executed before, the label last.
 data::Episode Sample(const std::vector<VisitedStep>& steps, size_t k, int history) {
-  const int len = std::max(history, 2);
+  const int len = data::SampleLength(history);
   data::Episode ep;
   const VisitedStep& v = steps[k];
   ep.positions.resize(v.positions.size(), len);
@@ -183,27 +183,44 @@ void RetrainRound(const DaggerOptions& o, const data::DemoSet& aggregated, int r
   Train(aggregated, t, checkpoint, nullptr, policy);
 }
 
-std::vector<DaggerRound> RunDagger(
-    const data::DemoSet& demos, Labeller& expert, const DaggerOptions& o, const std::string& dir,
-    const std::function<void(const DaggerRound&, const data::DemoSet&)>& on_round) {
+TrainOptions InitialTrainOptions(const DaggerOptions& o, const std::string& robot) {
+  TrainOptions t = ResolveTrainOptions(o.learner, "", robot, o.initial_iterations);
+  t.seed = o.seed;
+  t.normalization = o.learner_normalization;
+  return t;
+}
+
+data::DemoSet InitialAggregate(const data::DemoSet& demos, const TrainOptions& initial) {
+  if (initial.split == data::DataSplit::kTrajectory) return demos;
+  data::Windows train, test;
+  MakeTrainTestWindows(demos, initial, &train, &test);
+  return data::WindowSamples(demos, train, initial.history);
+}
+
+std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, Labeller& expert, const DaggerOptions& o,
+                                   const std::string& dir, const RoundFn& on_round) {
+  COPYCAT_CHECK_ARG(!demos.episodes.empty(), "dagger: no offline demonstrations");
+  return RunDagger(demos, InitialTrainOptions(o, demos.env.robot), expert, o, dir, on_round);
+}
+
+std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, const TrainOptions& t0, Labeller& expert,
+                                   const DaggerOptions& o, const std::string& dir, const RoundFn& on_round) {
   o.Validate();
   COPYCAT_CHECK_ARG(!demos.episodes.empty(), "dagger: no offline demonstrations");
+  COPYCAT_CHECK_ARG(t0.method == o.learner, "dagger: round 0 trains method '", t0.method,
+                    "', the learner is '", o.learner, "'");
   MakeDirs(dir);
-  const std::string robot = demos.env.robot;
   std::vector<DaggerRound> rounds;
 
   // Round 0: the learner on the offline demonstrations (the bulk of the training: continued
   // from its state if an interrupted run left one; the rounds after it are redone).
-  TrainOptions t0 = ResolveTrainOptions(o.learner, "", robot, o.initial_iterations);
-  t0.seed = o.seed;
-  t0.normalization = o.learner_normalization;
   DaggerRound r0;
   r0.checkpoint = dir + "/round0.ckpt";
   TrainOrResume(demos, t0, r0.checkpoint);
-  r0.dataset_transitions = demos.transitions();
-  r0.dataset_windows = CountWindows(demos, t0.history);
+  data::DemoSet aggregated = InitialAggregate(demos, t0);
+  r0.dataset_transitions = aggregated.transitions();
+  r0.dataset_windows = CountWindows(aggregated, t0.history);
   rounds.push_back(r0);
-  data::DemoSet aggregated = demos;
   if (on_round) on_round(r0, aggregated);
   std::unique_ptr<Policy> policy = Policy::Load(r0.checkpoint);
 

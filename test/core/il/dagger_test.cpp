@@ -126,6 +126,15 @@ DaggerOptions SmallDagger(int64_t queries, int rounds, int64_t initial) {
   return o;
 }
 
+bool SameParams(Policy& a, Policy& b) {
+  const auto pa = a.model().Params(), pb = b.model().Params();
+  if (pa.size() != pb.size()) return false;
+  for (size_t i = 0; i < pa.size(); ++i) {
+    if (!(*pa[i].value == *pb[i].value)) return false;
+  }
+  return true;
+}
+
 TEST(Dagger, RoundsSpendTheBudgetAndGrowTheDatasetByIt) {
   ScaledState expert(3);
   const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
@@ -178,9 +187,7 @@ TEST(Dagger, AnInterruptedRoundZeroContinuesFromItsState) {
   DaggerOptions o = SmallDagger(10, 2, 40);
   const std::string base = ::testing::TempDir() + "/copycat_dagger_resume_" + std::to_string(::getpid());
   RunDagger(demos, expert, o, base + "/whole");
-  TrainOptions t0 = ResolveTrainOptions(o.learner, "", "hopper", o.initial_iterations);
-  t0.seed = o.seed;
-  t0.normalization = o.learner_normalization;
+  const TrainOptions t0 = InitialTrainOptions(o, "hopper");
   MakeDirs(base + "/parts");
   struct Stop {};
   EXPECT_THROW(Train(demos, t0, base + "/parts/round0.ckpt",
@@ -191,10 +198,47 @@ TEST(Dagger, AnInterruptedRoundZeroContinuesFromItsState) {
   const std::string id = CheckpointRunId(TrainStatePath(base + "/parts/round0.ckpt"));
   RunDagger(demos, expert, o, base + "/parts");
   EXPECT_EQ(CheckpointRunId(base + "/parts/round0.ckpt"), id);  // continued, not started over
-  auto a = Policy::Load(base + "/whole/policy.ckpt"), b = Policy::Load(base + "/parts/policy.ckpt");
-  const auto pa = a->model().Params(), pb = b->model().Params();
-  ASSERT_EQ(pa.size(), pb.size());
-  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(*pa[i].value == *pb[i].value) << pa[i].name;
+  EXPECT_TRUE(SameParams(*Policy::Load(base + "/whole/policy.ckpt"), *Policy::Load(base + "/parts/policy.ckpt")));
+  std::filesystem::remove_all(base);
+}
+
+// Given an offline cell's options (the authors' window split), round 0 is that cell's training
+// bit for bit, and the rounds after it aggregate onto exactly its training windows (the
+// held-out ones stay out), one sample per window, then one per query.
+TEST(Dagger, RoundZeroUnderTheWindowSplitIsTheOfflineTrainingAndKeepsItsWindows) {
+  ScaledState expert(3);
+  const data::DemoSet demos = data::Record(Hopper(), expert, 600, 5);
+  DaggerOptions o = SmallDagger(12, 2, 30);
+  TrainOptions t0 = InitialTrainOptions(o, "hopper");
+  t0.split = data::DataSplit::kWindow;
+  t0.train_windows = 150;
+  t0.test_windows = 60;
+  t0.normalization = data::InputNorm::kScalar;
+  const std::string base = ::testing::TempDir() + "/copycat_dagger_windows_" + std::to_string(::getpid());
+  MakeDirs(base);
+  Train(demos, t0, base + "/offline.ckpt");
+  data::Windows train, test;
+  MakeTrainTestWindows(demos, t0, &train, &test);
+  ASSERT_EQ(train.size(), 150);
+  std::vector<int64_t> windows;
+  RunDagger(demos, t0, expert, o, base + "/dagger", [&](const DaggerRound& r, const data::DemoSet& agg) {
+    windows.push_back(r.dataset_windows);
+    EXPECT_EQ(CountWindows(agg, t0.history), 150 + r.total_queries) << "round " << r.round;
+    if (r.round == 0) {
+      ASSERT_EQ(agg.episodes.size(), 150u);
+      std::vector<int> every(150);
+      for (int e = 0; e < 150; ++e) every[e] = e;
+      EXPECT_EQ(data::MakeWindows(agg, every, t0.history).obs, train.obs);
+    }
+  });
+  EXPECT_EQ(windows, (std::vector<int64_t>{150, 156, 162}));
+  EXPECT_TRUE(SameParams(*Policy::Load(base + "/offline.ckpt"), *Policy::Load(base + "/dagger/round0.ckpt")));
+  // Under the trajectory split every demonstration is kept, the held-out episodes too.
+  EXPECT_EQ(CountWindows(InitialAggregate(demos, InitialTrainOptions(o, "hopper")), 2), CountWindows(demos, 2));
+  // Round 0 must train the learner.
+  TrainOptions other = t0;
+  other.method = "fca";
+  EXPECT_THROW(RunDagger(demos, other, expert, o, base + "/other"), InvalidArgument);
   std::filesystem::remove_all(base);
 }
 

@@ -760,6 +760,50 @@ TEST(Runner, DaggerCellsOfOneSeedShareRoundZero) {
             run_id(both + "/hopper/dagger_5/seed1/round0.ckpt"));
 }
 
+// Under a window-split source (`paper`), a DAgger cell's round 0 is by default its learner's
+// offline cell: the same windows of the same recording, the same options and seed, hence the
+// same policy bit for bit. dagger_start: episodes trains it on the first whole episodes instead.
+TEST(Runner, DaggerRoundZeroIsTheOfflineCellOfItsLearner) {
+  ExperimentHooks hooks;
+  hooks.demos = [](const std::string&, const std::string&, int64_t, uint64_t) { return Demos(20, 60); };
+  const std::string out = TempDir("dagger_windows");
+  const std::string yaml = out + "/dagger.yaml";
+  std::ofstream(yaml) << "dagger: {learner: bc_oh, rounds: 1, round_iterations: 10}\n";
+  ExperimentOptions o = SmallGrid({"bc_oh", "dagger_5"}, {0});
+  o.source = "paper";
+  o.transitions = {200};  // training windows, of the 20 x 59 the hook's recording holds
+  o.dagger_config = yaml;
+  o.jobs = 1;
+  const ExperimentSummary s = RunExperiment(o, out, hooks);
+  ASSERT_EQ(s.ran, 2);
+  const auto params = [](const std::string& path) {
+    const auto policy = il::Policy::Load(path);
+    std::vector<nn::Mat> p;
+    for (const auto& param : policy->model().Params()) p.push_back(*param.value);
+    return p;
+  };
+  const std::vector<nn::Mat> offline = params(out + "/hopper/bc_oh/seed0/policy.ckpt");
+  EXPECT_EQ(params(out + "/hopper/dagger_5/seed0/round0.ckpt"), offline);
+  const auto dagger_cell = [](const ExperimentSummary& summary) {
+    for (const CellResult& c : summary.cells) {
+      if (c.method == "dagger_5") return c;
+    }
+    return CellResult{};
+  };
+  EXPECT_EQ(dagger_cell(s).dagger_start, "windows");
+  EXPECT_EQ(s.cells[0].method == "bc_oh" ? s.cells[0].dagger_start : s.cells[1].dagger_start, "");
+
+  const std::string whole = TempDir("dagger_episodes");
+  o.methods = {"dagger_5"};
+  o.dagger_start = DaggerStart::kEpisodes;  // 4 of the 20 episodes hold the 200 transitions
+  const ExperimentSummary e = RunExperiment(o, whole, hooks);
+  ASSERT_EQ(e.ran, 1);
+  EXPECT_EQ(dagger_cell(e).dagger_start, "episodes");
+  EXPECT_NE(params(whole + "/hopper/dagger_5/seed0/round0.ckpt"), offline);
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(whole);
+}
+
 // expert_repeats measures the expert's predictability that many times: a grid started with it
 // writes them into the reference, and a reference made with one measurement gets the rest
 // added (its own first) when the grid is prepared again, without touching finished cells.

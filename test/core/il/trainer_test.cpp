@@ -427,6 +427,45 @@ TEST(WindowSplit, DisjointSeededAndExactlySized) {
   EXPECT_EQ(test.size(), 660);
 }
 
+// Each window as its own one-window episode (DAgger's samples): the windows of the samples are
+// the windows given, in their order, with every step's full state and reward carried along.
+TEST(WindowSamples, GiveBackExactlyTheirWindows) {
+  data::DemoSet s = Synthetic(4, 30);
+  for (auto& ep : s.episodes) ep.rewards.setLinSpaced(ep.length(), 0.0, 1.0);
+  for (int history : {1, 2, 3}) {
+    const data::Windows all = data::MakeWindows(s, {0, 1, 2, 3}, history);
+    data::Windows train, test;
+    data::SplitWindows(all, 50, 10, 3, &train, &test);
+    const data::DemoSet samples = data::WindowSamples(s, train, history);
+    ASSERT_EQ(samples.episodes.size(), 50u);
+    std::vector<int> every(50);
+    for (int e = 0; e < 50; ++e) every[e] = e;
+    const data::Windows back = data::MakeWindows(samples, every, history);
+    ASSERT_EQ(back.size(), 50) << "history " << history;
+    EXPECT_EQ(back.obs, train.obs);
+    EXPECT_EQ(back.act, train.act);
+    EXPECT_EQ(back.prev_act, train.prev_act);
+    const int len = data::SampleLength(history);
+    EXPECT_EQ(len, std::max(history, 2));
+    for (int k = 0; k < 50; ++k) {
+      const data::Episode& sample = samples.episodes[k];
+      const data::Episode& src = s.episodes[train.episode[k]];
+      ASSERT_EQ(sample.length(), len);
+      EXPECT_EQ(sample.full, src.full.middleCols(train.step[k] - len + 1, len));
+      EXPECT_EQ(sample.rewards(len - 1), src.rewards(train.step[k]));
+    }
+  }
+  // A window that does not come from the set is refused, naming it.
+  data::Windows w = data::MakeWindows(s, {0}, 2);
+  w.episode[3] = 7;
+  try {
+    data::WindowSamples(s, w, 2);
+    ADD_FAILURE() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("window 3 comes from episode 7"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScalarStatistics, OneMeanAndStdOverEveryElement) {
   nn::Mat x(2, 3);
   x << 1, 2, 3, 5, 6, 7;  // elements 1 2 3 5 6 7: mean 4, variance 28/6

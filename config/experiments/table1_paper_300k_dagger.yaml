@@ -1,7 +1,10 @@
 # The DAgger rows of the paper's Table 1 at 300k (100 and 1000 expert queries) on the `paper`
 # source, into the same directory as config/experiments/table1_paper_300k.yaml; Humanoid's
 # rows (100k and 500k queries, as the paper) are in table1_paper_300k_dagger_humanoid.yaml.
-# DAgger starts from the appendix's size of whole episodes of the same recording.
+# Round 0 is the `paper` source's BC-OH cell (dagger_start: windows, the default): the same
+# random training windows of the 50k recording, options and seed; the rounds aggregate onto
+# those windows. The whole-episode start of the rows measured before 2026-12-20 is
+# table1_paper_300k_dagger_episodes.yaml.
 #   nice -n 19 copycat experiment --config config/experiments/table1_paper_300k_dagger.yaml \
 #       --out docs/results/table1_paper_300k
 experiment:

@@ -6,6 +6,8 @@
 # same learner, seed and demonstrations; the trainer's resume check decides), which makes a
 # cell about a minute; without it each cell trains round 0 itself (300k iterations).
 # Into the same directory as the grid, after its Hopper DAgger cells. Not part of issue 13's bar.
+# Round 0 as the grid's (dagger_start: windows); the whole-episode start's control is
+# table1_paper_300k_dagger_control_episodes.yaml.
 #   nice -n 19 copycat experiment --config config/experiments/table1_paper_300k_dagger_control.yaml \
 #       --out docs/results/table1_paper_300k
 experiment:

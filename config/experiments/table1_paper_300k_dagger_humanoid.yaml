@@ -1,7 +1,8 @@
 # Humanoid's DAgger rows of the paper's Table 1 at 300k: 100k and 500k expert queries (the
 # paper's budgets for Humanoid), on the `paper` source, into the same directory as
 # config/experiments/table1_paper_300k.yaml.
-# DAgger starts from the appendix's size of whole episodes of the same recording.
+# Round 0 is the `paper` source's BC-OH cell (dagger_start: windows, the default); the
+# whole-episode start is table1_paper_300k_dagger_humanoid_episodes.yaml.
 #   nice -n 19 copycat experiment --config config/experiments/table1_paper_300k_dagger_humanoid.yaml \
 #       --out docs/results/table1_paper_300k
 experiment:

@@ -189,7 +189,7 @@ struct CellResult {
   // same bits only on the same kernel. Empty in records from before it was kept.
   std::string gemm_kernel;
   // dagger_<queries> cells: their round 0's data ("windows" or "episodes", DaggerStart); empty
-  // for the other methods, and in DAgger records from before it was kept (those are "episodes").
+  // for the other methods. A DAgger record from before it was kept reads as "episodes".
   std::string dagger_start;
 
   template <typename Self, typename V>

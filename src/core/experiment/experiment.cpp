@@ -63,9 +63,11 @@ class JsonReader {
     const YAML::Node n = node_[key];
     // Keys added after cells were recorded: an older record keeps the default (env_episodes:
     // no environment episodes, which holds for every method before ccil; gemm_kernel: unknown;
-    // an expert reference's action_predictability_equal_repeats: one measurement).
+    // an expert reference's action_predictability_equal_repeats: one measurement; dagger_start:
+    // see CellFromJson).
     if (!n.IsDefined() && (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" ||
-                           std::string(key) == "action_predictability_equal_repeats")) {
+                           std::string(key) == "action_predictability_equal_repeats" ||
+                           std::string(key) == "dagger_start")) {
       return;
     }
     COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
@@ -425,7 +427,10 @@ int64_t ExperimentOptions::TransitionsFor(const std::string& robot) const {
 std::string ToJson(const CellResult& r) { return Json(r); }
 std::string ToJson(const ExpertReference& r) { return Json(r); }
 CellResult CellFromJson(const std::string& text, const std::string& what) {
-  return FromJson<CellResult>(text, what);
+  CellResult r = FromJson<CellResult>(text, what);
+  // Every DAgger cell recorded before dagger_start was kept started from whole episodes.
+  if (r.dagger_start.empty() && IsDagger(r.method, nullptr)) r.dagger_start = EnumToString(DaggerStart::kEpisodes);
+  return r;
 }
 ExpertReference ExpertFromJson(const std::string& text, const std::string& what) {
   return FromJson<ExpertReference>(text, what);

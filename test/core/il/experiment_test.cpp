@@ -268,6 +268,21 @@ TEST(Results, JsonRoundTripKeepsNaNAndRejectsBadRecords) {
   old.erase(kernel, old.find_first_of(",}", kernel + 1) - kernel);
   EXPECT_EQ(CellFromJson(old, "old.json").gemm_kernel, "");
   EXPECT_EQ(CellFromJson(ToJson(r), "new.json").gemm_kernel, "avx2");
+  // Likewise dagger_start: empty for an offline cell, "episodes" for a DAgger cell (the only
+  // start there was).
+  const auto without_start = [](const CellResult& c) {
+    std::string text = ToJson(c);
+    const size_t at = text.find(", \"dagger_start\"");
+    EXPECT_NE(at, std::string::npos) << text;
+    if (at != std::string::npos) text.erase(at, text.find_first_of(",}", at + 1) - at);
+    return text;
+  };
+  EXPECT_EQ(CellFromJson(without_start(r), "old.json").dagger_start, "");
+  CellResult d = r;
+  d.method = "dagger_100";
+  EXPECT_EQ(CellFromJson(without_start(d), "old_dagger.json").dagger_start, "episodes");
+  d.dagger_start = "windows";
+  EXPECT_EQ(CellFromJson(ToJson(d), "new_dagger.json").dagger_start, "windows");
   std::string no_return = ToJson(r);
   const size_t ret = no_return.find("\"return\"");
   no_return.replace(ret, 8, "\"retrn\"");

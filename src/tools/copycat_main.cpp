@@ -1,11 +1,13 @@
 // `copycat`: every job of the package in-process, no roscore (DESIGN §1a).
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "copycat/nn/gemm.h"
 
 namespace {
 
@@ -42,6 +44,10 @@ void PrintUsage(std::FILE* out) {
                "commands:\n");
   for (const auto& c : kCommands) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
   std::fprintf(out, "\nRun `copycat <command> --help` for a command's options.\n");
+  std::fprintf(out,
+               "\nCOPYCAT_GEMM_KERNEL=eigen|avx2|avx512 picks the matrix-product kernel (default: the\n"
+               "best built in). The same seed gives the same bits only on the same kernel; a grid\n"
+               "cell records its own as gemm_kernel.\n");
 }
 
 }  // namespace
@@ -58,6 +64,14 @@ int main(int argc, char** argv) {
   if (name == "--help" || name == "-h" || name == "help") {
     PrintUsage(stdout);
     return 0;
+  }
+  if (const char* kernel = std::getenv("COPYCAT_GEMM_KERNEL"); kernel != nullptr && *kernel != '\0') {
+    try {
+      copycat::nn::SetGemmKernel(copycat::nn::GemmKernelNamed(kernel));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "copycat: COPYCAT_GEMM_KERNEL: %s\n", e.what());
+      return 2;
+    }
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
   for (const auto& c : kCommands) {

@@ -17,6 +17,7 @@
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
 #include "copycat/nn/checkpoint.h"
+#include "copycat/nn/gemm.h"
 
 namespace {
 
@@ -26,9 +27,10 @@ struct CliRun {
   std::string err;
 };
 
-CliRun Copycat(const std::string& args) {
+// `env`: assignments put before the command (e.g. "COPYCAT_GEMM_KERNEL=eigen").
+CliRun Copycat(const std::string& args, const std::string& env = "") {
   const std::string err_path = ::testing::TempDir() + "/cli_test_stderr.txt";
-  const std::string cmd = std::string(COPYCAT_CLI) + " " + args + " 2>" + err_path;
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(COPYCAT_CLI) + " " + args + " 2>" + err_path;
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -287,6 +289,34 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_NE(r.out.find("recorded hopper"), std::string::npos);
   r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 200 --out " + dir + "/p.ckpt");
   ASSERT_EQ(r.code, 0) << r.err;
+  // COPYCAT_GEMM_KERNEL: the default kernel named gives the same bits; another one (if this
+  // build has one) the same training on other roundings; a kernel this build lacks, or an
+  // unknown name, is an error that names it.
+  const auto kernels = copycat::nn::AvailableGemmKernels();
+  const auto params = [](const std::string& path) {
+    const auto policy = copycat::il::Policy::Load(path);
+    std::vector<copycat::nn::Mat> p;
+    for (const auto& param : policy->model().Params()) p.push_back(*param.value);
+    return p;
+  };
+  const std::string best = copycat::nn::Name(kernels.back());
+  r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 200 --out " + dir + "/best.ckpt",
+              "COPYCAT_GEMM_KERNEL=" + best);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(params(dir + "/best.ckpt"), params(dir + "/p.ckpt")) << best;
+  r = Copycat("train --method bc_oh --demos " + dir + "/d.bag --iterations 200 --out " + dir + "/eigen.ckpt",
+              "COPYCAT_GEMM_KERNEL=eigen");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(params(dir + "/eigen.ckpt") == params(dir + "/p.ckpt"), kernels.size() == 1) << best;
+  r = Copycat("envs", "COPYCAT_GEMM_KERNEL=avx1024");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown GEMM kernel 'avx1024'; expected one of: eigen, avx2, avx512"), std::string::npos)
+      << r.err;
+  if (kernels.back() != copycat::nn::GemmKernel::kAvx512) {
+    r = Copycat("envs", "COPYCAT_GEMM_KERNEL=avx512");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("'avx512' is not built into this binary"), std::string::npos) << r.err;
+  }
   r = Copycat("evaluate --policy " + dir + "/p.ckpt --episodes 2 --predictability --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"policy\"", 0), 0u) << r.out;

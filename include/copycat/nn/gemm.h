@@ -13,6 +13,7 @@
 // bits; kernels differ from each other and from Eigen only by rounding.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "copycat/nn/types.h"
@@ -35,6 +36,8 @@ void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch);
 // nn` compares them in one run).
 enum class GemmKernel { kEigen, kAvx2, kAvx512 };
 const char* Name(GemmKernel kernel);
+// The kernel of that Name. Throws copycat::InvalidArgument naming the known ones.
+GemmKernel GemmKernelNamed(const std::string& name);
 std::vector<GemmKernel> AvailableGemmKernels();  // Eigen first, the best last
 GemmKernel ActiveGemmKernel();
 // Process-wide. Throws copycat::InvalidArgument for a kernel not built into this binary.

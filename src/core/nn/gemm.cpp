@@ -279,6 +279,13 @@ const char* Name(GemmKernel kernel) {
   return "?";
 }
 
+GemmKernel GemmKernelNamed(const std::string& name) {
+  for (GemmKernel k : {GemmKernel::kEigen, GemmKernel::kAvx2, GemmKernel::kAvx512}) {
+    if (name == Name(k)) return k;
+  }
+  throw InvalidArgument(StrCat("unknown GEMM kernel '", name, "'; expected one of: eigen, avx2, avx512"));
+}
+
 std::vector<GemmKernel> AvailableGemmKernels() {
   std::vector<GemmKernel> kernels{GemmKernel::kEigen};
 #if COPYCAT_GEMM_AVX2

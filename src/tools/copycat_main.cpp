@@ -46,8 +46,8 @@ void PrintUsage(std::FILE* out) {
   std::fprintf(out, "\nRun `copycat <command> --help` for a command's options.\n");
   std::fprintf(out,
                "\nCOPYCAT_GEMM_KERNEL=eigen|avx2|avx512 picks the matrix-product kernel (default: the\n"
-               "best built in). The same seed gives the same bits only on the same kernel; a grid\n"
-               "cell records its own as gemm_kernel.\n");
+               "best built in). The same seed gives the same bits only on the same kernel (and a\n"
+               "build for the same instruction set); a grid cell records its kernel as gemm_kernel.\n");
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ struct CliRun {
 // `env`: assignments put before the command (e.g. "COPYCAT_GEMM_KERNEL=eigen").
 CliRun Copycat(const std::string& args, const std::string& env = "") {
   const std::string err_path = ::testing::TempDir() + "/cli_test_stderr.txt";
-  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(COPYCAT_CLI) + " " + args + " 2>" + err_path;
+  const std::string cmd =
+      (env.empty() ? "" : env + " ") + std::string(COPYCAT_CLI) + " " + args + " 2>" + err_path;
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -310,7 +311,8 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_EQ(params(dir + "/eigen.ckpt") == params(dir + "/p.ckpt"), kernels.size() == 1) << best;
   r = Copycat("envs", "COPYCAT_GEMM_KERNEL=avx1024");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("unknown GEMM kernel 'avx1024'; expected one of: eigen, avx2, avx512"), std::string::npos)
+  EXPECT_NE(r.err.find("unknown GEMM kernel 'avx1024'; expected one of: eigen, avx2, avx512"),
+            std::string::npos)
       << r.err;
   if (kernels.back() != copycat::nn::GemmKernel::kAvx512) {
     r = Copycat("envs", "COPYCAT_GEMM_KERNEL=avx512");

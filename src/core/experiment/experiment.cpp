@@ -65,9 +65,9 @@ class JsonReader {
     // no environment episodes, which holds for every method before ccil; gemm_kernel: unknown;
     // an expert reference's action_predictability_equal_repeats: one measurement; dagger_start:
     // see CellFromJson).
-    if (!n.IsDefined() && (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" ||
-                           std::string(key) == "action_predictability_equal_repeats" ||
-                           std::string(key) == "dagger_start")) {
+    if (!n.IsDefined() &&
+        (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" ||
+         std::string(key) == "action_predictability_equal_repeats" || std::string(key) == "dagger_start")) {
       return;
     }
     COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
@@ -429,7 +429,8 @@ std::string ToJson(const ExpertReference& r) { return Json(r); }
 CellResult CellFromJson(const std::string& text, const std::string& what) {
   CellResult r = FromJson<CellResult>(text, what);
   // Every DAgger cell recorded before dagger_start was kept started from whole episodes.
-  if (r.dagger_start.empty() && IsDagger(r.method, nullptr)) r.dagger_start = EnumToString(DaggerStart::kEpisodes);
+  if (r.dagger_start.empty() && IsDagger(r.method, nullptr))
+    r.dagger_start = EnumToString(DaggerStart::kEpisodes);
   return r;
 }
 ExpertReference ExpertFromJson(const std::string& text, const std::string& what) {

@@ -198,7 +198,8 @@ TEST(Dagger, AnInterruptedRoundZeroContinuesFromItsState) {
   const std::string id = CheckpointRunId(TrainStatePath(base + "/parts/round0.ckpt"));
   RunDagger(demos, expert, o, base + "/parts");
   EXPECT_EQ(CheckpointRunId(base + "/parts/round0.ckpt"), id);  // continued, not started over
-  EXPECT_TRUE(SameParams(*Policy::Load(base + "/whole/policy.ckpt"), *Policy::Load(base + "/parts/policy.ckpt")));
+  EXPECT_TRUE(
+      SameParams(*Policy::Load(base + "/whole/policy.ckpt"), *Policy::Load(base + "/parts/policy.ckpt")));
   std::filesystem::remove_all(base);
 }
 
@@ -234,7 +235,8 @@ TEST(Dagger, RoundZeroUnderTheWindowSplitIsTheOfflineTrainingAndKeepsItsWindows)
   EXPECT_EQ(windows, (std::vector<int64_t>{150, 156, 162}));
   EXPECT_TRUE(SameParams(*Policy::Load(base + "/offline.ckpt"), *Policy::Load(base + "/dagger/round0.ckpt")));
   // Under the trajectory split every demonstration is kept, the held-out episodes too.
-  EXPECT_EQ(CountWindows(InitialAggregate(demos, InitialTrainOptions(o, "hopper")), 2), CountWindows(demos, 2));
+  EXPECT_EQ(CountWindows(InitialAggregate(demos, InitialTrainOptions(o, "hopper")), 2),
+            CountWindows(demos, 2));
   // Round 0 must train the learner.
   TrainOptions other = t0;
   other.method = "fca";

@@ -253,7 +253,6 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
     d.queries = queries;
     d.seed = t.seed;
     d.initial_iterations = o.iterations;
-    d.learner_normalization = source.options.normalization;  // as the source's offline cells
     auto expert_policy = rl::Expert::Load(source.ExpertPath(c.robot));
     ShareDaggerRoundZero(o, c, name, log);
     if (o.dagger_start == DaggerStart::kWindows) {
@@ -261,6 +260,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
       source.Apply(train_size, &t0);
       il::RunDagger(demos, t0, *expert_policy, d, c.dir);
     } else {
+      d.learner_normalization = source.options.normalization;  // as the source's offline cells
       il::RunDagger(data::FirstEpisodes(demos, train_size), *expert_policy, d, c.dir);
     }
     tr.kept = {c.dir + "/policy.ckpt"};

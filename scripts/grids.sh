@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Every long grid that has not finished, in order of importance, so that one background command
 # keeps both cores busy across sessions: the full Table 1 at 300k (issue 13,
-# scripts/table1_300k.sh), then PALR at its own batch of 1024 (issue 17,
-# config/experiments/successors_30k_palr.yaml). Each is the resumable runner on its own
-# directory, so rerunning this continues where the last run stopped. With
+# scripts/table1_300k.sh), then the methods after FCA at the same 300k schedule in the same
+# directory (issue 17, config/experiments/table1_paper_300k_successors.yaml), then PALR at its
+# own batch of 1024 (config/experiments/successors_30k_palr.yaml). Each is the resumable runner
+# on its directory, so rerunning this continues where the last run stopped. With
 # COMMIT_EVERY=<minutes>, finished cells are committed that often (scripts/grid_commit.sh).
 #   COMMIT_EVERY=30 nohup nice -n 19 bash scripts/grids.sh >> LOG 2>&1 &
 set -euo pipefail
@@ -15,11 +16,24 @@ cd "$COPYCAT_ROOT"
 
 bash "$here/table1_300k.sh" "$@"
 
-palr=config/experiments/successors_30k_palr.yaml
-out=docs/results/successors_30k_palr
-if [[ -n "${COMMIT_EVERY:-}" ]]; then
-  bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "$palr" "$out" &
-  trap "kill $! 2>/dev/null && wait $! || true" EXIT  # its last commit
-fi
-"$copycat" experiment --config "$palr" --out "$out" --no-plot --jobs 2 "$@" ||
-  echo "grids: the palr grid ended with exit $?" >&2
+# grid CONFIG OUT [COPY_CSV_TO]: one resumable grid with its own commit loop.
+loop=""
+stop_loop() {  # the loop's last commit
+  if [[ -n "$loop" ]]; then kill "$loop" 2>/dev/null && wait "$loop" || true; fi
+  loop=""
+}
+trap stop_loop EXIT
+grid() {
+  local config="$1" out="$2"
+  if [[ -n "${COMMIT_EVERY:-}" ]]; then
+    bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "$@" &
+    loop=$!
+  fi
+  "$copycat" experiment --config "$config" --out "$out" --no-plot --jobs 2 "${extra[@]}" ||
+    echo "grids: $config ended with exit $?" >&2
+  stop_loop
+}
+extra=("$@")
+grid config/experiments/table1_paper_300k_successors.yaml docs/results/table1_paper_300k \
+  docs/results/table1_paper_300k.csv
+grid config/experiments/successors_30k_palr.yaml docs/results/successors_30k_palr

@@ -3,7 +3,8 @@
 # keeps both cores busy across sessions: the full Table 1 at 300k (issue 13,
 # scripts/table1_300k.sh), then the methods after FCA at the same 300k schedule in the same
 # directory (issue 17, config/experiments/table1_paper_300k_successors.yaml), then PALR at its
-# own batch of 1024 (config/experiments/successors_30k_palr.yaml). Each is the resumable runner
+# own batch of 1024, at 30k iterations beside the other methods' 30k cells
+# (config/experiments/successors_30k.yaml, whose other cells have finished). Each is the resumable runner
 # on its directory, so rerunning this continues where the last run stopped. With
 # COMMIT_EVERY=<minutes>, finished cells are committed that often (scripts/grid_commit.sh).
 #   COMMIT_EVERY=30 nohup nice -n 19 bash scripts/grids.sh >> LOG 2>&1 &
@@ -36,4 +37,4 @@ grid() {
 extra=("$@")
 grid config/experiments/table1_paper_300k_successors.yaml docs/results/table1_paper_300k \
   docs/results/table1_paper_300k.csv
-grid config/experiments/successors_30k_palr.yaml docs/results/successors_30k_palr
+grid config/experiments/successors_30k.yaml docs/results/successors_30k

@@ -5,8 +5,8 @@
 # seeds and expert references), so the report compares them cell for cell:
 #   nice -n 19 copycat experiment --config config/experiments/table1_paper_300k_successors.yaml \
 #       --out docs/results/table1_paper_300k
-# PALR at its own batch of 1024 costs 10x its 30k-iteration grid here (280 core-hours), so it has
-# its own grid: successors_30k_palr.yaml (30k iterations x 1024 = 1.6x the samples of 300k x 64).
+# PALR at its own batch of 1024 would cost 10x its 30k-iteration cells here (280 core-hours), so
+# it runs at 30k in successors_30k.yaml (30k iterations x 1024 = 1.6x the samples of 300k x 64).
 # Keys: copycat::experiment::ExperimentOptions (include/copycat/experiment/experiment.h).
 experiment:
   source: paper

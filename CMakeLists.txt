@@ -257,7 +257,7 @@ endif()
 
 install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts/expert_study.sh
                  scripts/factor_study.sh scripts/factor_table.py scripts/fuzz.sh scripts/import_cs294_experts.py
-                 scripts/plot_curve.py scripts/plot_trace.py scripts/run.sh
+                 scripts/dagger_labels.py scripts/plot_curve.py scripts/plot_trace.py scripts/run.sh
                  scripts/grid_commit.sh scripts/setup.sh scripts/slurm_local.sh scripts/summarize_tests.py
                  scripts/table1_300k.sh scripts/grids.sh
                  scripts/train_experts.sh

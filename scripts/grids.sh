@@ -7,7 +7,9 @@
 # (config/experiments/successors_30k.yaml, whose other cells have finished). Each is the resumable runner
 # on its directory, so rerunning this continues where the last run stopped. With
 # COMMIT_EVERY=<minutes>, finished cells are committed that often (scripts/grid_commit.sh).
-#   COMMIT_EVERY=30 nohup nice -n 19 bash scripts/grids.sh >> LOG 2>&1 &
+#   COMMIT_EVERY=30 setsid nohup nice -n 19 bash scripts/grids.sh >> LOG 2>&1 < /dev/null &
+# (setsid: its own session, so that closing the shell that started it, or killing that
+# shell's process group, does not stop it; cells resume from their claims if it does stop).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh

@@ -291,7 +291,7 @@ double EstimatedCellSeconds(const std::vector<CellStatus>& status, const std::st
                             const std::string& method);
 // `--status`: the counts, the finished cells per method and robot, the running and failed
 // cells, and an ETA (EstimatedCellSeconds of every unfinished cell) at the number of cells
-// running now.
+// running now, naming the methods with no finished cell, whose cells it can only guess.
 std::string GridStatusText(const std::vector<CellStatus>& status);
 
 // Reads every finished cell (and expert reference) under `out` without running anything, and

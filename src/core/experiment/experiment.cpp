@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
@@ -734,15 +735,29 @@ std::string GridStatusText(const std::vector<CellStatus>& status) {
     text += "ETA: unknown (no cell has finished yet)\n";
   } else if (finished < static_cast<int>(status.size())) {
     double seconds = 0;
+    std::set<std::string> timed, listed;  // methods with a finished cell; those in `untimed`
     for (const auto& s : status) {
-      if (s.state != CellState::kFinished)
-        seconds += EstimatedCellSeconds(status, s.cell.robot, s.cell.method);
+      if (s.state == CellState::kFinished) timed.insert(s.cell.method);
+    }
+    std::string untimed;  // those without, in grid order
+    int untimed_cells = 0;
+    for (const auto& s : status) {
+      if (s.state == CellState::kFinished) continue;
+      seconds += EstimatedCellSeconds(status, s.cell.robot, s.cell.method);
+      if (timed.count(s.cell.method) > 0) continue;
+      ++untimed_cells;
+      if (listed.insert(s.cell.method).second) untimed += (untimed.empty() ? "" : ", ") + s.cell.method;
     }
     const int parallel = std::max(1, running);
     text += Format(
         "ETA: %.1f h for the %zu unfinished cells at %d at once (from the finished cells' times per "
         "robot and method)\n",
         seconds / parallel / 3600, status.size() - finished, parallel);
+    if (untimed_cells > 0) {
+      text +=
+          Format("  a guess for %d of them: no cell of %s has finished, so these count at the mean of all\n",
+                 untimed_cells, untimed.c_str());
+    }
   }
   return text;
 }

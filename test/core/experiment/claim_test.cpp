@@ -205,6 +205,16 @@ TEST(Claim, EstimatesACellFromItsRobotAndMethod) {
   // Unfinished cells, nothing running: walker2d fca 600 s + ant rnn 168 s.
   const std::string text = GridStatusText(status);
   EXPECT_NE(text.find("ETA: 0.2 h for the 2 unfinished cells at 1 at once"), std::string::npos) << text;
+  // bc_oh_rnn has no finished cell anywhere: its estimate is said to be a guess; fca's is not.
+  EXPECT_NE(text.find("a guess for 1 of them: no cell of bc_oh_rnn has finished"), std::string::npos) << text;
+  add("ant", "bc_oh_rnn", CellState::kLeft, 0);
+  add("ant", "keyframe", CellState::kLeft, 0);
+  EXPECT_NE(GridStatusText(status).find("a guess for 3 of them: no cell of bc_oh_rnn, keyframe has finished"),
+            std::string::npos)
+      << GridStatusText(status);
+  add("ant", "bc_oh_rnn", CellState::kFinished, 50);
+  add("ant", "keyframe", CellState::kFinished, 50);
+  EXPECT_EQ(GridStatusText(status).find("a guess"), std::string::npos) << GridStatusText(status);
   // Finished over all, per method and robot; "-" where the grid has no such cell.
   EXPECT_NE(text.find("| finished   | hopper | walker2d | ant |"), std::string::npos) << text;
   EXPECT_NE(text.find("| bc_oh      | 2/2    | 1/1      | -   |"), std::string::npos) << text;

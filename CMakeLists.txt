@@ -259,7 +259,7 @@ install(PROGRAMS scripts/build.sh scripts/env.sh scripts/expert_cards.py scripts
                  scripts/factor_study.sh scripts/factor_table.py scripts/fuzz.sh scripts/import_cs294_experts.py
                  scripts/dagger_labels.py scripts/plot_curve.py scripts/plot_trace.py scripts/run.sh
                  scripts/grid_commit.sh scripts/setup.sh scripts/slurm_local.sh scripts/summarize_tests.py
-                 scripts/table1_300k.sh scripts/grids.sh
+                 scripts/table1_300k.sh scripts/grids.sh scripts/commit_loop.sh
                  scripts/train_experts.sh
                  scripts/test.sh
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

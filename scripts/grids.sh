@@ -19,22 +19,14 @@ cd "$COPYCAT_ROOT"
 
 bash "$here/table1_300k.sh" "$@"
 
+# shellcheck source=commit_loop.sh
+source "$here/commit_loop.sh"
 # grid CONFIG OUT [COPY_CSV_TO]: one resumable grid with its own commit loop.
-loop=""
-stop_loop() {  # the loop's last commit
-  if [[ -n "$loop" ]]; then kill "$loop" 2>/dev/null && wait "$loop" || true; fi
-  loop=""
-}
-trap stop_loop EXIT
 grid() {
-  local config="$1" out="$2"
-  if [[ -n "${COMMIT_EVERY:-}" ]]; then
-    bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "$@" &
-    loop=$!
-  fi
-  "$copycat" experiment --config "$config" --out "$out" --no-plot --jobs 2 "${extra[@]}" ||
-    echo "grids: $config ended with exit $?" >&2
-  stop_loop
+  commits_for "$@"
+  "$copycat" experiment --config "$1" --out "$2" --no-plot --jobs 2 "${extra[@]}" ||
+    echo "grids: $1 ended with exit $?" >&2
+  commits_for
 }
 extra=("$@")
 grid config/experiments/table1_paper_300k_successors.yaml docs/results/table1_paper_300k \

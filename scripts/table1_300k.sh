@@ -21,17 +21,8 @@ out=docs/results/table1_paper_300k
 episodes=docs/results/table1_paper_300k_dagger_episodes
 episodes_config=config/experiments/table1_paper_300k_dagger_episodes.yaml
 
-# With COMMIT_EVERY, one commit loop at a time: the one of the directory the stages write into.
-loop=""
-commits_for() {  # CONFIG OUT [COPY_CSV_TO]; no arguments: stop the current loop (its last commit)
-  if [[ -n "$loop" ]]; then kill "$loop" 2>/dev/null && wait "$loop" || true; fi
-  loop=""
-  if [[ -n "${COMMIT_EVERY:-}" && $# -gt 0 ]]; then
-    bash "$here/grid_commit.sh" --every "$COMMIT_EVERY" "$@" &
-    loop=$!
-  fi
-}
-trap commits_for EXIT
+# shellcheck source=commit_loop.sh
+source "$here/commit_loop.sh"
 commits_for "$grid" "$out" docs/results/table1_paper_300k.csv
 
 # A stage with a failed cell goes on to the next (the failure is in the cell's directory and

@@ -23,6 +23,10 @@ struct TrainOptions {
   int history = 2;
   int64_t iterations = 300000;
   int batch = 64;
+  // Every batch is drawn with replacement from the training windows. false: a batch larger
+  // than the training set is refused (record more demonstrations); true: it is drawn all the
+  // same (PALR's batch of 1024 on the paper's 1k training windows of HalfCheetah and Reacher).
+  bool allow_batch_over_data = false;
   std::vector<int64_t> lr_milestones;  // empty: three decays, at 1/3, 2/3 and the end
   double lr_gamma = 0.1;
   double test_fraction = 0.2;
@@ -48,6 +52,7 @@ struct TrainOptions {
     v("history", self.history);
     v("iterations", self.iterations);
     v("batch", self.batch);
+    v("allow_batch_over_data", self.allow_batch_over_data);
     v("lr_milestones", self.lr_milestones);
     v("lr_gamma", self.lr_gamma);
     v("test_fraction", self.test_fraction);

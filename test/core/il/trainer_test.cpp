@@ -138,6 +138,37 @@ TEST(Train, ANonFiniteLossStopsTrainingAndNamesTheIteration) {
   EXPECT_FALSE(std::ifstream(out).good());  // no NaN policy written
 }
 
+TEST(Train, ABatchLargerThanTheTrainingSetOnlyWhenAllowed) {
+  const data::DemoSet s = Synthetic(2, 12);  // 2 x 11 windows (t = 1..11)
+  TrainOptions o;
+  o.method = "bc_oh";
+  o.model.width = 16;
+  o.model.embedding = 4;
+  o.iterations = 20;
+  o.batch = 32;
+  o.test_fraction = 0;
+  o.report_every = 10;
+  o.keep_from = 20;
+  const std::string out = ::testing::TempDir() + "/batch_over_data_" + std::to_string(::getpid()) + ".ckpt";
+  std::remove(out.c_str());
+  try {
+    Train(s, o, out);
+    FAIL() << "a batch of 32 trained on 22 windows";
+  } catch (const InvalidArgument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("only 22 training windows for a batch of 32"), std::string::npos) << what;
+    EXPECT_NE(what.find("allow_batch_over_data"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(std::ifstream(out).good());
+  o.allow_batch_over_data = true;
+  const TrainResult r = Train(s, o, out);
+  EXPECT_EQ(r.train_windows, 22);
+  EXPECT_TRUE(std::ifstream(out).good());
+  // The option is kept with the run's options, so a resumed run must set it the same way.
+  EXPECT_TRUE(YAML::Load(nn::Checkpoint::Load(out).metadata)["extra"]["train"]["allow_batch_over_data"].as<bool>());
+  std::remove(out.c_str());
+}
+
 TEST(Train, OneRunPerOutputAndTheOutputCheckedFirst) {
   const data::DemoSet s = Synthetic(4, 30);
   TrainOptions o;

@@ -268,10 +268,11 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   if (options.method == "ccil") CheckCcilRobot(demos.env.robot, options.ccil);  // before hours of training
   data::Windows train, test;
   MakeTrainTestWindows(demos, options, &train, &test);
-  COPYCAT_CHECK_ARG(options.allow_batch_over_data || train.size() >= options.batch, "train: only ", train.size(),
-                    " training windows for a batch of ", options.batch,
-                    " (record more demonstrations, or set train.allow_batch_over_data: batches are drawn with "
-                    "replacement)");
+  COPYCAT_CHECK_ARG(
+      options.allow_batch_over_data || train.size() >= options.batch, "train: only ", train.size(),
+      " training windows for a batch of ", options.batch,
+      " (record more demonstrations, or set train.allow_batch_over_data: batches are drawn with "
+      "replacement)");
   PolicyInfo info;
   info.method = options.method;
   info.robot = demos.env.robot;

@@ -165,7 +165,8 @@ TEST(Train, ABatchLargerThanTheTrainingSetOnlyWhenAllowed) {
   EXPECT_EQ(r.train_windows, 22);
   EXPECT_TRUE(std::ifstream(out).good());
   // The option is kept with the run's options, so a resumed run must set it the same way.
-  EXPECT_TRUE(YAML::Load(nn::Checkpoint::Load(out).metadata)["extra"]["train"]["allow_batch_over_data"].as<bool>());
+  EXPECT_TRUE(
+      YAML::Load(nn::Checkpoint::Load(out).metadata)["extra"]["train"]["allow_batch_over_data"].as<bool>());
   std::remove(out.c_str());
 }
 

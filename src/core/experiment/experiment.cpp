@@ -29,6 +29,7 @@
 #include "copycat/eval/probe.h"
 #include "copycat/experiment/claim.h"
 #include "copycat/experiment/source.h"
+#include "copycat/il/ccil.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/nn/gemm.h"
@@ -186,6 +187,21 @@ CellConfig ResolveCellConfig(const ExperimentOptions& o, const std::string& meth
       o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
   c.train = il::ResolveTrainOptions(c.dagger.learner, "", robot, o.iterations);
   return c;
+}
+
+// What the trainer refuses only as a cell starts, refused for the whole grid before any
+// demonstrations are recorded: CCIL on a robot it does not run on, and, under the window split
+// (where the size of the training set is known now), a batch larger than the training windows.
+void CheckCellConfig(const ExperimentOptions& o, const DemoSource& source, const std::string& method,
+                     const std::string& robot, const CellConfig& c) {
+  il::TrainOptions t = c.train;
+  source.Apply(o.TransitionsFor(robot), &t);
+  if (t.method == "ccil") il::CheckCcilRobot(robot, t.ccil);
+  COPYCAT_CHECK_ARG(
+      t.split != data::DataSplit::kWindow || t.allow_batch_over_data || t.batch <= t.train_windows,
+      "experiment: ", method, " on ", robot, ": a batch of ", t.batch, " from ", t.train_windows,
+      " training windows; set train.allow_batch_over_data in config/methods/", t.method,
+      ".yaml (batches are drawn with replacement) or give ", robot, " more (experiment.transitions)");
 }
 
 using LogFn = std::function<void(const std::string&)>;
@@ -807,7 +823,10 @@ ExperimentSummary RunExperiment(const ExperimentOptions& o, const std::string& o
   std::map<std::string, CellConfig> configs;
   for (const GridCell& c : todo) {
     const std::string key = c.method + "/" + c.robot;
-    if (configs.count(key) == 0) configs[key] = ResolveCellConfig(o, c.method, c.robot);
+    if (configs.count(key) == 0) {
+      configs[key] = ResolveCellConfig(o, c.method, c.robot);
+      CheckCellConfig(o, source, c.method, c.robot, configs[key]);
+    }
   }
 
   // Per robot: the demonstrations (shared read-only by its cells) and the expert reference,

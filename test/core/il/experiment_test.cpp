@@ -892,5 +892,34 @@ TEST(Runner, ReadsItsConfigurationsOnceBeforeTheDemonstrations) {
   EXPECT_EQ(demo_calls, 1);
 }
 
+// A cell the trainer would refuse as it starts fails the grid before any demonstrations
+// are recorded: a batch larger than the window split's training set, CCIL on Ant.
+TEST(Runner, RefusesAnUntrainableCellBeforeTheDemonstrations) {
+  const std::string out = TempDir("untrainable");
+  ExperimentOptions o = SmallGrid({"bc_oh"}, {0});
+  o.source = "paper";    // the window split: the training set is experiment.transitions windows
+  o.transitions = {32};  // fewer than bc_oh's batch of 64
+  int demo_calls = 0;
+  ExperimentHooks hooks;
+  hooks.demos = [&](const std::string&, const std::string&, int64_t, uint64_t) {
+    ++demo_calls;
+    return Demos(4, 60);
+  };
+  auto refused = [&](const std::string& part) {
+    try {
+      RunExperiment(o, out, hooks);
+      ADD_FAILURE() << "the grid ran; expected it to be refused with '" << part << "'";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  refused("bc_oh on hopper: a batch of 64 from 32 training windows");
+  o.robots = {"ant"};
+  o.methods = {"ccil"};
+  o.transitions = {};
+  refused("ccil: not run on ant");
+  EXPECT_EQ(demo_calls, 0);
+}
+
 }  // namespace
 }  // namespace copycat::experiment

@@ -117,15 +117,25 @@ TEST_P(EveryMethod, OverfitsATinyDataset) {
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethod, ::testing::ValuesIn(MethodNames()));
 
+// A small network (16 wide, 4-d embedding) on batches of 16: `iterations`, a report every
+// `report_every`, checkpoints kept from `keep_from`.
+TrainOptions SmallOptions(const std::string& method, int64_t iterations, int64_t report_every,
+                          int64_t keep_from) {
+  TrainOptions o;
+  o.method = method;
+  o.model.width = 16;
+  o.model.embedding = 4;
+  o.batch = 16;
+  o.iterations = iterations;
+  o.report_every = report_every;
+  o.keep_from = keep_from;
+  return o;
+}
+
 TEST(Train, ANonFiniteLossStopsTrainingAndNamesTheIteration) {
   data::DemoSet s = Synthetic(4, 12);
   s.episodes[1].actions(0, 5) = std::nan("");
-  TrainOptions o;
-  o.method = "bc_oh";
-  o.model.width = 16;
-  o.model.embedding = 4;
-  o.iterations = 200;
-  o.batch = 16;
+  TrainOptions o = SmallOptions("bc_oh", 200, 5000, 280000);
   o.test_fraction = 0;
   const std::string out = ::testing::TempDir() + "/nan_train.ckpt";
   std::remove(out.c_str());
@@ -140,15 +150,9 @@ TEST(Train, ANonFiniteLossStopsTrainingAndNamesTheIteration) {
 
 TEST(Train, ABatchLargerThanTheTrainingSetOnlyWhenAllowed) {
   const data::DemoSet s = Synthetic(2, 12);  // 2 x 11 windows (t = 1..11)
-  TrainOptions o;
-  o.method = "bc_oh";
-  o.model.width = 16;
-  o.model.embedding = 4;
-  o.iterations = 20;
+  TrainOptions o = SmallOptions("bc_oh", 20, 10, 20);
   o.batch = 32;
   o.test_fraction = 0;
-  o.report_every = 10;
-  o.keep_from = 20;
   const std::string out = ::testing::TempDir() + "/batch_over_data_" + std::to_string(::getpid()) + ".ckpt";
   std::remove(out.c_str());
   try {
@@ -172,14 +176,7 @@ TEST(Train, ABatchLargerThanTheTrainingSetOnlyWhenAllowed) {
 
 TEST(Train, OneRunPerOutputAndTheOutputCheckedFirst) {
   const data::DemoSet s = Synthetic(4, 30);
-  TrainOptions o;
-  o.method = "bc_oh";
-  o.model.width = 16;
-  o.model.embedding = 4;
-  o.batch = 16;
-  o.iterations = 300;
-  o.report_every = 20;
-  o.keep_from = 200;
+  TrainOptions o = SmallOptions("bc_oh", 300, 20, 200);
   const std::string dir = ::testing::TempDir() + "/one_run_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   const std::string out = dir + "/p.ckpt";
@@ -236,17 +233,7 @@ std::string StateWithoutTime(const std::string& path) {
 }
 
 // 200 small iterations, a report every 20, checkpoints kept from 120.
-TrainOptions ResumeOptions(const std::string& method) {
-  TrainOptions o;
-  o.method = method;
-  o.model.width = 16;
-  o.model.embedding = 4;
-  o.batch = 16;
-  o.iterations = 200;
-  o.report_every = 20;
-  o.keep_from = 120;
-  return o;
-}
+TrainOptions ResumeOptions(const std::string& method) { return SmallOptions(method, 200, 20, 120); }
 
 // Interrupted at N/2 and resumed, a run ends where the uninterrupted one ends, bit for bit:
 // every method, the two-stage one across its stage boundary included.
@@ -513,14 +500,7 @@ TEST(ScalarStatistics, OneMeanAndStdOverEveryElement) {
 TEST(TwoStage, StageOneThenIbFOnTheStageOneEncoder) {
   const data::DemoSet s = Synthetic(4, 40);
   for (const std::string method : {"fca", "fca_frozen_encoder"}) {
-    TrainOptions o;
-    o.method = method;
-    o.model.width = 16;
-    o.model.embedding = 4;
-    o.iterations = 400;
-    o.batch = 16;
-    o.report_every = 100;
-    o.keep_from = 100;
+    const TrainOptions o = SmallOptions(method, 400, 100, 100);
     const std::string out = ::testing::TempDir() + "/two_stage_" + method + ".ckpt";
     const TrainResult r = Train(s, o, out);
     ASSERT_EQ(r.kept.size(), 4u);  // 100, 200, 300, final

@@ -68,6 +68,9 @@ struct TrainOptions {
     v("ccil", self.ccil);
   }
   void Validate() const;
+  // InvalidArgument("<what>: only N training windows for a batch of B ...") unless the batch
+  // fits in `training_windows` or allow_batch_over_data is set.
+  void CheckBatchFits(int64_t training_windows, const std::string& what) const;
 };
 
 struct TrainProgress {

@@ -197,11 +197,8 @@ void CheckCellConfig(const ExperimentOptions& o, const DemoSource& source, const
   il::TrainOptions t = c.train;
   source.Apply(o.TransitionsFor(robot), &t);
   if (t.method == "ccil") il::CheckCcilRobot(robot, t.ccil);
-  COPYCAT_CHECK_ARG(
-      t.split != data::DataSplit::kWindow || t.allow_batch_over_data || t.batch <= t.train_windows,
-      "experiment: ", method, " on ", robot, ": a batch of ", t.batch, " from ", t.train_windows,
-      " training windows; set train.allow_batch_over_data in config/methods/", t.method,
-      ".yaml (batches are drawn with replacement) or give ", robot, " more (experiment.transitions)");
+  if (t.split == data::DataSplit::kWindow)
+    t.CheckBatchFits(t.train_windows, StrCat("experiment: ", method, " on ", robot));
 }
 
 using LogFn = std::function<void(const std::string&)>;

@@ -111,6 +111,13 @@ TrainOptions ResolveTrainOptions(const std::string& method, const std::string& c
   return o;
 }
 
+void TrainOptions::CheckBatchFits(int64_t training_windows, const std::string& what) const {
+  COPYCAT_CHECK_ARG(allow_batch_over_data || training_windows >= batch, what, ": only ", training_windows,
+                    " training windows for a batch of ", batch,
+                    " (record more demonstrations, or set train.allow_batch_over_data: batches are drawn "
+                    "with replacement)");
+}
+
 void TrainOptions::Validate() const {
   FcaOptions probe = model;
   ApplyMethod(method, &probe);
@@ -268,11 +275,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   if (options.method == "ccil") CheckCcilRobot(demos.env.robot, options.ccil);  // before hours of training
   data::Windows train, test;
   MakeTrainTestWindows(demos, options, &train, &test);
-  COPYCAT_CHECK_ARG(
-      options.allow_batch_over_data || train.size() >= options.batch, "train: only ", train.size(),
-      " training windows for a batch of ", options.batch,
-      " (record more demonstrations, or set train.allow_batch_over_data: batches are drawn with "
-      "replacement)");
+  options.CheckBatchFits(train.size(), "train");
   PolicyInfo info;
   info.method = options.method;
   info.robot = demos.env.robot;

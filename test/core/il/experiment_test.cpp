@@ -913,7 +913,7 @@ TEST(Runner, RefusesAnUntrainableCellBeforeTheDemonstrations) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
-  refused("bc_oh on hopper: a batch of 64 from 32 training windows");
+  refused("bc_oh on hopper: only 32 training windows for a batch of 64");
   o.robots = {"ant"};
   o.methods = {"ccil"};
   o.transitions = {};

@@ -2,7 +2,12 @@
 # Rebuilds a grid's tables and plots from its finished cells and commits the small result files
 # (result.json, expert.json, results.*, claims.csv, curves; checkpoints and bags are ignored
 # by git), so that the next machine resumes from the repository.
-#   scripts/grid_commit.sh [--every MINUTES] CONFIG OUT [COPY_CSV_TO]
+#   scripts/grid_commit.sh [--every MINUTES | --carry] CONFIG OUT [COPY_CSV_TO]
+# --carry (once, at a session's end) also commits the training state (*.state.ckpt, a few MB)
+# of every cell that has not finished, so that a cell of hours resumes on the next machine
+# instead of starting over (il::TrainOrResume accepts a state whose options, demonstration
+# seed and expert match). Those states are otherwise left out: the commits of a running grid
+# never take a newer one, and a carried state leaves git when its cell finishes.
 # With --every it commits that often, and once more when it gets SIGTERM (the grid scripts
 # start it in the background beside their runner and stop it, and wait for it, when they end).
 # e.g. scripts/grid_commit.sh config/experiments/table1_paper_300k.yaml \
@@ -11,8 +16,11 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
-every=""
-if [[ "${1:-}" == "--every" ]]; then
+every="" carry=""
+if [[ "${1:-}" == "--carry" ]]; then
+  carry=1
+  shift
+elif [[ "${1:-}" == "--every" ]]; then
   [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || { echo "grid_commit: --every needs whole minutes >= 1, got '${2:-}'" >&2; exit 2; }
   every="$2"
   shift 2
@@ -25,7 +33,16 @@ commit_once() {
   nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/null  # tables and plots
   [[ -z "$copy" ]] || cp "$out/results.csv" "$copy"
   cd "$COPYCAT_ROOT"
-  git add "$out" ${copy:+"$copy"}
+  git add -- "$out" ":(exclude,glob)$out/**/*.state.ckpt" ${copy:+"$copy"}
+  local state
+  while IFS= read -r state; do  # a carried state whose cell finished (or that is gone)
+    [[ -f "$state" && ! -f "$(dirname "$state")/result.json" ]] || git rm -q --cached -- "$state"
+  done < <(git ls-files -- "$out" | grep '\.state\.ckpt$' || true)
+  if [[ -n "$carry" ]]; then
+    while IFS= read -r state; do
+      [[ -f "$(dirname "$state")/result.json" ]] || git add -f -- "$state"
+    done < <(find "$out" -name '*.state.ckpt' | sort)
+  fi
   local finished=$(($(wc -l <"$out/results.csv") - 1))
   if git diff --cached --quiet -- "$out" ${copy:+"$copy"}; then
     echo "grid_commit: nothing new in $out ($finished cells finished)"

@@ -214,20 +214,32 @@ Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
 // output), y and z 3 x 1024 (Hopper's actions, a_{t-1} correlated with a_t), as
 // torch_peer.py --mode hscic builds them. Evaluations per second. `keep_buffers`: one
 // nn::HscicWorkspace for every call, as the trainer keeps it; else every call allocates its
-// n x n matrices afresh.
-constexpr int kHscicBatch = 1024;
-double OursHscicPerSecond(bool double_precision, bool keep_buffers, double seconds) {
+// n x n matrices afresh. `from` > 0: the batch drawn with replacement from that many samples,
+// as PALR's 1024 from HalfCheetah's and Reacher's 1000 training windows (about 645 distinct),
+// with the repeats merged or not (nn::HscicOptions::merge_repeats).
+constexpr int kHscicBatch = 1024, kHscicFrom = 1000;
+double OursHscicPerSecond(bool double_precision, bool keep_buffers, double seconds, int from = 0,
+                          bool merge = true) {
   Rng rng(7);
-  Mat x(100, kHscicBatch), y(kAct, kHscicBatch), z(kAct, kHscicBatch), grad;
-  for (int j = 0; j < kHscicBatch; ++j) {
+  const int distinct = from > 0 ? from : kHscicBatch;
+  Mat xd(100, distinct), yd(kAct, distinct), zd(kAct, distinct), grad;
+  for (int j = 0; j < distinct; ++j) {
     for (int i = 0; i < kAct; ++i) {
-      z(i, j) = static_cast<float>(rng.Normal());
-      y(i, j) = static_cast<float>(0.8 * z(i, j) + 0.6 * rng.Normal());
+      zd(i, j) = static_cast<float>(rng.Normal());
+      yd(i, j) = static_cast<float>(0.8 * zd(i, j) + 0.6 * rng.Normal());
     }
-    for (int i = 0; i < x.rows(); ++i) x(i, j) = static_cast<float>(0.1 * rng.Normal());
+    for (int i = 0; i < xd.rows(); ++i) xd(i, j) = static_cast<float>(0.1 * rng.Normal());
+  }
+  Mat x(100, kHscicBatch), y(kAct, kHscicBatch), z(kAct, kHscicBatch);
+  for (int j = 0; j < kHscicBatch; ++j) {
+    const int k = from > 0 ? static_cast<int>(rng.Below(static_cast<uint64_t>(from))) : j;
+    x.col(j) = xd.col(k);
+    y.col(j) = yd.col(k);
+    z.col(j) = zd.col(k);
   }
   nn::HscicOptions o;
   o.double_precision = double_precision;
+  o.merge_repeats = merge;
   nn::HscicWorkspace kept;
   nn::HscicWorkspace* workspace = keep_buffers ? &kept : nullptr;
   nn::Hscic(x, y, z, o, &grad, 1.0, workspace);
@@ -274,26 +286,31 @@ struct TorchConfig {
 Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
   const std::string extra =
       "--batch " + std::to_string(kHscicBatch) + " --emb 100 --act " + std::to_string(kAct);
-  std::vector<double> ours[2], fresh[2], peer[2];  // [0] float32, [1] float64
+  std::vector<double> ours[2], fresh[2], peer[2], merged[2], unmerged[2];  // [0] float32, [1] float64
   for (int r = 0; r < o.repeats; ++r) {
     log << "bench nn: HSCIC at n = " << kHscicBatch << ", repeat " << r + 1 << "/" << o.repeats << " ..."
         << std::endl;
     for (int d = 0; d < 2; ++d) {
       ours[d].push_back(OursHscicPerSecond(d == 1, true, o.seconds));
       fresh[d].push_back(OursHscicPerSecond(d == 1, false, o.seconds));
+      merged[d].push_back(OursHscicPerSecond(d == 1, true, o.seconds, kHscicFrom, true));
+      unmerged[d].push_back(OursHscicPerSecond(d == 1, true, o.seconds, kHscicFrom, false));
       if (o.torch)
         peer[d].push_back(TorchRun("hscic", 1, false, o.seconds, "evals_per_s", nullptr,
                                    extra + (d == 1 ? " --dtype float64" : " --dtype float32")));
     }
   }
   Table t({"precision", "ours eval+grad/s", "ours, buffers allocated per call", "kept vs per call",
-           "PyTorch eval+grad/s (autograd, 1 thread)", "ours vs PyTorch"});
+           "PyTorch eval+grad/s (autograd, 1 thread)", "ours vs PyTorch",
+           Format("%d from %d: repeats merged", kHscicBatch, kHscicFrom), "not merged", "merged vs not"});
+  const auto range = [](const std::vector<double>& v) {
+    return Format("%.2f [%.2f..%.2f]", Median(v), Min(v), Max(v));
+  };
   for (int d = 0; d < 2; ++d) {
     const double a = Median(ours[d]), b = o.torch ? Median(peer[d]) : 0, c = Median(fresh[d]);
-    t.AddRow({d == 1 ? "float64" : "float32", Format("%.2f [%.2f..%.2f]", a, Min(ours[d]), Max(ours[d])),
-              Format("%.2f [%.2f..%.2f]", c, Min(fresh[d]), Max(fresh[d])), Format("%.2f", a / c),
-              o.torch ? Format("%.2f [%.2f..%.2f]", b, Min(peer[d]), Max(peer[d])) : "-",
-              o.torch ? Format("%.2f", a / b) : "-"});
+    t.AddRow({d == 1 ? "float64" : "float32", range(ours[d]), range(fresh[d]), Format("%.2f", a / c),
+              o.torch ? range(peer[d]) : "-", o.torch ? Format("%.2f", a / b) : "-", range(merged[d]),
+              range(unmerged[d]), Format("%.2f", Median(merged[d]) / Median(unmerged[d]))});
     if (d == 0) *speedup = o.torch ? a / b : 0;
   }
   return t;

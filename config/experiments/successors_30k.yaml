@@ -4,8 +4,9 @@
 # source, at 30k iterations (run before the 300k Table-1 grid had finished; every method's
 # schedule scales with it; the same methods at 300k: table1_paper_300k_successors.yaml).
 # palr_b64 is PALR at this protocol's batch of 64. `palr` keeps PALR's own batch of 1024, which
-# costs about 0.17 s per iteration here (the n^3 HSCIC estimate in float32), 1.4 h per cell and
-# 28 core-hours for its 20 (30k x 1024 is 1.6x the samples of the 300k x 64 of the other
+# cost about 0.17 s per iteration on 2026-12-18's VM (the n^3 HSCIC estimate in float32), 1.4 h
+# per cell and 28 core-hours for its 20; on HalfCheetah's and Reacher's batches the repeats are
+# computed once, 2.4x faster (docs/performance.md) (30k x 1024 is 1.6x the samples of the 300k x 64 of the other
 # methods' Table-1 schedule; on HalfCheetah's and Reacher's 1k training windows its batches
 # of 1024 are drawn from 1000, config/methods/palr.yaml); its cells run last (scripts/grids.sh). Into
 # docs/results/successors_30k/ (result files committed, checkpoints and bags ignored):

@@ -10,7 +10,8 @@ train:
   iterations: 300000
   batch: 1024
   # HalfCheetah and Reacher have the FCA paper's 1k training windows, fewer than this batch:
-  # there a batch of 1024 is drawn from 1000 (with replacement, as every batch here).
+  # there a batch of 1024 is drawn from 1000 (with replacement, as every batch here; the penalty
+# computes the about 380 repeats once, nn::HscicOptions::merge_repeats).
   allow_batch_over_data: true
   test_fraction: 0.2
   report_every: 5000

@@ -9,7 +9,8 @@
 // b_i = w_i' Ky w_i, then dL/dx_j = sum_k (G_jk + G_kj)(-2 / sigma2)(x_j - x_k) Kx_jk.
 // One n x n Cholesky factorisation, W from its inverse (W = I - lambda n (Kz + lambda n I)^{-1},
 // symmetric), and three n^3 products: in double precision by default, or in single precision
-// (PALR's code runs it in PyTorch's float32), about twice as fast.
+// (PALR's code runs it in PyTorch's float32), about twice as fast. With m distinct samples
+// among the n, the same on m x m matrices.
 #pragma once
 
 #include <memory>
@@ -22,10 +23,15 @@ struct HscicOptions {
   double sigma2 = 1.0;           // kernel width, the same for X, Y and Z
   double lambda = 1e-5;          // ridge of the conditional mean embedding
   bool double_precision = true;  // false: every step in float32
+  // Repeated samples (equal columns in x, y and z, as a batch drawn with replacement has)
+  // computed once with their counts: the same estimate and gradient on m x m matrices for m
+  // distinct samples (hscic.cpp). false: on the n x n matrices, as written above.
+  bool merge_repeats = true;
 };
 
-// The estimate's n x n matrices (thirteen of them: 52 MB in float32 at PALR's n = 1024), kept
-// from one call to the next so that a training loop allocates them once. A copy starts empty.
+// The estimate's n x n matrices (fourteen of them: 56 MB in float32 at PALR's n = 1024), kept
+// from one call to the next so that a training loop allocates them once (with repeats they are
+// m x m, and a batch with another count of distinct samples resizes them). A copy starts empty.
 class HscicWorkspace {
  public:
   HscicWorkspace();

@@ -173,6 +173,64 @@ TEST(Palr, HscicMatchesTheDefinitionTermByTerm) {
   }
 }
 
+// A batch drawn with replacement repeats samples. Merged (the default), they are computed once
+// with their counts: the same value as the definition on the whole batch, the same gradient
+// as without merging, and equal gradients for the repeats of a sample. A batch without repeats
+// takes the unmerged steps exactly.
+TEST(Palr, RepeatedSamplesAreMergedWithoutChangingTheEstimate) {
+  Rng rng(12);
+  const int distinct = 7;
+  nn::Mat xd(3, distinct), yd(2, distinct), zd(2, distinct);
+  for (auto* m : {&xd, &yd, &zd})
+    for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+  // Sample 2 three times, 0, 4 and 6 twice, 1, 3 and 5 once; repeats apart and side by side.
+  const std::vector<int> pick = {2, 0, 4, 2, 1, 6, 6, 3, 0, 5, 4, 2};
+  const int n = static_cast<int>(pick.size());
+  nn::Mat x(3, n), y(2, n), z(2, n);
+  for (int j = 0; j < n; ++j) {
+    x.col(j) = xd.col(pick[j]);
+    y.col(j) = yd.col(pick[j]);
+    z.col(j) = zd.col(pick[j]);
+  }
+  for (bool double_precision : {true, false}) {
+    for (double lambda : {1e-5, 1e-2}) {
+      nn::HscicOptions merged, whole;
+      merged.lambda = whole.lambda = lambda;
+      merged.double_precision = whole.double_precision = double_precision;
+      whole.merge_repeats = false;
+      nn::Mat gm, gw;
+      const double vm = nn::Hscic(x, y, z, merged, &gm, 2.0), vw = nn::Hscic(x, y, z, whole, &gw, 2.0);
+      const double naive = NaiveHscic(x.cast<double>(), y.cast<double>(), z.cast<double>(), 1.0, lambda);
+      const double tol = double_precision ? 1e-7 : 1e-3;
+      EXPECT_NEAR(vm, naive, 1e-9 + tol * std::abs(naive)) << "lambda " << lambda;
+      EXPECT_NEAR(vw, naive, 1e-9 + tol * std::abs(naive)) << "lambda " << lambda;
+      ASSERT_EQ(gm.rows(), 3);
+      ASSERT_EQ(gm.cols(), n);
+      EXPECT_GT(gw.norm(), 0);
+      EXPECT_LT((gm - gw).norm(), tol * gw.norm()) << "lambda " << lambda;
+      for (int j = 0; j < n; ++j) {
+        for (int k = 0; k < n; ++k) {
+          if (pick[j] == pick[k]) {
+            EXPECT_EQ(gm.col(j), gm.col(k)) << j << " " << k;
+          }
+        }
+      }
+    }
+  }
+  // Without repeats: the same bits either way.
+  nn::HscicOptions merged, whole;
+  whole.merge_repeats = false;
+  nn::Mat gm, gw;
+  EXPECT_EQ(nn::Hscic(xd, yd, zd, merged, &gm), nn::Hscic(xd, yd, zd, whole, &gw));
+  EXPECT_EQ(gm, gw);
+  // Equal in a_{t-1} and a_t but not in the embedding: not a repeat.
+  nn::Mat x2 = x;
+  x2(0, 3) += 0.5f;  // column 3 was sample 2, as columns 0 and 11
+  const double v2 = nn::Hscic(x2, y, z, merged);
+  EXPECT_NEAR(v2, NaiveHscic(x2.cast<double>(), y.cast<double>(), z.cast<double>(), 1.0, 1e-5),
+              1e-9 + 1e-7 * std::abs(v2));
+}
+
 // PALR's code runs the penalty in float32: on a batch like a training batch (256 samples of
 // a 16-d embedding, a_{t-1} correlated with a_t), single precision keeps the value to 1e-4
 // and the gradient's direction and size to 1e-2 of double precision's.

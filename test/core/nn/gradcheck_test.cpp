@@ -231,6 +231,27 @@ TEST(GradCheck, HscicPenalty) {
   }
 }
 
+// With repeated samples (merged into counts, nn/hscic.h): a change to one repeat's embedding
+// makes it a sample of its own, so the differences also cross from the merged to the unmerged
+// sample sets.
+TEST(GradCheck, HscicPenaltyWithRepeatedSamples) {
+  Rng rng(6);
+  const std::vector<int> pick = {0, 1, 0, 2, 3, 1, 0, 4};
+  Mat xd = RandomMat(4, 5, rng), yd = RandomMat(2, 5, rng), zd = RandomMat(2, 5, rng);
+  Mat x(4, 8), y(2, 8), z(2, 8);
+  for (int j = 0; j < 8; ++j) {
+    x.col(j) = xd.col(pick[j]);
+    y.col(j) = yd.col(pick[j]);
+    z.col(j) = zd.col(pick[j]);
+  }
+  HscicOptions o;
+  o.lambda = 1e-3;
+  Mat grad;
+  EXPECT_GT(Hscic(x, y, z, o, &grad, 3.0), 0);
+  CheckGradient(
+      "hscic with repeats", x, grad, [&] { return 3.0 * Hscic(x, y, z, o); }, rng, 32, 1e-6);
+}
+
 TEST(GradCheck, PalrObjective) {
   il::FcaOptions palr;
   palr.bottleneck = false;

@@ -32,6 +32,10 @@ struct DemoSet {
 
   int64_t transitions() const;
   double mean_return() const;
+  // A 64-bit hash (16 hex digits) of what a learner trains on: every episode's observations
+  // and actions, bit for bit. Two recordings with the same seed and expert differ in it when
+  // another machine's kernels rounded differently along the way.
+  std::string ContentHash() const;
 };
 
 // Anything that maps a full observation to an action (the expert).

@@ -288,6 +288,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   extra["train"] = SaveOptions(options);
   extra["demos_seed"] = demos.seed;
   extra["expert_checksum"] = demos.expert_checksum;
+  extra["demos_hash"] = demos.ContentHash();
 
   std::unique_ptr<Policy> own;
   TrainResult result;
@@ -319,6 +320,16 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
                           saved["expert_checksum"].as<std::string>() == demos.expert_checksum,
                       "train: '", state_path,
                       "' was trained on other demonstrations; resume with the same bag");
+    // States written before the hash was saved are taken on the seed and expert alone.
+    COPYCAT_CHECK_ARG(!saved["demos_hash"] ||
+                          saved["demos_hash"].as<std::string>() == extra["demos_hash"].as<std::string>(),
+                      "train: '", state_path,
+                      "' was trained on demonstrations of the same seed and expert but "
+                      "other contents (hash ",
+                      saved["demos_hash"].as<std::string>(""), ", these ",
+                      extra["demos_hash"].as<std::string>(),
+                      "; a recording on another machine can round "
+                      "differently); resume with the same bag");
     const PolicyInfo& w = own->info();
     COPYCAT_CHECK_ARG(w.method == info.method && w.robot == info.robot && w.history == info.history &&
                           w.obs_dim == info.obs_dim && w.act_dim == info.act_dim,

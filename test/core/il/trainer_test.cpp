@@ -289,6 +289,18 @@ TEST(Train, ResumedHalfWayEqualsAnUninterruptedRun) {
   o.seed = 5;
   EXPECT_THROW(Train(s, o, dir + "/whole_bc_oh.ckpt", nullptr, nullptr, true), InvalidArgument);
   EXPECT_THROW(Train(s, o, dir + "/never_trained.ckpt", nullptr, nullptr, true), InvalidArgument);
+  // Nor on a recording of the same seed and expert whose contents differ (as another
+  // machine's rounding can make them): one action changed by 1e-12.
+  data::DemoSet other = s;
+  EXPECT_EQ(other.ContentHash(), s.ContentHash());
+  other.episodes.back().actions(0, 3) += 1e-12;
+  EXPECT_NE(other.ContentHash(), s.ContentHash());
+  try {
+    Train(other, ResumeOptions("bc_oh"), dir + "/whole_bc_oh.ckpt", nullptr, nullptr, true);
+    ADD_FAILURE() << "resumed on other demonstrations";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("other contents"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "copycat/common/check.h"
+#include "copycat/common/hash.h"
 #include "copycat/common/options.h"
 #include "copycat/common/table.h"
 #include "copycat/common/yaml_text.h"
@@ -20,16 +21,12 @@ int64_t DemoSet::transitions() const {
 }
 
 std::string DemoSet::ContentHash() const {
-  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a
-  const auto add = [&h](const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
-  };
+  uint64_t h = kFnv1aOffset;
   for (const auto& e : episodes) {
     for (const Eigen::MatrixXd* m : {&e.positions, &e.actions}) {
       const int64_t shape[2] = {m->rows(), m->cols()};
-      add(shape, sizeof(shape));
-      add(m->data(), sizeof(double) * static_cast<size_t>(m->size()));
+      h = Fnv1a(shape, sizeof(shape), h);
+      h = Fnv1a(m->data(), sizeof(double) * static_cast<size_t>(m->size()), h);
     }
   }
   return Format("%016llx", static_cast<unsigned long long>(h));

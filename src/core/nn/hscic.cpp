@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "copycat/common/check.h"
+#include "copycat/common/hash.h"
 #include "copycat/nn/gemm.h"
 
 namespace copycat::nn {
@@ -173,13 +174,9 @@ Eigen::Index GroupRepeats(const Mat& x, const Mat& y, const Mat& z, Repeats& b) 
   const Mat* parts[] = {&x, &y, &z};
   b.hash.resize(n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (const Mat* u : parts) {
-      const auto* bytes = reinterpret_cast<const unsigned char*>(u->col(j).data());
-      for (size_t k = 0; k < sizeof(Scalar) * static_cast<size_t>(u->rows()); ++k) {
-        h = (h ^ bytes[k]) * 0x100000001b3ull;
-      }
-    }
+    uint64_t h = kFnv1aOffset;
+    for (const Mat* u : parts)
+      h = Fnv1a(u->col(j).data(), sizeof(Scalar) * static_cast<size_t>(u->rows()), h);
     b.hash[j] = h;
   }
   const auto equal = [&](Eigen::Index i, Eigen::Index j) {

@@ -36,7 +36,7 @@ commit_once() {
   git add -- "$out" ":(exclude,glob)$out/**/*.state.ckpt" ${copy:+"$copy"}
   local state
   while IFS= read -r state; do  # a carried state whose cell finished (or that is gone)
-    [[ -f "$state" && ! -f "$(dirname "$state")/result.json" ]] || git rm -q --cached -- "$state"
+    [[ -f "$state" && ! -f "$(dirname "$state")/result.json" ]] || git rm -q --cached -f -- "$state"
   done < <(git ls-files -- "$out" | grep '\.state\.ckpt$' || true)
   if [[ -n "$carry" ]]; then
     while IFS= read -r state; do

@@ -34,21 +34,29 @@ commit_once() {
   [[ -z "$copy" ]] || cp "$out/results.csv" "$copy"
   cd "$COPYCAT_ROOT"
   git add -- "$out" ":(exclude,glob)$out/**/*.state.ckpt" ${copy:+"$copy"}
-  local state
-  while IFS= read -r state; do  # a carried state whose cell finished (or that is gone)
-    [[ -f "$state" && ! -f "$(dirname "$state")/result.json" ]] || git rm -q --cached -f -- "$state"
+  local state states=()  # the training states whose change this commit takes
+  while IFS= read -r state; do  # a carried state whose cell finished (or that is gone): out of git
+    if [[ ! -f "$state" || -f "$(dirname "$state")/result.json" ]]; then
+      rm -f -- "$state"
+      git rm -q --cached -f --ignore-unmatch -- "$state"
+      states+=("$state")
+    fi
   done < <(git ls-files -- "$out" | grep '\.state\.ckpt$' || true)
   if [[ -n "$carry" ]]; then
     while IFS= read -r state; do
-      [[ -f "$(dirname "$state")/result.json" ]] || git add -f -- "$state"
+      [[ -f "$(dirname "$state")/result.json" ]] || { git add -f -- "$state" && states+=("$state"); }
     done < <(find "$out" -name '*.state.ckpt' | sort)
   fi
-  local finished=$(($(wc -l <"$out/results.csv") - 1))
-  if git diff --cached --quiet -- "$out" ${copy:+"$copy"}; then
+  local finished=$(($(wc -l <"$out/results.csv") - 1)) paths
+  # Exactly these paths (a commit with paths takes their working-tree files): the grid's staged
+  # files but no other state, so that a running cell's newer state never goes in.
+  mapfile -t paths < <(git diff --cached --name-only -- "$out" ${copy:+"$copy"} | grep -v '\.state\.ckpt$' || true)
+  paths+=("${states[@]}")
+  if ((${#paths[@]} == 0)); then
     echo "grid_commit: nothing new in $out ($finished cells finished)"
   else
     # Only the grid's paths: whatever else is staged stays staged.
-    git commit -q -m "$(basename "$out"): $finished cells finished" -- "$out" ${copy:+"$copy"}
+    git commit -q -m "$(basename "$out"): $finished cells finished" -- "${paths[@]}"
     echo "grid_commit: committed $out ($finished cells finished)"
   fi
 }

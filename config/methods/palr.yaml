@@ -11,7 +11,7 @@ train:
   batch: 1024
   # HalfCheetah and Reacher have the FCA paper's 1k training windows, fewer than this batch:
   # there a batch of 1024 is drawn from 1000 (with replacement, as every batch here; the penalty
-# computes the about 380 repeats once, nn::HscicOptions::merge_repeats).
+  # computes its about 380 repeats once, nn::HscicOptions::merge_repeats).
   allow_batch_over_data: true
   test_fraction: 0.2
   report_every: 5000

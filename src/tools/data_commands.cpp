@@ -227,12 +227,9 @@ int RunTrain(const std::vector<std::string>& argv) {
     std::cerr << "copycat train: the run had finished (" << o.iterations
               << " iterations); nothing left to resume\n";
   }
-  // An empty test split (warned about above) has no test loss to print.
-  const std::string test_loss =
-      result.test_windows > 0 ? Format("test loss %.4f", result.final_test_bc) : std::string("no test loss");
   std::cout << Format("trained %s on %s: %d train / %d test windows, %s, %.0f it/s -> %s\n", method.c_str(),
-                      demos.env.robot.c_str(), result.train_windows, result.test_windows, test_loss.c_str(),
-                      result.iterations_per_s, args.Get("out").c_str());
+                      demos.env.robot.c_str(), result.train_windows, result.test_windows,
+                      il::TestLossText(result).c_str(), result.iterations_per_s, args.Get("out").c_str());
   if (result.env_episodes > 0) {
     const il::CcilResult& c = result.ccil;
     std::string mask;

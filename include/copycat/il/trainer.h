@@ -98,6 +98,9 @@ struct TrainResult {
   CcilResult ccil;
 };
 
+// "test loss 0.0123", or "no test loss" when the test split was empty (final_test_bc is NaN).
+std::string TestLossText(const TrainResult& result);
+
 // The training and test windows of `demos` under the options' split (see TrainOptions).
 void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& options, data::Windows* train,
                           data::Windows* test);

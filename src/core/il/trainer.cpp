@@ -157,6 +157,11 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& o, dat
   data::SplitWindows(all, static_cast<int>(n_train), static_cast<int>(n_test), o.split_seed, train, test);
 }
 
+std::string TestLossText(const TrainResult& result) {
+  return result.test_windows > 0 ? Format("test loss %.4f", result.final_test_bc)
+                                 : std::string("no test loss");
+}
+
 std::string CheckpointStem(const std::string& out) {
   return out.size() > 5 && out.substr(out.size() - 5) == ".ckpt" ? out.substr(0, out.size() - 5) : out;
 }

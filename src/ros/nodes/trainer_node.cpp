@@ -80,8 +80,8 @@ int Main() {
   msg.done = true;
   msg.checkpoint = out;
   progress.publish(msg);
-  ROS_INFO("trainer_node: done, test loss %.4f, %.0f it/s -> %s", r.final_test_bc, r.iterations_per_s,
-           out.c_str());
+  ROS_INFO("trainer_node: done, %s, %.0f it/s -> %s", copycat::il::TestLossText(r).c_str(),
+           r.iterations_per_s, out.c_str());
 
   if (episodes > 0) {
     copycat::experiment::ExpertComparison cmp(copycat::rl::ShippedExpertPath(demos.env.robot), episodes,

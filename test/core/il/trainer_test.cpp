@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -172,6 +173,23 @@ TEST(Train, ABatchLargerThanTheTrainingSetOnlyWhenAllowed) {
   EXPECT_TRUE(
       YAML::Load(nn::Checkpoint::Load(out).metadata)["extra"]["train"]["allow_batch_over_data"].as<bool>());
   std::remove(out.c_str());
+}
+
+TEST(Train, AnEmptyTestSplitHasNoTestLossToReport) {
+  const data::DemoSet s = Synthetic(1, 12);  // one episode: the split by trajectory holds none out
+  TrainOptions o = SmallOptions("bc_oh", 20, 10, 20);
+  o.batch = 8;
+  const std::string out = ::testing::TempDir() + "/empty_test_" + std::to_string(::getpid()) + ".ckpt";
+  std::remove(out.c_str());
+  TrainResult r = Train(s, o, out);
+  EXPECT_EQ(r.test_windows, 0);
+  EXPECT_TRUE(std::isnan(r.final_test_bc));
+  EXPECT_EQ(TestLossText(r), "no test loss");
+  r.test_windows = 5;
+  r.final_test_bc = 0.01234;
+  EXPECT_EQ(TestLossText(r), "test loss 0.0123");
+  for (const std::string& k : r.kept) std::remove(k.c_str());
+  for (const std::string& f : {out, TrainStatePath(out), TrainCurvePath(out)}) std::remove(f.c_str());
 }
 
 TEST(Train, OneRunPerOutputAndTheOutputCheckedFirst) {

@@ -180,6 +180,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/layering_test.cpp
     test/core/manifest_test.cpp
     test/core/common/options_test.cpp
+    test/core/common/paths_test.cpp
     test/core/common/progress_test.cpp
     test/core/common/table_test.cpp
     test/core/common/thread_pool_test.cpp

@@ -10,7 +10,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
-copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+copycat="$COPYCAT_BIN/copycat"
 cd "$COPYCAT_ROOT"
 for robot in hopper walker2d half_cheetah ant humanoid reacher; do
   for kind in cs294 gym_skip expert; do

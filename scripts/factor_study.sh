@@ -8,7 +8,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
-copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+copycat="$COPYCAT_BIN/copycat"
 config="$COPYCAT_ROOT/config/experiments/factor_study_hopper.yaml"
 out="$COPYCAT_ROOT/runs/factor_study"
 "$copycat" experiment --config "$config" --out "$out/paper" --source paper --no-plot "$@" >/dev/null

@@ -27,7 +27,7 @@ elif [[ "${1:-}" == "--every" ]]; then
 fi
 [[ $# -ge 2 ]] || { echo "usage: $0 [--every MINUTES] CONFIG OUT [COPY_CSV_TO]" >&2; exit 2; }
 config="$1" out="$2" copy="${3:-}"
-copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+copycat="$COPYCAT_BIN/copycat"
 
 commit_once() {
   nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/null  # tables and plots

@@ -15,7 +15,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
-copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+copycat="$COPYCAT_BIN/copycat"
 cd "$COPYCAT_ROOT"
 
 bash "$here/table1_300k.sh" "$@"

@@ -11,6 +11,6 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 source "$here/env.sh"
 
 bash "$here/setup.sh" >&2
-copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+copycat="$COPYCAT_BIN/copycat"
 "$copycat" envs --check >&2
 "$copycat" pipeline --env hopper --source paper --out "$COPYCAT_ROOT/runs/pipeline_hopper" "$@"

@@ -4,7 +4,12 @@
 #   scripts/setup.sh            install packages + build (Release)
 #   scripts/setup.sh --no-build install packages only
 #   scripts/setup.sh --print-packages   list the Debian packages (from package.xml) and stop
+#   scripts/setup.sh --force    as the first: also take /usr/local/bin/copycat over from another checkout
 set -euo pipefail
+if [[ "${1:-}" == "--force" ]]; then
+  export COPYCAT_FORCE_LINK=1
+  shift
+fi
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"

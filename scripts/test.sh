@@ -19,7 +19,7 @@ make -j"${COPYCAT_JOBS:-$(nproc)}" tests >build_tests.log 2>&1 || {
 }
 # shellcheck disable=SC1091
 set +u
-source devel/setup.bash
+source "$COPYCAT_DEVEL/setup.bash"
 set -u
 echo "test: running tests" >&2
 make -j1 run_tests 2>&1 | tee run_tests.log | grep -E '^\[  (PASSED|FAILED) *\]|^\[ROSTEST\]|FAILURE|error:' >&2

@@ -8,7 +8,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
 source "$here/env.sh"
-copycat="$COPYCAT_BUILD/devel/lib/copycat_imitation/copycat"
+copycat="$COPYCAT_BIN/copycat"
 robots=("$@")
 ((${#robots[@]})) || robots=(hopper walker2d half_cheetah reacher ant humanoid)
 cd "$COPYCAT_ROOT"

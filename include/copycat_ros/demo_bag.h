@@ -17,6 +17,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "copycat/data/demonstrations.h"
 
@@ -61,6 +62,8 @@ struct BagReadReport {
   int64_t messages = 0;
   int dropped_unfinished_episodes = 0;  // an episode without its final step (recorder stopped)
   int dropped_late_episodes = 0;        // raw bags: an episode the recording joined after its step 0
+  int dropped_incomplete_episodes = 0;  // raw bags: an episode with a lost step or message
+  std::vector<std::string> dropped;     // raw bags: each incomplete episode and what it lost
 };
 
 // Reads a demonstration bag. Throws copycat::InvalidArgument naming the bag and the
@@ -69,8 +72,9 @@ struct BagReadReport {
 //
 // With `raw_env`, the bag is a plain `rosbag record` of the package's topics (under any
 // namespace; matched by message type): it needs no metadata (the robot is `raw_env`'s), an
-// episode the recording joined late or left early is dropped and counted, and a step missing
-// inside an episode (a message the recording lost) is refused, naming episode and step.
+// episode the recording joined late or left early is dropped and counted, and so is an episode
+// with a step missing inside it (a message the recording lost), named with that step in
+// BagReadReport::dropped. In a demonstration bag such a gap is refused, naming episode and step.
 copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report = nullptr,
                                    const copycat::sim::EnvOptions* raw_env = nullptr);
 

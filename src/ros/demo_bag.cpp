@@ -1,6 +1,7 @@
 #include "copycat_ros/demo_bag.h"
 
 #include <ros/exception.h>
+#include <sys/stat.h>
 #include <rosbag/view.h>
 #include <std_msgs/String.h>
 
@@ -14,6 +15,7 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
+#include "copycat/common/yaml_text.h"
 #include "copycat_imitation/Action.h"
 #include "copycat_imitation/FullState.h"
 #include "copycat_imitation/Observation.h"
@@ -32,6 +34,19 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+// The metadata message at open carries the counts known then (none): it says so in its own
+// fields, and where the totals are, for whoever reads it first (`rostopic echo -n 1`).
+std::string MarkMetadata(const std::string& yaml, bool final) {
+  YAML::Node meta = YAML::Load(yaml);
+  meta["final"] = final;
+  if (!final) {
+    meta["totals"] =
+        "provisional: transitions and episodes are the counts at open; the final counts are in the last "
+        "/copycat/metadata message, written when the recording closes";
+  }
+  return copycat::EmitYaml(meta);
+}
+
 }  // namespace
 
 DemoBagWriter::DemoBagWriter(const std::string& path, double dt_s, const std::string& metadata_yaml)
@@ -44,7 +59,7 @@ DemoBagWriter::DemoBagWriter(const std::string& path, double dt_s, const std::st
   }
   open_ = true;
   std_msgs::String meta;
-  meta.data = metadata_yaml;
+  meta.data = MarkMetadata(metadata_yaml, /*final=*/false);
   try {
     bag_->write(kMetadataTopic, ros::Time(1, 0), meta);
   } catch (const rosbag::BagException& e) {
@@ -78,7 +93,7 @@ void DemoBagWriter::Fail(const std::string& what, const std::exception& e) {
 void DemoBagWriter::Close(const std::string& metadata_yaml) {
   if (!open_) return;
   std_msgs::String meta;
-  meta.data = metadata_yaml;
+  meta.data = MarkMetadata(metadata_yaml, /*final=*/true);
   try {
     bag_->write(kMetadataTopic, ros::Time(1, 0), meta);
     bag_->close();
@@ -340,6 +355,19 @@ void CheckStepMessage(const std::string& path, const rosbag::MessageInstance& m,
 
 copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report,
                                    const copycat::sim::EnvOptions* raw_env) {
+  {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+      const int err = errno;
+      const std::string partial = path + ".partial";
+      COPYCAT_CHECK_ARG(::stat(partial.c_str(), &st) != 0, "bag '", path, "' does not exist, but '", partial,
+                        "' beside it does: the recording of a writer that was stopped before it closed the bag. "
+                        "Recover what it wrote with `mv ",
+                        partial, " ", path, " && rosbag reindex ", path, "`");
+      throw InvalidArgument(StrCat("bag '", path, "': cannot be opened (", std::strerror(err), ")"));
+    }
+    COPYCAT_CHECK_ARG(!S_ISDIR(st.st_mode), "bag '", path, "' is a directory; expected a bag file");
+  }
   CheckBagFraming(path);
   rosbag::Bag bag;
   try {
@@ -442,12 +470,30 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
       ++r.dropped_late_episodes;
       continue;
     }
+    // A step lost (gap) or one of its four messages lost: a demonstration bag is corrupt; a
+    // raw recording lost messages, and loses that episode (named in the report).
+    std::string lost;
     if (records.rbegin()->first + 1 != n) {
       uint32_t missing = 0;
       while (records.count(missing)) ++missing;
-      throw InvalidArgument(StrCat("bag '", path, "': episode ", episode, " has gaps: step ", missing,
-                                   " is missing (", n, " steps, the last is step ", records.rbegin()->first,
-                                   "); a recording that drops messages needs larger queues (docs/ros.md)"));
+      lost = StrCat("step ", missing, " is missing (", n, " steps, the last is step ", records.rbegin()->first, ")");
+    } else {
+      for (const auto& [t, s] : records) {
+        if (s.have_obs && s.have_full && s.have_action && s.have_info) continue;
+        lost = StrCat("step ", t, " lacks its ",
+                      !s.have_obs      ? "observation"
+                      : !s.have_full   ? "full_state"
+                      : !s.have_action ? "action"
+                                       : "step_info");
+        break;
+      }
+    }
+    if (!lost.empty()) {
+      COPYCAT_CHECK_ARG(raw_env != nullptr, "bag '", path, "': episode ", episode, " has gaps: ", lost,
+                        "; a recording that drops messages needs larger queues (docs/ros.md)");
+      ++r.dropped_incomplete_episodes;
+      r.dropped.push_back(StrCat("episode ", episode, ": ", lost));
+      continue;
     }
     copycat::data::Episode ep;
     ep.positions.resize(np, n);
@@ -455,12 +501,6 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
     ep.actions.resize(nu, n);
     ep.rewards.resize(n);
     for (const auto& [t, s] : records) {
-      COPYCAT_CHECK_ARG(s.have_obs && s.have_full && s.have_action && s.have_info, "bag '", path,
-                        "': episode ", episode, " step ", t, " lacks ",
-                        !s.have_obs      ? "observation"
-                        : !s.have_full   ? "full_state"
-                        : !s.have_action ? "action"
-                                         : "step_info");
       COPYCAT_CHECK_ARG(static_cast<int>(s.positions.size()) == np && static_cast<int>(s.full.size()) == nf &&
                             static_cast<int>(s.action.size()) == nu,
                         "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(),

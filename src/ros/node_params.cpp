@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <vector>
@@ -27,6 +29,18 @@ void NodeParams::CheckNoUnknown() const {
   }
 }
 
+bool WallThrottle::Ready() {
+  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch())
+                          .count();
+  int64_t last = last_ns_.load();
+  const auto period = static_cast<int64_t>(period_s_ * 1e9);
+  while (now - last >= period) {
+    if (last_ns_.compare_exchange_weak(last, now)) return true;
+  }
+  return false;
+}
+
 void SetRealtimePriority(int priority, const char* who) {
   if (priority <= 0) return;
   sched_param sp{};
@@ -38,15 +52,36 @@ void SetRealtimePriority(int priority, const char* who) {
   }
 }
 
+void ReportFatal(const std::string& who, const std::string& what) {
+  // rosconsole drops every message once roscpp has shut down (the last NodeHandle gone,
+  // ros::shutdown): then the error goes to stderr directly, or nobody would see it.
+  if (ros::isStarted() && !ros::isShuttingDown()) {
+    ROS_FATAL("%s: %s", who.c_str(), what.c_str());
+  } else {
+    std::fprintf(stderr, "[FATAL] %s: %s\n", who.c_str(), what.c_str());
+    std::fflush(stderr);
+  }
+}
+
 int RunNode(const char* name, int argc, char** argv, int (*body)(), uint32_t init_options) {
   ros::init(argc, argv, name, init_options);
   try {
-    int priority = 0;
-    ros::param::get("~realtime_priority", priority);
-    SetRealtimePriority(priority, ros::this_node::getName().c_str());
-    return body();
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), e.what());
+    // Keeps roscpp (and rosconsole with it) up while the body's own handles unwind, so that an
+    // error thrown out of the body still reaches stderr, /rosout and the node's log.
+    ros::NodeHandle keep_up;
+    try {
+      int priority = 0;
+      ros::param::get("~realtime_priority", priority);
+      SetRealtimePriority(priority, ros::this_node::getName().c_str());
+      return body();
+    } catch (const std::exception& e) {
+      ReportFatal(ros::this_node::getName(), e.what());
+      // /rosout is delivered by a background thread: give it a moment before roscpp goes.
+      if (ros::ok()) ros::WallDuration(0.3).sleep();
+      return 1;
+    }
+  } catch (const std::exception& e) {  // roscpp itself failed to start
+    ReportFatal(name, e.what());
     return 1;
   }
 }

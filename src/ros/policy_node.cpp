@@ -187,11 +187,11 @@ class PolicyNodeImpl : public PolicyNode {
       cv_.notify_all();
     }
     if (!current_.policy) {
-      ROS_WARN_THROTTLE(5.0, "policy_node: no policy loaded (call ~load_policy); observations ignored");
+      COPYCAT_WALL_THROTTLE(WARN, 5.0, "policy_node: no policy loaded (call ~load_policy); observations ignored");
       return;
     }
     if (static_cast<int>(msg->positions.size()) != obs_dim_) {
-      ROS_ERROR_THROTTLE(1.0, "policy_node: observation has %zu values; the policy expects %d",
+      COPYCAT_WALL_THROTTLE(ERROR, 1.0, "policy_node: observation has %zu values; the policy expects %d",
                          msg->positions.size(), obs_dim_);
       return;
     }

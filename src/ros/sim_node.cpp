@@ -330,8 +330,8 @@ class SimNodeImpl : public SimNode {
   // --- stepping (main thread, under mutex_) ----------------------------------------------
   void Reject(const std::string& why) {
     ++status_.rejected_actions;
-    status_.last_error = why;
-    ROS_WARN_THROTTLE(1.0, "sim_node: rejected %s", why.c_str());
+    status_.last_error = last_rejection_ = why;
+    COPYCAT_WALL_THROTTLE(WARN, 1.0, "sim_node: rejected %s", why.c_str());
     PublishStatus();
   }
 
@@ -450,6 +450,11 @@ class SimNodeImpl : public SimNode {
   void RunLockstep() {
     std::unique_lock<std::mutex> lock(mutex_);
     auto waited_since = std::chrono::steady_clock::now();
+    auto rejected_before = status_.rejected_actions;  // to tell "none came" from "all refused"
+    const auto restart_wait = [&] {
+      waited_since = std::chrono::steady_clock::now();
+      rejected_before = status_.rejected_actions;
+    };
     while (Running()) {
       TakeInbox();
       if (have_action_ && episode_active_ && MayStep()) {
@@ -468,7 +473,7 @@ class SimNodeImpl : public SimNode {
         }
         const std::vector<double> a = action_;
         if (!StepWith(a)) break;
-        waited_since = std::chrono::steady_clock::now();
+        restart_wait();
         LetServicesIn(lock);
         continue;
       }
@@ -483,14 +488,19 @@ class SimNodeImpl : public SimNode {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - waited_since).count();
       if (!paused_ && episode_active_ && !have_action_ && timeout_s_ > 0 && waited > timeout_s_) {
         ++status_.action_timeouts;
-        status_.last_error = StrCat("no action for episode ", episode_, " step ", step_, " after ",
-                                    timeout_s_, " s (still waiting on '", action_sub_.getTopic(), "')");
+        const auto refused = status_.rejected_actions - rejected_before;
+        status_.last_error =
+            refused > 0 ? StrCat("no valid action for episode ", episode_, " step ", step_, " after ", timeout_s_,
+                                 " s: ", refused, " refused (the last: ", last_rejection_, "); still waiting on '",
+                                 action_sub_.getTopic(), "'")
+                        : StrCat("no action for episode ", episode_, " step ", step_, " after ", timeout_s_,
+                                 " s (still waiting on '", action_sub_.getTopic(), "')");
         ROS_WARN("sim_node: %s", status_.last_error.c_str());
         PublishObservation();  // again, in case it went unheard (actions are matched by step)
         PublishStatus();
-        waited_since = std::chrono::steady_clock::now();
+        restart_wait();
       }
-      if (paused_ || !episode_active_) waited_since = std::chrono::steady_clock::now();
+      if (paused_ || !episode_active_) restart_wait();
     }
   }
 
@@ -541,6 +551,7 @@ class SimNodeImpl : public SimNode {
   std::vector<double> action_, held_;
   copycat_imitation::SimStatus status_;
   std::chrono::steady_clock::time_point last_status_{};
+  std::string last_rejection_;
 
   ros::Publisher obs_pub_, full_pub_, info_pub_, joints_pub_, status_pub_, clock_pub_;
   std::mutex inbox_mutex_;  // after mutex_ when both are taken

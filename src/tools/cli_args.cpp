@@ -4,11 +4,54 @@
 #include <sstream>
 
 #include "copycat/common/check.h"
+#include "copycat/il/trainer.h"
 
 namespace copycat::cli {
 
 Args::Args(std::string command, std::string summary, std::vector<Spec> specs)
     : command_(std::move(command)), summary_(std::move(summary)), specs_(std::move(specs)) {}
+
+namespace {
+// The range of every integer option, in one place: counts are >= 1 wherever they appear (0 or
+// a negative count is never "use the default" silently), and every value is bounded so that
+// nothing derived from it (report intervals, kept checkpoints, buffers) can overflow.
+struct Range {
+  const char* name;
+  long lo, hi;
+};
+constexpr long kBillion = 1000000000L;
+constexpr Range kRanges[] = {
+    {"iterations", 1, il::kMaxIterations},
+    {"episodes", 1, 1000000},
+    {"transitions", 1, kBillion},
+    {"threads", 1, 1024},
+    {"jobs", 1, 1024},
+    {"queries", 1, kBillion},
+    {"steps", 1, kBillion},
+    {"total-steps", 1, 1000 * kBillion},
+    {"rounds", 1, 10000},
+    {"gym-steps", 1, 1000 * kBillion},
+    {"repeats", 1, 10000},
+    {"frame-skip", 0, 10000},  // 0: the robot's own
+    {"fps", 1, 1000},
+    {"tile-width", 16, 8192},
+    {"tile-height", 16, 8192},
+    {"probe-epochs", 1, 1000000},
+    {"history-ablation", 1, 100000},
+    {"max-parallel", 1, 1000000},
+    {"cell", 0, kBillion},
+    {"realtime-priority", 0, 99},
+};
+bool IsSeed(const std::string& name) {
+  return name == "seed" || (name.size() > 5 && name.compare(name.size() - 5, 5, "-seed") == 0);
+}
+bool IsRanged(const std::string& name) {
+  for (const Range& r : kRanges) {
+    if (name == r.name) return true;
+  }
+  return IsSeed(name);
+}
+}  // namespace
 
 const Args::Spec& Args::Find(const std::string& name) const {
   for (const auto& s : specs_) {
@@ -55,6 +98,11 @@ void Args::Parse(const std::vector<std::string>& argv) {
     values_[name] = value;
     all_values_[name].push_back(value);
   }
+  // Every count and seed given is checked here, before the command does any work (reads a
+  // bag, records, trains), not when it is first used.
+  for (const auto& [name, value] : values_) {
+    if (IsRanged(name)) GetInt(name);
+  }
 }
 
 std::string Args::Get(const std::string& name) const {
@@ -68,11 +116,8 @@ std::vector<std::string> Args::GetAll(const std::string& name) const {
   return it != all_values_.end() ? it->second : std::vector<std::string>{};
 }
 
+
 long Args::GetInt(const std::string& name) const {
-  // Options that count something (iterations, episodes, ...) must be >= 1 wherever they
-  // appear: 0 or a negative count is never "use the default" silently.
-  static const char* const kCounts[] = {"iterations", "episodes", "transitions", "threads", "jobs",
-                                        "queries",    "steps",    "total-steps", "rounds"};
   const std::string v = Get(name);
   long x = 0;
   bool ok = false;
@@ -82,12 +127,18 @@ long Args::GetInt(const std::string& name) const {
     ok = used == v.size();
   } catch (const std::exception&) {
   }
-  if (!ok)
-    throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer"));
-  for (const char* c : kCounts) {
-    if (name == c && x < 1) {
+  if (!ok) {
+    throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v,
+                                 "'; expected an integer (at most 19 digits)"));
+  }
+  // Seeds: any value >= 0 (they are mixed into 64 bits).
+  if (IsSeed(name)) {
+    if (x < 0) throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is ", x, "; expected >= 0"));
+  }
+  for (const Range& r : kRanges) {
+    if (name == r.name && (x < r.lo || x > r.hi)) {
       throw InvalidArgument(
-          StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer >= 1"));
+          StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer in ", r.lo, "..", r.hi));
     }
   }
   return x;

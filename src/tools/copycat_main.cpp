@@ -79,7 +79,11 @@ int main(int argc, char** argv) {
     try {
       return c.run(args);
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "copycat %s: error: %s\n", c.name, e.what());
+      // One prefix: a message that already names the command ("copycat train: ...") keeps its own.
+      std::string what = e.what();
+      const std::string own = std::string("copycat ") + c.name + ": ";
+      if (what.rfind(own, 0) == 0) what = what.substr(own.size());
+      std::fprintf(stderr, "copycat %s: error: %s\n", c.name, what.c_str());
       return 1;
     }
   }

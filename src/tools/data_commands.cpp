@@ -1,4 +1,5 @@
 // `copycat record`: expert demonstrations into a bag (the same bag the recorder node writes).
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -72,6 +73,8 @@ int RunRecord(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.Has("env"), "copycat record: --env is required");
   const std::string robot = args.Get("env");
   const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
+  MakeParentDirs(args.Get("out"));
+  CheckWritableFile(args.Get("out"), "copycat record: --out");  // before the recording, not after
   const data::DemoSet set =
       RecordExpertDemos(robot, expert_path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
                         args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
@@ -110,9 +113,12 @@ int TrainDagger(const Args& args, const data::DemoSet& demos) {
             static_cast<long long>(r.dataset_transitions), r.checkpoint.c_str());
       });
   il::Policy::Load(dir + "/policy.ckpt")->Save(out);
-  std::cout << Format("trained dagger (%s learner) on %s: %lld expert queries in %d rounds -> %s\n",
+  // The run's curve beside `out`, as every method's (with a round column).
+  std::filesystem::copy_file(il::DaggerCurvePath(dir), il::TrainCurvePath(out),
+                             std::filesystem::copy_options::overwrite_existing);
+  std::cout << Format("trained dagger (%s learner) on %s: %lld expert queries in %d rounds -> %s (curve %s)\n",
                       o.learner.c_str(), robot.c_str(), static_cast<long long>(rounds.back().total_queries),
-                      o.rounds, out.c_str());
+                      o.rounds, out.c_str(), il::TrainCurvePath(out).c_str());
   return 0;
 }
 
@@ -123,8 +129,8 @@ int RunImportBag(const std::vector<std::string>& argv) {
       "import-bag",
       "Turns a plain `rosbag record` of the package's topics (observation, full_state, action,\n"
       "step_info, under any namespace) into a demonstration bag that `copycat train` takes.\n"
-      "Episodes the recording joined late or left early are dropped and counted; a step\n"
-      "missing inside an episode (a message the recording lost) is refused.",
+      "Episodes the recording joined late or left early are dropped and counted; so is an\n"
+      "episode that lost a step or a message inside it, named on stderr with what it lost.",
       {{"in", "the rosbag record bag", true, ""},
        {"env", "robot the topics came from", true, ""},
        {"protocol", "paper or gym: the protocol the sim ran", true, "paper"},
@@ -141,7 +147,9 @@ int RunImportBag(const std::vector<std::string>& argv) {
   data::DemoSet set = copycat_ros::ReadDemoBag(args.Get("in"), &report, &env);
   COPYCAT_CHECK_ARG(!set.episodes.empty(), "copycat import-bag: '", args.Get("in"),
                     "' holds no complete episode (", report.dropped_unfinished_episodes, " unfinished, ",
-                    report.dropped_late_episodes, " joined late)");
+                    report.dropped_late_episodes, " joined late, ", report.dropped_incomplete_episodes,
+                    " with lost messages)");
+  for (const std::string& d : report.dropped) std::cerr << "copycat import-bag: dropped " << d << "\n";
   if (args.Has("expert")) {
     auto expert = rl::Expert::Load(args.Get("expert"));
     COPYCAT_CHECK_ARG(expert->robot() == env.robot, "copycat import-bag: expert '", args.Get("expert"),
@@ -151,10 +159,10 @@ int RunImportBag(const std::vector<std::string>& argv) {
   }
   copycat_ros::WriteDemoBag(args.Get("out"), set);
   std::cout << Format(
-      "imported %s: %zu episodes, %lld transitions (dropped %d unfinished, %d joined late; %lld "
-      "messages read) -> %s\n",
+      "imported %s: %zu episodes, %lld transitions (dropped %d unfinished, %d joined late, %d with lost "
+      "messages; %lld messages read) -> %s\n",
       env.robot.c_str(), set.episodes.size(), static_cast<long long>(set.transitions()),
-      report.dropped_unfinished_episodes, report.dropped_late_episodes,
+      report.dropped_unfinished_episodes, report.dropped_late_episodes, report.dropped_incomplete_episodes,
       static_cast<long long>(report.messages), args.Get("out").c_str());
   return 0;
 }

@@ -152,12 +152,28 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   for (const char* bad : {"0", "-5"}) {
     const CliRun r = Copycat(std::string("pipeline --iterations ") + bad);
     EXPECT_EQ(r.code, 1) << bad;
-    EXPECT_NE(r.err.find(std::string("--iterations is ") + bad + "; expected an integer >= 1"),
+    EXPECT_NE(r.err.find(std::string("copycat pipeline: error: --iterations is ") + bad +
+                         "; expected an integer in 1..1000000000"),
               std::string::npos)
         << r.err;
   }
   const CliRun e = Copycat("evaluate --policy x.ckpt --episodes 0");
-  EXPECT_NE(e.err.find("--episodes is 0; expected an integer >= 1"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("--episodes is 0; expected an integer in 1..1000000"), std::string::npos) << e.err;
+  // Bounded: a count whose scaled quantities would overflow (the report interval, the kept
+  // checkpoints) is refused before any work, here before the bag is even read.
+  for (const char* huge : {"3000000000000000", "1000000001"}) {
+    const CliRun t = Copycat(std::string("train --method bc_oh --demos /nonexistent.bag --out /tmp/x.ckpt "
+                                         "--iterations ") + huge);
+    EXPECT_EQ(t.code, 1);
+    EXPECT_NE(t.err.find(std::string("copycat train: error: --iterations is ") + huge +
+                         "; expected an integer in 1..1000000000"),
+              std::string::npos)
+        << t.err;
+  }
+  const CliRun digits = Copycat("train --method bc_oh --demos x.bag --iterations 30000000000000000000000");
+  EXPECT_NE(digits.err.find("expected an integer (at most 19 digits)"), std::string::npos) << digits.err;
+  const CliRun seed = Copycat("record --env hopper --seed -1");
+  EXPECT_NE(seed.err.find("--seed is -1; expected >= 0"), std::string::npos) << seed.err;
   const CliRun robot = Copycat("record --env hopperx --out /dev/null");
   EXPECT_EQ(robot.code, 1);
   EXPECT_NE(robot.err.find("unknown robot 'hopperx'; expected one of"), std::string::npos) << robot.err;

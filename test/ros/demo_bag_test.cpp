@@ -3,8 +3,11 @@
 #include "copycat_ros/demo_bag.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <rosbag/view.h>
+#include <std_msgs/String.h>
 #include <topic_tools/shape_shifter.h>
 #include <unistd.h>
 
@@ -252,7 +255,7 @@ TEST(DemoBag, AnUnfinishedLastEpisodeIsDroppedAndTheRestKept) {
 }
 
 // A plain `rosbag record` of namespaced topics: no metadata, an episode joined late, one left
-// early; import keeps the complete ones exactly, and a lost message inside one is refused.
+// early; import keeps the complete ones exactly, and drops one with a lost message inside it.
 void WriteRaw(rosbag::Bag& bag, uint32_t episode, const copycat::data::Episode& ep, int from, int to,
               int skip = -1) {
   for (int t = from; t < to; ++t) {
@@ -294,19 +297,73 @@ TEST(DemoBag, ARosbagRecordOfTheTopicsImportsItsCompleteEpisodes) {
   WriteDemoBag(Temp("imported.bag"), back);
   EXPECT_EQ(ReadDemoBag(Temp("imported.bag")).episodes[1].actions, set.episodes[2].actions);
 
+  // A lost step drops its episode, named with the step, and keeps the others; a lost message
+  // of a step does the same. Every episode lost: refused with the counts (by import-bag).
   const std::string gap = Temp("raw_gap.bag");
   {
     rosbag::Bag bag(gap, rosbag::bagmode::Write);
     WriteRaw(bag, 0, set.episodes[1], 0, set.episodes[1].length(), /*skip=*/5);
+    WriteRaw(bag, 1, set.episodes[2], 0, set.episodes[2].length());
+  }
+  BagReadReport gap_report;
+  const DemoSet kept = ReadDemoBag(gap, &gap_report, &set.env);
+  ASSERT_EQ(kept.episodes.size(), 1u);
+  EXPECT_EQ(kept.episodes[0].actions, set.episodes[2].actions);
+  EXPECT_EQ(gap_report.dropped_incomplete_episodes, 1);
+  ASSERT_EQ(gap_report.dropped.size(), 1u);
+  EXPECT_EQ(gap_report.dropped[0], "episode 0: step 5 is missing (" +
+                                       std::to_string(set.episodes[1].length() - 1) + " steps, the last is step " +
+                                       std::to_string(set.episodes[1].length() - 1) + ")");
+  // The same gap in a demonstration bag (the package's own writer) is corruption: refused.
+  const std::string demo_gap = Temp("demo_gap.bag");
+  {
+    rosbag::Bag bag(demo_gap, rosbag::bagmode::Write);
+    std_msgs::String meta;
+    meta.data = copycat::data::Metadata(set);
+    bag.write(kMetadataTopic, ros::Time(1, 0), meta);
+    WriteRaw(bag, 0, set.episodes[1], 0, set.episodes[1].length(), /*skip=*/5);
   }
   try {
-    ReadDemoBag(gap, nullptr, &set.env);
-    ADD_FAILURE() << "a gap was accepted";
+    ReadDemoBag(demo_gap);
+    ADD_FAILURE() << "a gap in a demonstration bag was accepted";
   } catch (const copycat::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("episode 0 has gaps: step 5 is missing"), std::string::npos)
         << e.what();
   }
-  for (const auto& p : {path, gap, Temp("imported.bag")}) std::remove(p.c_str());
+  for (const auto& p : {path, gap, demo_gap, Temp("imported.bag")}) std::remove(p.c_str());
+}
+
+// The bag of a killed writer is `<out>.partial`: training on `<out>` names it and the recovery.
+TEST(DemoBag, AMissingBagBesideItsPartialFileNamesTheRecovery) {
+  const std::string path = Temp("killed.bag");
+  std::remove(path.c_str());
+  { std::ofstream(path + ".partial") << "#ROSBAG V2.0\n"; }
+  const std::string e = ErrorOf(path);
+  EXPECT_NE(e.find("'" + path + ".partial' beside it does"), std::string::npos) << e;
+  EXPECT_NE(e.find("rosbag reindex " + path), std::string::npos) << e;
+  std::remove((path + ".partial").c_str());
+  const std::string none = ErrorOf(path);
+  EXPECT_NE(none.find("cannot be opened (No such file or directory)"), std::string::npos) << none;
+}
+
+// The metadata message written at open says that its counts are provisional and where the
+// final ones are; the one written at close is final, and the reader takes it.
+TEST(DemoBag, TheFirstMetadataMessageSaysItsCountsAreProvisional) {
+  const DemoSet set = SmallSet(2);
+  const std::string path = Temp("meta.bag");
+  WriteDemoBag(path, set);
+  rosbag::Bag bag(path, rosbag::bagmode::Read);
+  std::vector<YAML::Node> metas;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(kMetadataTopic))) {
+    metas.push_back(YAML::Load(m.instantiate<std_msgs::String>()->data));
+  }
+  ASSERT_EQ(metas.size(), 2u);
+  EXPECT_FALSE(metas[0]["final"].as<bool>());
+  EXPECT_EQ(metas[0]["transitions"].as<int64_t>(), 0);
+  EXPECT_NE(metas[0]["totals"].as<std::string>().find("last /copycat/metadata message"), std::string::npos);
+  EXPECT_TRUE(metas[1]["final"].as<bool>());
+  EXPECT_EQ(metas[1]["transitions"].as<int64_t>(), set.transitions());
+  std::remove(path.c_str());
 }
 
 TEST(DemoBag, AnotherMessageVersionIsNamedNotCalledMissing) {

@@ -18,8 +18,14 @@ bool FileExists(const std::string& path);
 void MakeDirs(const std::string& dir);
 void MakeParentDirs(const std::string& path);
 
+// Fails now, not after hours of work, if `path` cannot be written: InvalidArgument naming
+// `what` (e.g. "train: --out") and the reason (a directory; the system's error). Creates
+// nothing that stays.
+void CheckWritableFile(const std::string& path, const std::string& what);
+
 // Writes `bytes` to `path` through `path`.<pid>.<n>.tmp and a rename, so a reader never sees a
-// partial file. Throws InvalidArgument naming `what` and the path on failure.
+// partial file. Throws InvalidArgument naming `what`, the path and the system's reason on
+// failure, and then leaves no temporary file behind.
 void WriteFileAtomic(const std::string& path, const std::string& bytes, const std::string& what = "file");
 
 }  // namespace copycat

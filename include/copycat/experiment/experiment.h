@@ -191,6 +191,11 @@ struct CellResult {
   // dagger_<queries> cells: their round 0's data ("windows" or "episodes", DaggerStart); empty
   // for the other methods. A DAgger record from before it was kept reads as "episodes".
   std::string dagger_start;
+  // dagger_<queries> cells: how the rounds after round 0 set their learning rate. "per_round":
+  // each round runs its own schedule from its start with fresh optimiser moments;
+  // "carried": a record from before that fix, whose rounds 2.. ran at the previous round's
+  // final factor until their first milestone. Empty for the other methods.
+  std::string dagger_schedule;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -216,6 +221,7 @@ struct CellResult {
     v("env_episodes", self.env_episodes);
     v("gemm_kernel", self.gemm_kernel);
     v("dagger_start", self.dagger_start);
+    v("dagger_schedule", self.dagger_schedule);
   }
 };
 

@@ -132,7 +132,13 @@ data::DemoSet InitialAggregate(const data::DemoSet& demos, const TrainOptions& i
 
 using RoundFn = std::function<void(const DaggerRound&, const data::DemoSet&)>;
 
-// The whole loop; writes `<dir>/round<i>.ckpt` and `<dir>/policy.ckpt` (the final one).
+// The whole run's training curve: every round's curve lines (il::Train's columns; lr_factor is
+// the factor the optimisers applied) led by a `round` column, 0 = the offline round.
+std::string DaggerCurvePath(const std::string& dir);
+
+// The whole loop; writes `<dir>/round<i>.ckpt`, `<dir>/policy.ckpt` (the final one) and the
+// curve DaggerCurvePath(dir). Each round after round 0 warm-starts the weights of the policy
+// in control with a fresh optimiser and its own learning-rate schedule (il::Train).
 // Round 0 is TrainOrResume(demos, initial, <dir>/round0.ckpt): with the options of an offline
 // cell it is that cell's training, bit for bit. `on_round` (optional) sees each round and the
 // aggregated data (e.g. to save it).

@@ -155,8 +155,13 @@ class FcaModel {
   void SetGraphMask(const nn::Mat& mask);
   const nn::Mat& graph_mask() const { return deploy_mask_; }
 
-  // Learning-rate factor from a schedule (applied to every group's base rate).
+  // Learning-rate factor from a schedule (applied to every group's base rate), and the factor
+  // the optimisers apply now (read back from F's, which every method trains).
   void SetLearningRateFactor(double factor);
+  double LearningRateFactor() const;
+  // Fresh Adam moments and step counts for every group, at the base rate (what a new training
+  // of these weights starts with: DAgger's rounds). The stage and the weights are kept.
+  void ResetOptimizer();
 
   // Two-stage recipe: 1 until BeginStage2(), then 2 (saved with the tensors). Stage 2
   // starts fresh Adam moments for E, F and B. Throws FailedPrecondition for a one-stage

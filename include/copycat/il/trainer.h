@@ -17,6 +17,10 @@
 
 namespace copycat::il {
 
+// The most iterations a training run takes (about two weeks at 1000 it/s): larger counts are
+// refused, so that nothing scaled by them (report intervals, kept checkpoints) can overflow.
+constexpr int64_t kMaxIterations = 1000000000;
+
 struct TrainOptions {
   std::string method = "fca";
   FcaOptions model;

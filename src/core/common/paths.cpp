@@ -1,11 +1,14 @@
 #include "copycat/common/paths.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 
 #include "copycat/common/check.h"
@@ -24,17 +27,48 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes, const st
   // shards rebuilding results.csv, say) never write into each other's temporary file.
   static std::atomic<uint64_t> counter{0};
   const std::string tmp = path + "." + std::to_string(::getpid()) + "." + std::to_string(counter++) + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    COPYCAT_CHECK_ARG(out.good(), what, " '", path, "': cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    COPYCAT_CHECK_ARG(out.good(), what, " '", path, "': write failed");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  COPYCAT_CHECK_ARG(fd >= 0, what, " '", path, "': cannot create '", tmp, "' (", std::strerror(errno), ")");
+  // On any failure the temporary file goes and `path` is left as it was.
+  const auto fail = [&](const char* step) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw InvalidArgument(StrCat(what, " '", path, "': ", step, " failed (", std::strerror(err), "); '", path,
+                                 "' is unchanged and the temporary file was removed"));
+  };
+  for (size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      fail("write");
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InvalidArgument(StrCat(what, " '", path, "': write failed at close (", std::strerror(err), "); '", path,
+                                 "' is unchanged and the temporary file was removed"));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InvalidArgument(StrCat(what, " '", path, "': cannot move the temporary file into place"));
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InvalidArgument(StrCat(what, " '", path, "': cannot move '", tmp, "' into place (", std::strerror(err),
+                                 "); the temporary file was removed"));
   }
+}
+
+void CheckWritableFile(const std::string& path, const std::string& what) {
+  struct stat st {};
+  COPYCAT_CHECK_ARG(!(::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)), what, " '", path,
+                    "' is a directory; expected a file name");
+  const std::string probe = path + ".write-check";
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  COPYCAT_CHECK_ARG(fd >= 0, what, " '", path, "' cannot be written (", std::strerror(errno), ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 bool FileExists(const std::string& path) {

@@ -69,7 +69,8 @@ class JsonReader {
     // see CellFromJson).
     if (!n.IsDefined() &&
         (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" ||
-         std::string(key) == "action_predictability_equal_repeats" || std::string(key) == "dagger_start")) {
+         std::string(key) == "action_predictability_equal_repeats" || std::string(key) == "dagger_start" ||
+         std::string(key) == "dagger_schedule")) {
       return;
     }
     COPYCAT_CHECK_ARG(n.IsDefined(), what_, ": missing key '", key, "'");
@@ -300,7 +301,10 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.test_bc = tr.final_test_bc;
   r.env_episodes = tr.env_episodes;
   r.gemm_kernel = nn::Name(nn::ActiveGemmKernel());
-  if (dagger) r.dagger_start = EnumToString(o.dagger_start);
+  if (dagger) {
+    r.dagger_start = EnumToString(o.dagger_start);
+    r.dagger_schedule = "per_round";
+  }
 
   const eval::AveragedEvaluation av =
       eval::EvaluateAveraged(tr.kept, sim::Protocol::kPaper, o.episodes, o.eval_seed, 1, true);
@@ -445,6 +449,9 @@ CellResult CellFromJson(const std::string& text, const std::string& what) {
   // Every DAgger cell recorded before dagger_start was kept started from whole episodes.
   if (r.dagger_start.empty() && IsDagger(r.method, nullptr))
     r.dagger_start = EnumToString(DaggerStart::kEpisodes);
+  // Every DAgger cell recorded before dagger_schedule was kept ran its rounds on the carried
+  // learning-rate factor.
+  if (r.dagger_schedule.empty() && IsDagger(r.method, nullptr)) r.dagger_schedule = "carried";
   return r;
 }
 ExpertReference ExpertFromJson(const std::string& text, const std::string& what) {

@@ -1,6 +1,9 @@
 #include "copycat/il/dagger.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <memory>
 
 #include "copycat/common/check.h"
@@ -197,6 +200,27 @@ data::DemoSet InitialAggregate(const data::DemoSet& demos, const TrainOptions& i
   return data::WindowSamples(demos, train, initial.history);
 }
 
+std::string DaggerCurvePath(const std::string& dir) { return dir + "/curve.csv"; }
+
+namespace {
+// Appends the curve of the round whose checkpoint is `checkpoint` to the run's curve, each line
+// led by the round (the header from the round-0 curve, with "round" in front).
+void AppendRoundCurve(const std::string& dir, int round, const std::string& checkpoint) {
+  const std::string path = DaggerCurvePath(dir);
+  std::ifstream in(TrainCurvePath(checkpoint));
+  COPYCAT_CHECK_ARG(in.good(), "dagger: round ", round, " wrote no curve '", TrainCurvePath(checkpoint), "'");
+  std::string line, text;
+  std::getline(in, line);
+  if (round == 0) text = "round," + line + "\n";
+  while (std::getline(in, line)) {
+    if (!line.empty()) text += std::to_string(round) + "," + line + "\n";
+  }
+  std::ofstream out(path, round == 0 ? std::ios::trunc : std::ios::app);
+  out << text;
+  COPYCAT_CHECK_ARG(out.good(), "dagger: cannot write the curve '", path, "' (", std::strerror(errno), ")");
+}
+}  // namespace
+
 std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, Labeller& expert, const DaggerOptions& o,
                                    const std::string& dir, const RoundFn& on_round) {
   COPYCAT_CHECK_ARG(!demos.episodes.empty(), "dagger: no offline demonstrations");
@@ -217,6 +241,7 @@ std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, const TrainOption
   DaggerRound r0;
   r0.checkpoint = dir + "/round0.ckpt";
   TrainOrResume(demos, t0, r0.checkpoint);
+  AppendRoundCurve(dir, 0, r0.checkpoint);
   data::DemoSet aggregated = InitialAggregate(demos, t0);
   r0.dataset_transitions = aggregated.transitions();
   r0.dataset_windows = CountWindows(aggregated, t0.history);
@@ -243,6 +268,7 @@ std::vector<DaggerRound> RunDagger(const data::DemoSet& demos, const TrainOption
     r.dataset_windows = CountWindows(aggregated, t0.history);
     r.checkpoint = StrCat(dir, "/round", i, ".ckpt");
     RetrainRound(o, aggregated, i, policy.get(), r.checkpoint);
+    AppendRoundCurve(dir, i, r.checkpoint);
     rounds.push_back(r);
     if (on_round) on_round(r, aggregated);
   }

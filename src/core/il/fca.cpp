@@ -378,6 +378,19 @@ void FcaModel::SetLearningRateFactor(double factor) {
   adam_p_.set_lr(options_.adam_ef.lr * factor);
 }
 
+double FcaModel::LearningRateFactor() const { return adam_f_.lr() / options_.adam_ef.lr; }
+
+void FcaModel::ResetOptimizer() {
+  adam_e_ = nn::Adam(e_.Params("E."), options_.adam_ef);
+  adam_f_ = nn::Adam(f_.Params("F."), options_.adam_ef);
+  adam_d_ = nn::Adam(d_.Params("D."), options_.adam_d);
+  if (options_.two_stage()) adam_ib_ = nn::Adam(ib_.Params("B."), options_.adam_ef);
+  if (options_.residual_branches) {
+    adam_r_ = nn::Adam(r_.Params("R."), options_.adam_ef);
+    adam_p_ = nn::Adam(p_.Params("P."), options_.adam_ef);
+  }
+}
+
 std::vector<nn::Param> FcaModel::Params() {
   std::vector<nn::Param> out = e_.Params("E.");
   for (auto& p : f_.Params("F.")) out.push_back(p);

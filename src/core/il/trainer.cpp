@@ -103,8 +103,15 @@ TrainOptions ResolveTrainOptions(const std::string& method, const std::string& c
     o.model.d_noise_std = r.d_noise_std;
   }
   if (iterations > 0) {
-    o.keep_from = o.keep_from * iterations / o.iterations;
-    o.report_every = std::max<int64_t>(1, o.report_every * iterations / o.iterations);
+    COPYCAT_CHECK_ARG(iterations <= kMaxIterations, "train: ", iterations, " iterations; expected at most ",
+                      kMaxIterations);
+    o.Validate();  // the config's own counts are bounded too
+    // In 128 bits: both factors are bounded, their product is not in 64.
+    const auto scale = [&](int64_t x) {
+      return static_cast<int64_t>(static_cast<__int128>(x) * iterations / o.iterations);
+    };
+    o.keep_from = scale(o.keep_from);
+    o.report_every = std::max<int64_t>(1, scale(o.report_every));
     o.iterations = iterations;
   }
   o.Validate();
@@ -123,8 +130,12 @@ void TrainOptions::Validate() const {
   ApplyMethod(method, &probe);
   probe.Validate();
   COPYCAT_CHECK_ARG(history >= 1, "train.history is ", history, "; expected >= 1");
-  COPYCAT_CHECK_ARG(iterations >= 1, "train.iterations is ", iterations, "; expected >= 1");
-  COPYCAT_CHECK_ARG(batch >= 2, "train.batch is ", batch, "; expected >= 2 (BatchNorm)");
+  COPYCAT_CHECK_ARG(iterations >= 1 && iterations <= kMaxIterations, "train.iterations is ", iterations,
+                    "; expected 1..", kMaxIterations);
+  COPYCAT_CHECK_ARG(keep_from >= 0, "train.keep_from is ", keep_from, "; expected >= 0");
+  COPYCAT_CHECK_ARG(batch >= 2 && batch <= 1 << 20, "train.batch is ", batch,
+                    "; expected 2..1048576 (>= 2 for BatchNorm)");
+  COPYCAT_CHECK_ARG(history <= 1000, "train.history is ", history, "; expected <= 1000");
   COPYCAT_CHECK_ARG(report_every >= 1, "train.report_every is ", report_every, "; expected >= 1");
   COPYCAT_CHECK_ARG(lr_gamma > 0, "train.lr_gamma is ", lr_gamma, "; expected > 0");
   COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0,
@@ -204,21 +215,6 @@ std::string CheckpointRunId(const std::string& path) {
   return "";
 }
 
-namespace {
-// Fails now, not at the first kept checkpoint hours later, if `out` cannot be written.
-void CheckWritable(const std::string& out) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  COPYCAT_CHECK_ARG(!fs::is_directory(out, ec), "train: --out '", out,
-                    "' is a directory; expected a file name");
-  const std::string probe = out + ".write-check";
-  {
-    std::ofstream f(probe, std::ios::binary);
-    COPYCAT_CHECK_ARG(f.good(), "train: cannot write '", out, "' (", std::strerror(errno), ")");
-  }
-  fs::remove(probe, ec);
-}
-}  // namespace
 
 namespace {
 
@@ -358,6 +354,9 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   }
   Policy& policy = warm_start != nullptr ? *warm_start : *own;
   FcaModel& model = policy.model();
+  // A warm start is a new training of the same weights on other data (DAgger's aggregate):
+  // fresh optimiser moments and steps, as a fresh model's, and its own schedule from its start.
+  if (warm_start != nullptr) model.ResetOptimizer();
   if (resume) {
     const YAML::Node r = saved["resume"];
     try {
@@ -405,7 +404,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   schedule2.Validate();
   const bool own_schedule2 = options.lr_milestones.empty();
 
-  CheckWritable(out);
+  CheckWritableFile(out, "train: --out");
   if (resume) {
     TruncateCurve(curve_path, first - 1);
   } else {
@@ -440,9 +439,10 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   result.test_windows = test.size();
   result.first_iteration = first;
   const double start = Now();
-  // A resumed run sets the learning rate of its first iteration; a fresh one starts at the
-  // base rate, and a warm start keeps the rate it was left with until the schedule moves.
-  double last_factor = resume ? std::nan("") : 1.0, last_report = start;
+  // Every run sets its schedule's factor at its first iteration, whatever state the model is
+  // in: a fresh model, a resumed one (the factor of the iteration it continues at) and a warm
+  // start alike (DAgger's rounds: the previous round left its final, decayed factor).
+  double last_factor = std::nan(""), last_report = start;
   int64_t last_report_it = first - 1;
   for (int64_t it = first; it <= options.iterations; ++it) {
     if (staged && it == stage1_end + 1) {
@@ -514,7 +514,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
         std::ofstream curve(curve_path, std::ios::app);
         curve << Format("%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.1f,%.3f\n",
                         static_cast<long long>(it), losses.bc, losses.kl, losses.adversary, losses.d,
-                        losses.penalty, losses.total, p.test_bc, factor, rate, p.elapsed_s);
+                        losses.penalty, losses.total, p.test_bc, model.LearningRateFactor(), rate,
+                        p.elapsed_s);
         COPYCAT_CHECK_ARG(curve.good(), "train: cannot append to the curve '", curve_path, "'");
       }
       if (progress) progress(p);

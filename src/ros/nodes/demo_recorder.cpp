@@ -126,7 +126,7 @@ class Recorder {
            std::map<uint32_t, std::vector<double>>* into, const char* what) {
     if (done() || finished_.count(episode)) return;
     if (static_cast<int>(v.size()) != size) {
-      ROS_ERROR_THROTTLE(1.0,
+      COPYCAT_WALL_THROTTLE(ERROR, 1.0,
                          "demo_recorder: %s of episode %u step %u has %zu values; expected %d (not recorded)",
                          what, episode, step, v.size(), size);
       return;

@@ -26,7 +26,7 @@ int Main() {
   std::vector<double> a(nu);
   auto on_state = [&](const copycat_imitation::FullState::ConstPtr& msg) {
     if (static_cast<int>(msg->observation.size()) != nobs) {
-      ROS_ERROR_THROTTLE(1.0, "expert_node: full_state has %zu values; the %s expert expects %d",
+      COPYCAT_WALL_THROTTLE(ERROR, 1.0, "expert_node: full_state has %zu values; the %s expert expects %d",
                          msg->observation.size(), robot.c_str(), nobs);
       return;
     }

@@ -33,7 +33,7 @@ copycat::data::DemoSet WaitForDemos(const std::string& path, double wait_s) {
       return ReadDemoBag(path);
     } catch (const copycat::InvalidArgument& e) {
       if (wait_s <= 0 || ros::WallTime::now() > until || !ros::ok()) throw;
-      ROS_INFO_THROTTLE(10.0, "trainer_node: waiting for demonstrations in %s", path.c_str());
+      COPYCAT_WALL_THROTTLE(INFO, 10.0, "trainer_node: waiting for demonstrations in %s", path.c_str());
       ros::WallDuration(0.5).sleep();
     }
   }

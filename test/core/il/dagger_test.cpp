@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
@@ -242,6 +246,77 @@ TEST(Dagger, RoundZeroUnderTheWindowSplitIsTheOfflineTrainingAndKeepsItsWindows)
   other.method = "fca";
   EXPECT_THROW(RunDagger(demos, other, expert, o, base + "/other"), InvalidArgument);
   std::filesystem::remove_all(base);
+}
+
+}  // namespace
+}  // namespace copycat::il
+
+namespace copycat::il {
+namespace {
+
+// Reads a CSV into rows of fields (the header is row 0).
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+// Every round after round 0 runs its own schedule from its start: the curve's first line of
+// each round (read back from the optimisers) has the base factor 1, and every round ends at
+// 0.01 (the third decay falls on its last iteration). Before the fix rounds 2.. started at the
+// previous round's final 0.01 and kept it until their first milestone.
+TEST(Dagger, EveryRoundStartsItsOwnScheduleAtTheBaseRate) {
+  ScaledState expert(3);
+  const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
+  DaggerOptions o = SmallDagger(12, 3, 30);
+  const std::string dir = ::testing::TempDir() + "/copycat_dagger_lr_" + std::to_string(::getpid());
+  RunDagger(demos, expert, o, dir);
+  const auto rows = ReadCsv(DaggerCurvePath(dir));
+  ASSERT_GE(rows.size(), 2u);
+  ASSERT_EQ(rows[0][0], "round");
+  const auto col = std::find(rows[0].begin(), rows[0].end(), "lr_factor") - rows[0].begin();
+  ASSERT_LT(col, static_cast<long>(rows[0].size()));
+  std::map<int, std::vector<double>> factors;
+  for (size_t i = 1; i < rows.size(); ++i) factors[std::stoi(rows[i][0])].push_back(std::stod(rows[i][col]));
+  ASSERT_EQ(factors.size(), 4u);  // rounds 0..3
+  for (const auto& [round, f] : factors) {
+    EXPECT_DOUBLE_EQ(f.front(), 1.0) << "round " << round;
+    EXPECT_NEAR(f.back(), 1e-2, 1e-12) << "round " << round;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A warm start is a new training of the weights: the optimiser starts fresh (its step count
+// is the run's iterations, not the previous run's plus them) and at the schedule's start.
+TEST(Dagger, AWarmStartTrainsWithAFreshOptimiserAtItsSchedulesStart) {
+  ScaledState expert(3);
+  const data::DemoSet demos = data::Record(Hopper(), expert, 400, 5);
+  TrainOptions t = ResolveTrainOptions("bc_oh", "", "hopper", 30);
+  t.test_fraction = 0;
+  t.model.width = 16;
+  const std::string dir = ::testing::TempDir() + "/copycat_warm_" + std::to_string(::getpid());
+  MakeDirs(dir);
+  Train(demos, t, dir + "/a.ckpt");
+  auto policy = Policy::Load(dir + "/a.ckpt");
+  policy->model().SetLearningRateFactor(1e-2);  // as a finished run leaves it
+  std::vector<double> first;
+  t.report_every = 1;
+  Train(demos, t, dir + "/b.ckpt", [&](const TrainProgress&) {
+    if (first.empty()) first = {policy->model().LearningRateFactor(), static_cast<double>(policy->model().steps())};
+  }, policy.get());
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_DOUBLE_EQ(first[0], 1.0);
+  EXPECT_EQ(first[1], 1.0);  // one Adam step: the first iteration of a fresh optimiser
+  EXPECT_EQ(policy->model().steps(), 30);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -568,3 +568,23 @@ TEST(TwoStage, TheBottleneckModuleStartsAsTheIdentity) {
 
 }  // namespace
 }  // namespace copycat::il
+
+namespace copycat::il {
+namespace {
+
+// Iteration counts are bounded, so the quantities scaled by them (report interval, the start
+// of the kept checkpoints) cannot overflow; the scaling itself is exact at the bound.
+TEST(Train, IterationCountsAreBoundedAndScaleWithoutOverflow) {
+  EXPECT_THROW(ResolveTrainOptions("bc_oh", "", "hopper", kMaxIterations + 1), InvalidArgument);
+  EXPECT_THROW(ResolveTrainOptions("bc_oh", "", "hopper", 3000000000000000LL), InvalidArgument);
+  const TrainOptions o = ResolveTrainOptions("bc_oh", "", "hopper", kMaxIterations);
+  EXPECT_EQ(o.iterations, kMaxIterations);
+  EXPECT_EQ(o.keep_from, 280000LL * kMaxIterations / 300000);
+  EXPECT_EQ(o.report_every, 5000LL * kMaxIterations / 300000);
+  TrainOptions big = o;
+  big.iterations = kMaxIterations + 1;
+  EXPECT_THROW(big.Validate(), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace copycat::il

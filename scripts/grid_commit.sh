@@ -27,7 +27,7 @@ elif [[ "${1:-}" == "--every" ]]; then
 fi
 [[ $# -ge 2 ]] || { echo "usage: $0 [--every MINUTES] CONFIG OUT [COPY_CSV_TO]" >&2; exit 2; }
 config="$1" out="$2" copy="${3:-}"
-copycat="$COPYCAT_BIN/copycat"
+copycat="${COPYCAT_CMD:-$COPYCAT_BIN/copycat}"  # COPYCAT_CMD: the runner's own copy (scripts/dagger_per_round.sh)
 
 commit_once() {
   nice -n 5 "$copycat" experiment --config "$config" --out "$out" --report >/dev/null  # tables and plots

@@ -47,7 +47,9 @@ commit_once() {
       [[ -f "$(dirname "$state")/result.json" ]] || { git add -f -- "$state" && states+=("$state"); }
     done < <(find "$out" -name '*.state.ckpt' | sort)
   fi
-  local finished=$(($(wc -l <"$out/results.csv") - 1)) paths
+  # Data lines of results.csv (an empty file before the first cell: 0, not -1).
+  local finished paths
+  finished=$(awk 'NR > 1' "$out/results.csv" 2>/dev/null | wc -l)
   # Exactly these paths (a commit with paths takes their working-tree files): the grid's staged
   # files but no other state, so that a running cell's newer state never goes in.
   mapfile -t paths < <(git diff --cached --name-only -- "$out" ${copy:+"$copy"} | grep -v '\.state\.ckpt$' || true)

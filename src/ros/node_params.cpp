@@ -9,6 +9,8 @@
 #include <exception>
 #include <vector>
 
+#include <rosgraph_msgs/Log.h>
+
 #include "copycat/common/check.h"
 
 namespace copycat_ros {
@@ -28,6 +30,20 @@ void NodeParams::CheckNoUnknown() const {
         copycat::StrCat("unknown parameter '", full, "'; ", nh_.getNamespace(), " takes: ", list));
   }
 }
+
+namespace {
+// The log file roslaunch passes as __log:= and names when the process dies ("log file:
+// <dir>/<node>-<n>*.log"). roscpp writes nothing there, so a node that dies would leave the
+// user a path that does not exist: its fatal error goes there too.
+std::string LogFileArgument(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("__log:=", 0) == 0) return a.substr(7);
+  }
+  return "";
+}
+std::string g_log_file;
+}  // namespace
 
 bool WallThrottle::Ready() {
   const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -53,9 +69,25 @@ void SetRealtimePriority(int priority, const char* who) {
 }
 
 void ReportFatal(const std::string& who, const std::string& what) {
+  if (!g_log_file.empty()) {
+    if (FILE* f = std::fopen(g_log_file.c_str(), "a")) {
+      std::fprintf(f, "[FATAL] [%.6f] %s: %s\n", ros::WallTime::now().toSec(), who.c_str(), what.c_str());
+      std::fclose(f);
+    }
+  }
   // rosconsole drops every message once roscpp has shut down (the last NodeHandle gone,
   // ros::shutdown): then the error goes to stderr directly, or nobody would see it.
   if (ros::isStarted() && !ros::isShuttingDown()) {
+    // A node that fails at start-up may not be connected to rosout yet, and a message published
+    // before that is lost: wait (boundedly) for /rosout's subscriber first.
+    if (ros::master::check()) {
+      ros::NodeHandle nh;
+      ros::Publisher rosout = nh.advertise<rosgraph_msgs::Log>("/rosout", 0);
+      const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(2.0);
+      while (rosout.getNumSubscribers() == 0 && ros::WallTime::now() < until && ros::ok()) {
+        ros::WallDuration(0.01).sleep();
+      }
+    }
     ROS_FATAL("%s: %s", who.c_str(), what.c_str());
   } else {
     std::fprintf(stderr, "[FATAL] %s: %s\n", who.c_str(), what.c_str());
@@ -63,7 +95,9 @@ void ReportFatal(const std::string& who, const std::string& what) {
   }
 }
 
+
 int RunNode(const char* name, int argc, char** argv, int (*body)(), uint32_t init_options) {
+  g_log_file = LogFileArgument(argc, argv);
   ros::init(argc, argv, name, init_options);
   try {
     // Keeps roscpp (and rosconsole with it) up while the body's own handles unwind, so that an

@@ -21,9 +21,9 @@ class SimNodelet : public nodelet::Nodelet {
   void onInit() override {
     try {
       node_ = SimNode::Create(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {  // bad parameters: say so, run nothing
-      NODELET_FATAL("%s", e.what());
-      return;
+    } catch (const std::exception& e) {  // bad parameters: say so in the manager, fail the load
+      NODELET_FATAL("%s: %s", getName().c_str(), e.what());
+      throw;
     }
     int priority = 0;
     getPrivateNodeHandle().param("realtime_priority", priority, 0);
@@ -32,7 +32,7 @@ class SimNodelet : public nodelet::Nodelet {
       try {
         node_->Run(/*standalone=*/false);
       } catch (const std::exception& e) {
-        NODELET_FATAL("%s", e.what());
+        NODELET_FATAL("%s: %s", getName().c_str(), e.what());
       }
     });
   }
@@ -45,8 +45,9 @@ class PolicyNodelet : public nodelet::Nodelet {
   void onInit() override {
     try {
       node_ = PolicyNode::Create(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("%s", e.what());
+    } catch (const std::exception& e) {  // as SimNodelet
+      NODELET_FATAL("%s: %s", getName().c_str(), e.what());
+      throw;
     }
   }
   std::unique_ptr<PolicyNode> node_;

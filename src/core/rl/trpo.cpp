@@ -9,6 +9,7 @@
 #include "copycat/common/paths.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/nn/loss.h"
+#include "copycat/sim/task.h"
 #include "copycat/nn/random.h"
 
 namespace copycat::rl {
@@ -356,6 +357,7 @@ std::unique_ptr<Expert> Expert::Load(const std::string& path) {
 }
 
 std::string ShippedExpertPath(const std::string& robot) {
+  sim::MakeTask(robot);  // an unknown robot is named as such, with the known ones
   return FindDataFile("experts/" + robot + "/expert.ckpt");
 }
 

@@ -29,7 +29,7 @@ copycat::data::DemoSet WaitForDemos(const std::string& path, double wait_s) {
     try {
       struct stat st {};
       COPYCAT_CHECK_ARG(wait_s <= 0 || (::stat(path.c_str(), &st) == 0 && st.st_mtime >= started), "bag '",
-                        path, "' is not there yet");
+                        path, "' is not there (waited ", wait_s, " s, ~wait_for_demos_s)");
       return ReadDemoBag(path);
     } catch (const copycat::InvalidArgument& e) {
       if (wait_s <= 0 || ros::WallTime::now() > until || !ros::ok()) throw;
@@ -51,6 +51,13 @@ int Main() {
   const double wait_s = p.Get("wait_for_demos_s", 0.0);
   const int episodes = p.Get("evaluate_episodes", 0);
   p.CheckNoUnknown();
+  {  // the method and its config before waiting for (and reading) the demonstrations
+    copycat::il::FcaOptions probe;
+    copycat::il::ApplyMethod(method, &probe);
+    if (!config.empty()) copycat::il::ResolveTrainOptions(method, config, "", iterations);
+    COPYCAT_CHECK_ARG(iterations >= 0 && iterations <= copycat::il::kMaxIterations, "~iterations is ", iterations,
+                      "; expected 0 (the config's) .. ", copycat::il::kMaxIterations);
+  }
   ros::Publisher progress = pnh.advertise<copycat_imitation::TrainProgress>("progress", 10, true);
   ros::Publisher result = pnh.advertise<std_msgs::String>("result", 1, true);
 

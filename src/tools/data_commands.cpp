@@ -191,6 +191,12 @@ int RunTrain(const std::vector<std::string>& argv) {
   if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
   const std::string method = args.Get("method");
+  if (method != "dagger") {  // the method and --out before the bag is read
+    il::FcaOptions probe;
+    il::ApplyMethod(method, &probe);
+    MakeParentDirs(args.Get("out"));
+    CheckWritableFile(args.Get("out"), "copycat train: --out");
+  }
   const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
   COPYCAT_CHECK_ARG(!demos.episodes.empty(), "copycat train: bag '", args.Get("demos"),
                     "' holds no finished episode");

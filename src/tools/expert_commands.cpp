@@ -24,6 +24,7 @@
 #include "copycat/il/policy.h"
 #include "copycat/rl/import_expert.h"
 #include "copycat/rl/trpo.h"
+#include "copycat/sim/task.h"
 #include "copycat_ros/demo_bag.h"
 
 namespace copycat::cli {
@@ -88,7 +89,9 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config"),
                     "copycat train-expert: --env or --config is required");
   const std::string config =
-      args.Has("config") ? args.Get("config") : FindDataFile("config/experts/" + args.Get("env") + ".yaml");
+      args.Has("config") ? args.Get("config")
+                         : (sim::MakeTask(args.Get("env")),  // an unknown robot is named as such
+                            FindDataFile("config/experts/" + args.Get("env") + ".yaml"));
   rl::TrpoOptions options = LoadOptionsFile<rl::TrpoOptions>(config, "trpo");
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(options.env.robot == args.Get("env"), "copycat train-expert: config '", config,

@@ -20,6 +20,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
+#include <cstring>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -211,7 +213,7 @@ T LoadOptionsFile(const std::string& path, const std::string& section = "") {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw InvalidArgument(StrCat("config file '", path, "': cannot be opened"));
+    throw InvalidArgument(StrCat("config file '", path, "': cannot be opened (", std::strerror(errno), ")"));
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(StrCat("config file '", path, "': malformed YAML: ", e.what()));
   }

@@ -352,5 +352,9 @@ const std::vector<std::string>& PaperOfflineMethods();
 std::vector<Claim> Claims(const ExperimentSummary& s);
 // claims.csv: source, robot, claim, measure, difference, ci95_low, ci95_high, n_a, n_b, verdict.
 std::string ClaimsCsv(const ExperimentSummary& s);
+// paper_comparison.csv: per robot and method, the mean normalized return over seeds with its
+// 95% bootstrap interval, next to the paper's Table 1 return normalized by the paper's expert
+// return (NormalizedReturn); empty where the paper has no value. scripts/plot_summary.py draws it.
+std::string PaperComparisonCsv(const ExperimentSummary& s);
 
 }  // namespace copycat::experiment

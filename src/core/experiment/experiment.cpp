@@ -537,6 +537,7 @@ ExperimentSummary CollectExperiment(const ExperimentOptions& o, const std::strin
   WriteFileAtomic(out + "/results.json", json, "results");
   WriteFileAtomic(out + "/results.md", ResultsMarkdown(summary), "results");
   WriteFileAtomic(out + "/claims.csv", ClaimsCsv(summary), "results");
+  WriteFileAtomic(out + "/paper_comparison.csv", PaperComparisonCsv(summary), "results");
   return summary;
 }
 

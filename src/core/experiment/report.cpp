@@ -359,6 +359,32 @@ std::string ClaimsCsv(const ExperimentSummary& s) {
   return out;
 }
 
+std::string PaperComparisonCsv(const ExperimentSummary& s) {
+  const Grid g(s);
+  std::string out =
+      "robot,method,seeds,normalized_return,ci95_low,ci95_high,paper_return,paper_expert_return,"
+      "paper_normalized_return\n";
+  const auto& t = PaperTable1();
+  for (const auto& r : g.robots()) {
+    for (const auto& m : g.methods()) {
+      std::vector<double> v;
+      for (double x : g.Values(r, m, &CellResult::normalized_return)) {
+        if (std::isfinite(x)) v.push_back(x);
+      }
+      if (v.empty()) continue;
+      // The interval of the mean over seeds: the bootstrap of the claims, against 0.
+      const Interval ci = BootstrapMeanDifference(v, {0.0}, 0);
+      double paper = std::nan(""), paper_expert = std::nan("");
+      if (t.count(m) && t.at(m).count(r)) paper = t.at(m).at(r).mean;
+      if (t.at("expert").count(r)) paper_expert = t.at("expert").at(r).mean;
+      const double paper_norm = std::isfinite(paper) ? NormalizedReturn(paper, paper_expert) : std::nan("");
+      out += StrCat(r, ",", m, ",", v.size(), ",", Csv(ci.estimate), ",", Csv(ci.low), ",", Csv(ci.high), ",",
+                    Csv(paper), ",", Csv(paper_expert), ",", Csv(paper_norm), "\n");
+    }
+  }
+  return out;
+}
+
 std::string ResultsCsv(const ExperimentSummary& s) {
   std::string out;
   for (size_t i = 0; i < s.cells.size(); ++i) {

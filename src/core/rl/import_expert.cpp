@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
@@ -36,6 +38,8 @@ void ImportCs294Expert(const std::string& path, const std::string& out) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InvalidArgument(StrCat("expert weights '", path, "': cannot be opened (", std::strerror(errno), ")"));
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(StrCat("expert weights '", path, "': ", e.what()));
   }

@@ -9,6 +9,7 @@
   <arg name="seed" default="0" doc="episode e is seeded MixSeed(seed, e)"/>
   <arg name="action_timeout_s" default="1.0" doc="lockstep: report a missing action after this long"/>
   <arg name="clock" default="$(eval arg('mode') == 'lockstep')" doc="lockstep: publish /clock and set /use_sim_time for the graph (default in lockstep; a graph with several sims gives it to one of them at most)"/>
+  <arg name="clock_rate_hz" default="100" doc="lockstep with clock: /clock at most this often (wall time) and at each episode's start; 0: every step"/>
   <arg name="publish_tf" default="true" doc="broadcast every URDF link's world pose on tf (bodies and the joints' virtual links)"/>
   <arg name="tf_links" default="all" doc="all: every URDF link from world; floating: only the links after a free joint (robot_state_publisher on joint_states does the rest, as in view.launch)"/>
   <arg name="publish_joint_states" default="true" doc="publish sensor_msgs/JointState on joint_states"/>
@@ -31,6 +32,7 @@
   <param name="sim/publish_tf" value="$(arg publish_tf)"/>
   <param name="sim/tf_links" value="$(arg tf_links)"/>
   <param name="sim/publish_clock" value="$(arg clock)"/>
+  <param name="sim/clock_rate_hz" value="$(arg clock_rate_hz)"/>
   <param name="/use_sim_time" value="$(arg clock)"/>
   <param name="sim/publish_joint_states" value="$(arg publish_joint_states)"/>
   <param name="sim/wait_for_subscribers" value="$(arg wait_for_subscribers)"/>

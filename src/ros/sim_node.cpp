@@ -114,6 +114,13 @@ class SimNodeImpl : public SimNode {
     publish_clock_ = p.Get("publish_clock", false);
     COPYCAT_CHECK_ARG(!(realtime_ && publish_clock_),
                       "~publish_clock needs ~mode lockstep (in real time the stamps are wall time)");
+    // Every node of a /use_sim_time graph handles every /clock message (rospy ones in Python):
+    // at thousands of steps a second that costs the loop a quarter of its rate with one rospy
+    // node in the graph (docs/performance.md, "/clock"). So /clock goes out at most this often
+    // in wall time, and at every episode's first step; 0: at every step.
+    clock_rate_hz_ = p.Get("clock_rate_hz", 100.0);
+    COPYCAT_CHECK_ARG(clock_rate_hz_ >= 0, "~clock_rate_hz is ", clock_rate_hz_,
+                      "; expected >= 0 (0: /clock at every step)");
     paused_ = p.Get("start_paused", false);
     auto_episodes_ = p.Get("auto_episodes", true);
     action_source_ = p.Get<std::string>("action_source", "");
@@ -380,9 +387,14 @@ class SimNodeImpl : public SimNode {
   void PublishObservation() {
     const ros::Time stamp = SimTime();
     if (publish_clock_) {
-      rosgraph_msgs::Clock c;
-      c.clock = stamp;
-      clock_pub_.publish(c);
+      const auto now = std::chrono::steady_clock::now();
+      if (clock_rate_hz_ <= 0 || step_ == 0 ||
+          std::chrono::duration<double>(now - clock_at_).count() >= 1.0 / clock_rate_hz_) {
+        rosgraph_msgs::Clock c;
+        c.clock = stamp;
+        clock_pub_.publish(c);
+        clock_at_ = now;
+      }
     }
     full_pub_.publish(FullStateMsg(episode_, step_, env_->Observe(sim::ObsMode::kFull), stamp));
     if (publish_joint_states_) {
@@ -552,6 +564,8 @@ class SimNodeImpl : public SimNode {
   copycat_imitation::SimStatus status_;
   std::chrono::steady_clock::time_point last_status_{};
   std::string last_rejection_;
+  double clock_rate_hz_ = 100;
+  std::chrono::steady_clock::time_point clock_at_{};
 
   ros::Publisher obs_pub_, full_pub_, info_pub_, joints_pub_, status_pub_, clock_pub_;
   std::mutex inbox_mutex_;  // after mutex_ when both are taken

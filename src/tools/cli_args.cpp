@@ -38,7 +38,7 @@ constexpr Range kRanges[] = {
     {"tile-height", 16, 8192},
     {"probe-epochs", 1, 1000000},
     {"history-ablation", 1, 100000},
-    {"max-parallel", 1, 1000000},
+    {"max-parallel", 0, 1000000},  // 0: no limit
     {"cell", 0, kBillion},
     {"realtime-priority", 0, 99},
 };

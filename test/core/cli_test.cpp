@@ -398,7 +398,7 @@ TEST(Cli, RecordTrainEvaluateChain) {
   EXPECT_TRUE(YAML::Load(r.out)["mean_forward_speed"].IsNull()) << r.out;
   // Bad inputs: an unknown method, a missing bag, an expert for another robot.
   r = Copycat("train --method gail --demos " + dir + "/d.bag");
-  EXPECT_NE(r.err.find("config/methods/gail.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown method 'gail'; expected one of: bc_so"), std::string::npos) << r.err;
   r = Copycat("train --method fca --demos " + dir + "/nope.bag");
   EXPECT_NE(r.err.find("nope.bag"), std::string::npos) << r.err;
   r = Copycat("record --env walker2d --expert " + expert + " --out " + dir + "/w.bag");

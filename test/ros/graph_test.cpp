@@ -433,6 +433,8 @@ TEST(BadInput, RejectedWhileTheLoopKeepsRunning) {
   std_srvs::Trigger step;
   ASSERT_TRUE(ros::service::call("sim/step", step));
   EXPECT_FALSE(step.response.success);
+  EXPECT_NE(step.response.message.find("works while paused only (call ~pause true first)"), std::string::npos)
+      << step.response.message;
   std_srvs::SetBool pause;
   pause.request.data = true;
   ASSERT_TRUE(ros::service::call("sim/pause", pause));

@@ -93,8 +93,8 @@ add_library(copycat_core
   src/core/eval/evaluate.cpp
   src/core/eval/predictability.cpp
   src/core/eval/probe.cpp
-  src/core/eval/regressor.cpp
-  src/core/eval/rollout.cpp
+  src/core/nn/regressor.cpp
+  src/core/sim/rollout.cpp
   src/core/experiment/claim.cpp
   src/core/experiment/experiment.cpp
   src/core/experiment/report.cpp

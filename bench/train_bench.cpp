@@ -95,7 +95,7 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
   for (const auto& e : av.per_checkpoint.back().episodes) actions.push_back(e.actions);
   eval::ActionPredictabilityMse(actions, {});
   auto policy = il::Policy::Load(ckpt);
-  eval::RegressorOptions ro;
+  nn::RegressorOptions ro;
   ro.epochs = 100;
   eval::ProbeAdversary(*policy, demos, 0.2, 0, ro);
   const double overhead = NowSeconds() - e0;

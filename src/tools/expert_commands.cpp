@@ -281,7 +281,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     COPYCAT_CHECK_ARG(ev.kind.rfind("policy/", 0) == 0,
                       "copycat evaluate: --probe needs an imitation policy (", path, " holds '", ev.kind,
                       "')");
-    eval::RegressorOptions ro;
+    nn::RegressorOptions ro;
     ro.epochs = static_cast<int>(args.GetInt("probe-epochs"));
     ro.seed = seed;
     auto policy = il::Policy::Load(path);
@@ -297,7 +297,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     COPYCAT_CHECK_ARG(args.Get("env") == robot, "copycat evaluate: the policy is for '", robot, "', not '",
                       args.Get("env"), "'");
   }
-  eval::ReturnStats s = ev.stats;
+  sim::ReturnStats s = ev.stats;
   if (paths.size() > 1) {
     s.mean = averaged.mean_return;
     s.std = averaged.std_over_checkpoints;

@@ -5,6 +5,8 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <map>
+#include <set>
 #include <regex>
 #include <string>
 #include <vector>
@@ -43,6 +45,46 @@ TEST(Layering, CoreIncludesNoRosHeader) {
       EXPECT_FALSE(std::regex_search(line, ros_include)) << path << ":" << n << ": " << line;
     }
   }
+}
+
+// The core's modules depend downwards only: a file of module M includes copycat/<N>/... only
+// for the modules N below M (il/ and eval/ once included each other: CCIL's rollouts went
+// through eval/, keyframe's regressor was eval's; both now live below il/).
+TEST(Layering, CoreModulesDependDownwardsOnly) {
+  const std::map<std::string, std::set<std::string>> below = {
+      {"common", {}},
+      {"sim", {"common"}},
+      {"nn", {"common"}},
+      {"data", {"common", "sim", "nn"}},
+      {"rl", {"common", "sim", "nn", "data"}},
+      {"il", {"common", "sim", "nn", "data", "rl"}},
+      {"eval", {"common", "sim", "nn", "data", "rl", "il"}},
+      {"experiment", {"common", "sim", "nn", "data", "rl", "il", "eval"}},
+      {"render", {"common", "sim", "nn", "data", "rl", "il", "eval"}},
+  };
+  const std::regex module_of(R"((include/copycat|src/core)/([a-z_]+)/)");
+  const std::regex include(R"(#\s*include\s*"copycat/([a-z_]+)/)");
+  std::vector<std::string> files;
+  ListFiles(std::string(COPYCAT_SOURCE_DIR) + "/include/copycat", &files);
+  ListFiles(std::string(COPYCAT_SOURCE_DIR) + "/src/core", &files);
+  int checked = 0;
+  for (const auto& path : files) {
+    std::smatch m;
+    if (!std::regex_search(path, m, module_of)) continue;
+    const std::string module = m[2];
+    ASSERT_TRUE(below.count(module)) << "a core module the test does not know: " << module << " (" << path << ")";
+    std::ifstream in(path);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      std::smatch inc;
+      if (!std::regex_search(line, inc, include)) continue;
+      const std::string dep = inc[1];
+      ++checked;
+      EXPECT_TRUE(dep == module || below.at(module).count(dep))
+          << path << ":" << n << ": module " << module << " includes " << dep << ", which is not below it";
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "copycat/eval/predictability.h"
-#include "copycat/eval/rollout.h"
+#include "copycat/sim/rollout.h"
 
 namespace copycat::rl {
 class GaussianPolicy;
@@ -21,8 +21,8 @@ namespace copycat::eval {
 struct Evaluation {
   std::string robot;
   std::string kind;  // "expert/trpo" or "policy/<method>"
-  ReturnStats stats;
-  std::vector<EpisodeResult> episodes;
+  sim::ReturnStats stats;
+  std::vector<sim::EpisodeResult> episodes;
 };
 
 // Throws InvalidArgument for a checkpoint of another kind (naming it).
@@ -33,7 +33,7 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
 
 // The deterministic return of an in-memory expert policy (e.g. the one TRPO is training),
 // actions clipped to the bounds. Single-threaded: the policy object is shared.
-ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
+sim::ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
                            int episodes, uint64_t seed);
 
 // The short check expert training keeps its best snapshot by (`copycat train-expert`,
@@ -85,11 +85,7 @@ double EqualSamplePredictability(const Evaluation& evaluation, const std::string
 // InvalidArgument for a checkpoint of another kind (naming it).
 std::string CheckpointRobot(const std::string& path, std::string* kind = nullptr);
 
-// An actor over an imitation policy held elsewhere (it acts with the policy as it is; one
-// worker thread, since the policy is shared).
-std::unique_ptr<Actor> MakePolicyActor(il::Policy& policy);
-
 // One actor for the checkpoint at `path` (loaded per call: one per worker thread).
-std::unique_ptr<Actor> MakeActor(const std::string& path);
+std::unique_ptr<sim::Actor> MakeActor(const std::string& path);
 
 }  // namespace copycat::eval

@@ -14,7 +14,7 @@
 #include <cmath>
 
 #include "copycat/data/demonstrations.h"
-#include "copycat/eval/regressor.h"
+#include "copycat/nn/regressor.h"
 #include "copycat/il/policy.h"
 
 namespace copycat::eval {
@@ -38,7 +38,7 @@ constexpr double kProbeTestFraction = 0.2;
 // Throws InvalidArgument if the demonstrations do not fit the policy or leave no held-out
 // trajectory (fewer than 2 episodes).
 ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
-                           uint64_t split_seed, const RegressorOptions& options,
+                           uint64_t split_seed, const nn::RegressorOptions& options,
                            bool standardize_embedding = false);
 
 // How much a policy's a_t rests on its older observations (all of the window but o_t), on the

@@ -12,11 +12,13 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "copycat/common/options.h"
 #include "copycat/common/rng.h"
+#include "copycat/il/method_hooks.h"
 #include "copycat/sim/env.h"
 
 namespace copycat {
@@ -81,5 +83,11 @@ CcilResult InterveneOnTrainedPolicy(const std::vector<std::string>& kept, const 
 // Writes `mask` into each checkpoint of `paths` (ccil policies), so every kept checkpoint acts
 // with the mask the intervention found on the final one.
 void ApplyCcilMask(const std::vector<std::string>& paths, const Eigen::VectorXd& mask);
+
+// Method ccil's part of il::Train: the robot checked before training (CheckCcilRobot), and after
+// it the intervention on the final checkpoint (InterveneOnTrainedPolicy in the demonstrations'
+// environment, seeded from `seed`), its mask set on the trained policy too; TrainResult's
+// `ccil` and `env_episodes` report it.
+std::unique_ptr<MethodHooks> MakeCcilHooks(const CcilOptions& options, uint64_t seed);
 
 }  // namespace copycat::il

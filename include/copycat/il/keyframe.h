@@ -4,7 +4,7 @@
 //
 // APE model: Linear(lags x act, hidden)-LeakyReLU(0.2)-Linear(hidden, act) on [a_{t-1}, ...,
 // a_{t-lags}] -> a_t (before the episode start, the episode's first action), fitted with
-// eval/regressor.h on a random fit_fraction of the training windows and evaluated on every
+// nn/regressor.h on a random fit_fraction of the training windows and evaluated on every
 // one of them: APE_t = squared error summed over the action dims.
 // Weights:
 //   threshold: w = upweight where APE is above the value of the floor(top_fraction x N)-th
@@ -15,11 +15,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "copycat/common/options.h"
 #include "copycat/data/demonstrations.h"
 #include "copycat/data/windows.h"
+#include "copycat/il/method_hooks.h"
 #include "copycat/nn/types.h"
 
 namespace copycat::il {
@@ -80,5 +82,9 @@ std::vector<double> ThresholdWeights(const std::vector<double>& ape, double top_
 
 // The softmax rule's weights of one minibatch (1 x n): n softmax(ape / temperature).
 void SoftmaxBatchWeights(const std::vector<double>& ape, double temperature, nn::Mat* weights);
+
+// Method keyframe's part of il::Train: every training window's APE once the windows are known,
+// then each batch's weights by the options' rule.
+std::unique_ptr<MethodHooks> MakeKeyframeHooks(const KeyframeOptions& options);
 
 }  // namespace copycat::il

@@ -9,6 +9,7 @@
 #include "copycat/il/fca.h"
 #include "copycat/nn/checkpoint.h"
 #include "copycat/sim/env.h"
+#include "copycat/sim/rollout.h"
 
 namespace copycat::il {
 
@@ -79,5 +80,13 @@ class Policy {
   Normalizer normalizer_;
   nn::Mat scratch_;
 };
+
+// An imitation policy acting on its observation window in an environment, step by step (the
+// window reset at each episode's first observation, pushed at every later step): how every
+// rollout of a policy runs, evaluation's and CCIL's intervention's. Over a policy held
+// elsewhere (it acts with the policy as it is; one worker thread, since the policy is shared),
+// or one it loads from `path` (one per worker thread).
+std::unique_ptr<sim::Actor> MakePolicyActor(Policy& policy);
+std::unique_ptr<sim::Actor> MakePolicyActor(const std::string& path);
 
 }  // namespace copycat::il

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "copycat/data/windows.h"
 #include "copycat/il/ccil.h"
 #include "copycat/il/keyframe.h"
+#include "copycat/il/method_hooks.h"
 #include "copycat/il/policy.h"
 
 namespace copycat::il {
@@ -102,6 +104,37 @@ struct TrainResult {
   CcilResult ccil;
 };
 
+// The phases of one training run: consecutive iteration ranges [first, last], each with its own
+// learning-rate schedule, read at schedule iteration it - 1 - origin, and what the model does at
+// its first iteration (`enter`). One phase for most runs; two for the two-stage bottleneck
+// recipe (stage 2 enters with FcaModel::BeginStage2).
+struct TrainPhase {
+  int64_t first = 1, last = 0, origin = 0;
+  nn::StepSchedule schedule;
+  std::function<void(FcaModel&)> enter;
+};
+
+// Warm starts: what each way into il::Train starts with, in this one place.
+//   a fresh run      a new model; its optimisers fresh; the schedule from its start (factor 1).
+//   a warm start     (DAgger's rounds, in-process and through dagger_node's ~run_round) the
+//                    weights and normaliser of the policy given; fresh optimiser moments and
+//                    steps (ResetOptimizer: a round is a new training on other data, the
+//                    aggregate, and round 1, which starts from round 0's saved checkpoint, has
+//                    always had fresh ones); its own schedule from its start.
+//   a resumed run    (--resume, a grid cell's or DAgger round 0's state) everything restored:
+//                    weights, moments, steps, both random streams; the factor of the iteration
+//                    it continues at. Bit-identical to a run that never stopped.
+//   stage 2 of FCA   (two-stage methods, at stage1_end + 1) fresh moments for E, F and B
+//                    (BeginStage2), D's carried (the adversary goes on with the same task); its
+//                    own three decays from factor 1, or, with explicit lr_milestones, the run's.
+//   CCIL's intervention (MethodHooks::Finish) trains nothing: masks and returns only.
+// Every phase and every run sets its factor at its first iteration, whatever the model's state.
+std::vector<TrainPhase> TrainPhases(const TrainOptions& options, const FcaModel& model, bool staged,
+                                    bool warm_start);
+
+// The hooks of options.method (il/method_hooks.h): keyframe's and ccil's, else none.
+std::unique_ptr<MethodHooks> MethodHooksFor(const TrainOptions& options);
+
 // "test loss 0.0123", or "no test loss" when the test split was empty (final_test_bc is NaN).
 std::string TestLossText(const TrainResult& result);
 
@@ -113,9 +146,9 @@ void MakeTrainTestWindows(const data::DemoSet& demos, const TrainOptions& option
 // iterations >= keep_from at every report, each with the run's id. Before the first iteration
 // it checks that `out` can be written (InvalidArgument naming the reason) and removes the
 // numbered checkpoints an earlier run left beside `out` (listed in TrainResult::removed). `progress`
-// (optional) is called at each report. With `warm_start`, that policy (its weights, optimiser state and
-// normaliser) is trained further instead of a fresh one (DAgger's rounds); it must fit the demonstrations and
-// the method.
+// (optional) is called at each report. With `warm_start`, that policy (its weights and
+// normaliser, with a fresh optimiser: see "Warm starts" above) is trained further instead of a
+// fresh one (DAgger's rounds); it must fit the demonstrations and the method.
 //
 // At every report it also writes the training state `<out minus .ckpt>.state.ckpt` (the
 // policy, every optimiser's moments and steps, both random streams, the kept list) and

@@ -14,7 +14,7 @@
 namespace copycat::eval {
 namespace {
 
-class ExpertActor : public Actor {
+class ExpertActor : public sim::Actor {
  public:
   explicit ExpertActor(const std::string& path) : expert_(rl::Expert::Load(path)) {}
   void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
@@ -29,7 +29,7 @@ class ExpertActor : public Actor {
 };
 
 // Acts with a policy owned elsewhere.
-class PolicyRefActor : public Actor {
+class PolicyRefActor : public sim::Actor {
  public:
   explicit PolicyRefActor(rl::GaussianPolicy& pi) : pi_(pi) {}
   void BeginEpisode(const sim::Env& env) override { obs_.resize(env.obs_dim(sim::ObsMode::kFull)); }
@@ -43,40 +43,6 @@ class PolicyRefActor : public Actor {
   std::vector<double> obs_;
 };
 
-// An imitation policy on its observation window; owns the policy it loaded, or uses one
-// held elsewhere.
-class HistoryActor : public Actor {
- public:
-  explicit HistoryActor(const std::string& path) : own_(il::Policy::Load(path)), policy_(own_.get()) {}
-  explicit HistoryActor(il::Policy& policy) : policy_(&policy) {}
-  void BeginEpisode(const sim::Env& env) override {
-    const il::PolicyInfo& info = policy_->info();
-    COPYCAT_CHECK_ARG(env.obs_dim(info.obs_mode) == info.obs_dim, "policy expects ", info.obs_dim,
-                      " observation values; ", env.spec().name, " gives ", env.obs_dim(info.obs_mode));
-    obs_.resize(info.obs_dim);
-    window_ = std::make_unique<il::HistoryWindow>(info.history, info.obs_dim);
-    env.Observe(info.obs_mode, obs_.data());
-    window_->Reset(obs_.data());
-    first_ = true;
-  }
-  void Act(const sim::Env& env, double* action) override {
-    if (!first_) {
-      env.Observe(policy_->info().obs_mode, obs_.data());
-      window_->Push(obs_.data());
-    }
-    first_ = false;
-    const nn::Mat& a = policy_->Act(window_->window());
-    for (Eigen::Index i = 0; i < a.rows(); ++i) action[i] = a(i, 0);
-  }
-
- private:
-  std::unique_ptr<il::Policy> own_;
-  il::Policy* policy_;
-  std::unique_ptr<il::HistoryWindow> window_;
-  std::vector<double> obs_;
-  bool first_ = true;
-};
-
 // Appends the recorded actions of every episode of `ev`.
 void AppendActions(const Evaluation& ev, std::vector<Eigen::MatrixXd>* actions) {
   for (const auto& e : ev.episodes) {
@@ -88,14 +54,14 @@ void AppendActions(const Evaluation& ev, std::vector<Eigen::MatrixXd>* actions) 
 
 }  // namespace
 
-ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
+sim::ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
                            int episodes, uint64_t seed) {
   sim::EnvOptions env;
   env.robot = robot;
   env.protocol = protocol;
   env.clip_actions = true;
-  return Summarize(
-      RunEpisodes(env, episodes, seed, 1, [&] { return std::make_unique<PolicyRefActor>(policy); }));
+  return sim::Summarize(
+      sim::RunEpisodes(env, episodes, seed, 1, [&] { return std::make_unique<PolicyRefActor>(policy); }));
 }
 
 double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
@@ -106,12 +72,10 @@ double FinalSelectionReturn(rl::GaussianPolicy& policy, const std::string& robot
   return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 20, 998).mean;
 }
 
-std::unique_ptr<Actor> MakePolicyActor(il::Policy& policy) { return std::make_unique<HistoryActor>(policy); }
-
-std::unique_ptr<Actor> MakeActor(const std::string& path) {
+std::unique_ptr<sim::Actor> MakeActor(const std::string& path) {
   const nn::Checkpoint c = nn::Checkpoint::Load(path);
   if (c.kind == "expert/trpo") return std::make_unique<ExpertActor>(path);
-  if (c.kind.rfind("policy/", 0) == 0) return std::make_unique<HistoryActor>(path);
+  if (c.kind.rfind("policy/", 0) == 0) return il::MakePolicyActor(path);
   throw InvalidArgument(StrCat("checkpoint '", path, "' holds '", c.kind,
                                "'; expected an expert (expert/trpo) or an imitation policy (policy/*)"));
 }
@@ -134,9 +98,9 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
   env.robot = ev.robot;
   env.protocol = protocol;
   env.clip_actions = true;
-  ev.episodes = RunEpisodes(
+  ev.episodes = sim::RunEpisodes(
       env, episodes, seed, threads, [&] { return MakeActor(path); }, record_actions, progress);
-  ev.stats = Summarize(ev.episodes);
+  ev.stats = sim::Summarize(ev.episodes);
   return ev;
 }
 
@@ -225,7 +189,7 @@ std::string TraceCsv(const Evaluation& ev) {
   for (Eigen::Index i = 0; i < act_dim; ++i) out += Format(",act_%lld", static_cast<long long>(i));
   out += ",reward,done\n";
   for (size_t e = 0; e < ev.episodes.size(); ++e) {
-    const EpisodeResult& r = ev.episodes[e];
+    const sim::EpisodeResult& r = ev.episodes[e];
     for (int t = 0; t < r.length; ++t) {
       out += Format("%zu,%d", e, t);
       for (Eigen::Index i = 0; i < obs_dim; ++i) out += Format(",%.9g", r.observations(i, t));

@@ -5,7 +5,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/rng.h"
 #include "copycat/data/windows.h"
-#include "copycat/eval/regressor.h"
+#include "copycat/nn/regressor.h"
 
 namespace copycat::eval {
 namespace {
@@ -52,8 +52,8 @@ void Subsample(int n, uint64_t seed, nn::Mat* x, nn::Mat* y) {
   *y = std::move(sy);
 }
 
-RegressorOptions Regressor(const PredictabilityOptions& o) {
-  RegressorOptions r;
+nn::RegressorOptions Regressor(const PredictabilityOptions& o) {
+  nn::RegressorOptions r;
   r.hidden = o.hidden;
   r.epochs = o.epochs;
   r.batch = o.batch;
@@ -94,7 +94,7 @@ double ActionPredictabilityEqualSample(const std::vector<Eigen::MatrixXd>& episo
   Samples(episodes, split.test, o.lags, &tx, &ty);
   Subsample(budget.train_samples, MixSeed(o.seed, 1), &x, &y);
   Subsample(budget.test_samples, MixSeed(o.seed, 2), &tx, &ty);
-  return FitRegressorTestMse(x, y, tx, ty, Regressor(o));
+  return nn::FitRegressorTestMse(x, y, tx, ty, Regressor(o));
 }
 
 double ActionPredictabilityMse(const std::vector<Eigen::MatrixXd>& episodes, const PredictabilityOptions& o) {
@@ -106,7 +106,7 @@ double ActionPredictabilityMse(const std::vector<Eigen::MatrixXd>& episodes, con
   Samples(episodes, split.train, o.lags, &x, &y);
   Samples(episodes, split.test, o.lags, &tx, &ty);
   COPYCAT_CHECK_ARG(x.cols() >= 2 && tx.cols() >= 1, "action predictability: episodes too short");
-  return FitRegressorTestMse(x, y, tx, ty, Regressor(o));
+  return nn::FitRegressorTestMse(x, y, tx, ty, Regressor(o));
 }
 
 }  // namespace copycat::eval

@@ -51,7 +51,7 @@ data::Split CheckedSplit(const il::Policy& policy, const data::DemoSet& demos, d
 }  // namespace
 
 ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, double test_fraction,
-                           uint64_t split_seed, const RegressorOptions& options, bool standardize_embedding) {
+                           uint64_t split_seed, const nn::RegressorOptions& options, bool standardize_embedding) {
   const il::PolicyInfo& info = policy.info();
   const data::Split split = CheckedSplit(policy, demos, test_fraction, split_seed, "adversary probe");
   const data::Windows train = data::MakeWindows(demos, split.train, info.history);
@@ -63,9 +63,9 @@ ProbeResult ProbeAdversary(il::Policy& policy, const data::DemoSet& demos, doubl
   if (standardize_embedding) StandardizeTopRows(x.rows() - train.act.rows(), &x, &tx);
   nn::Mat fitted;
   r.prev_from_embedding_and_action =
-      FitRegressorTestMse(x, train.prev_act, tx, test.prev_act, options, &x, &fitted);
+      nn::FitRegressorTestMse(x, train.prev_act, tx, test.prev_act, options, &x, &fitted);
   r.prev_from_embedding_and_action_train = nn::SquaredErrorLoss(fitted, train.prev_act);
-  r.prev_from_action = FitRegressorTestMse(train.act, train.prev_act, test.act, test.prev_act, options);
+  r.prev_from_action = nn::FitRegressorTestMse(train.act, train.prev_act, test.act, test.prev_act, options);
   r.test_bc = nn::SquaredErrorLoss(policy.Act(test.obs), test.act);
   return r;
 }

@@ -322,7 +322,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.probe_prev_from_embedding_and_action = r.probe_prev_from_action = std::nan("");
   if (o.probe && demos.episodes.size() >= 2) {
     auto policy = il::Policy::Load(tr.kept.back());
-    eval::RegressorOptions ro;
+    nn::RegressorOptions ro;
     ro.epochs = o.probe_epochs;
     ro.seed = static_cast<uint64_t>(c.seed);
     const eval::ProbeResult p = eval::ProbeAdversary(*policy, demos, eval::kProbeTestFraction, t.seed, ro);

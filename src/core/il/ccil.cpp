@@ -5,9 +5,9 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/progress.h"
-#include "copycat/eval/evaluate.h"
-#include "copycat/eval/rollout.h"
 #include "copycat/il/policy.h"
+#include "copycat/il/trainer.h"
+#include "copycat/sim/rollout.h"
 
 namespace copycat::il {
 
@@ -66,8 +66,8 @@ CcilResult RunCcilIntervention(Policy& policy, const sim::EnvOptions& env, const
   for (int k = 0; k < o.episodes; ++k) {
     const Eigen::VectorXd g = SampleMask(r.w, o.temperature, rng);
     policy.model().SetGraphMask(g.cast<nn::Scalar>());
-    const std::vector<eval::EpisodeResult> episode = eval::RunEpisodes(
-        env, 1, MixSeed(seed, static_cast<uint64_t>(k)), 1, [&] { return eval::MakePolicyActor(policy); });
+    const std::vector<sim::EpisodeResult> episode = sim::RunEpisodes(
+        env, 1, MixSeed(seed, static_cast<uint64_t>(k)), 1, [&] { return MakePolicyActor(policy); });
     r.masks.push_back(g);
     r.returns.push_back(episode[0].episode_return);
     ++r.episodes;
@@ -103,6 +103,27 @@ void ApplyCcilMask(const std::vector<std::string>& paths, const Eigen::VectorXd&
     out.metadata = c.metadata;  // the run's provenance, as it was
     out.Save(path);
   }
+}
+
+namespace {
+class CcilHooks : public MethodHooks {
+ public:
+  CcilHooks(const CcilOptions& options, uint64_t seed) : options_(options), seed_(seed) {}
+  void Check(const data::DemoSet& demos) override { CheckCcilRobot(demos.env.robot, options_); }
+  void Finish(const data::DemoSet& demos, Policy& policy, TrainResult* result) override {
+    result->ccil = InterveneOnTrainedPolicy(result->kept, demos.env, options_, seed_);
+    result->env_episodes = result->ccil.episodes;
+    policy.model().SetGraphMask(result->ccil.mask.cast<nn::Scalar>());
+  }
+
+ private:
+  CcilOptions options_;
+  uint64_t seed_;
+};
+}  // namespace
+
+std::unique_ptr<MethodHooks> MakeCcilHooks(const CcilOptions& options, uint64_t seed) {
+  return std::make_unique<CcilHooks>(options, seed);
 }
 
 }  // namespace copycat::il

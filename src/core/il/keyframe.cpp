@@ -7,7 +7,7 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/rng.h"
-#include "copycat/eval/regressor.h"
+#include "copycat/nn/regressor.h"
 
 namespace copycat::il {
 
@@ -58,14 +58,14 @@ std::vector<double> ActionPredictionErrors(const data::DemoSet& demos, const dat
       ty.col(i - n_fit) = y.col(order[i]);
     }
   }
-  eval::RegressorOptions r;
+  nn::RegressorOptions r;
   r.hidden = o.hidden;
   r.epochs = o.epochs;
   r.batch = o.batch;
   r.lr = o.lr;
   r.seed = o.seed;
   nn::Mat predictions;
-  eval::FitRegressorTestMse(fx, fy, tx, ty, r, &x, &predictions);
+  nn::FitRegressorTestMse(fx, fy, tx, ty, r, &x, &predictions);
   std::vector<double> ape(n);
   for (int k = 0; k < n; ++k) ape[k] = (predictions.col(k) - y.col(k)).cast<double>().squaredNorm();
   return ape;
@@ -94,6 +94,39 @@ void SoftmaxBatchWeights(const std::vector<double>& ape, double temperature, nn:
   nn::EnsureShape(*weights, 1, n);
   for (int j = 0; j < n; ++j)
     (*weights)(0, j) = static_cast<nn::Scalar>(n * std::exp(ape[j] / temperature - top) / sum);
+}
+
+namespace {
+class KeyframeHooks : public MethodHooks {
+ public:
+  explicit KeyframeHooks(const KeyframeOptions& options) : options_(options) {}
+  void Prepare(const data::DemoSet& demos, const data::Windows& train) override {
+    ape_ = ActionPredictionErrors(demos, train, options_);
+    if (options_.weighting == KeyframeWeighting::kThreshold) {
+      weight_ = ThresholdWeights(ape_, options_.top_fraction, options_.upweight);
+    }
+  }
+  bool BatchWeights(const std::vector<int64_t>& picked, nn::Mat* weights) override {
+    const int n = static_cast<int>(picked.size());
+    if (!weight_.empty()) {
+      nn::EnsureShape(*weights, 1, n);
+      for (int j = 0; j < n; ++j) (*weights)(0, j) = static_cast<nn::Scalar>(weight_[picked[j]]);
+      return true;
+    }
+    batch_ape_.resize(picked.size());
+    for (int j = 0; j < n; ++j) batch_ape_[j] = ape_[picked[j]];
+    SoftmaxBatchWeights(batch_ape_, options_.temperature, weights);
+    return true;
+  }
+
+ private:
+  KeyframeOptions options_;
+  std::vector<double> ape_, weight_, batch_ape_;
+};
+}  // namespace
+
+std::unique_ptr<MethodHooks> MakeKeyframeHooks(const KeyframeOptions& options) {
+  return std::make_unique<KeyframeHooks>(options);
 }
 
 }  // namespace copycat::il

@@ -1,5 +1,9 @@
 #include "copycat/il/policy.h"
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "copycat/common/check.h"
 #include "copycat/common/yaml_text.h"
 
@@ -96,5 +100,46 @@ std::unique_ptr<Policy> Policy::FromCheckpoint(const nn::Checkpoint& c) {
 std::unique_ptr<Policy> Policy::Load(const std::string& path) {
   return FromCheckpoint(nn::Checkpoint::Load(path));
 }
+
+namespace {
+
+// An imitation policy on its observation window; owns the policy it loaded, or uses one
+// held elsewhere.
+class HistoryActor : public sim::Actor {
+ public:
+  explicit HistoryActor(const std::string& path) : own_(Policy::Load(path)), policy_(own_.get()) {}
+  explicit HistoryActor(Policy& policy) : policy_(&policy) {}
+  void BeginEpisode(const sim::Env& env) override {
+    const PolicyInfo& info = policy_->info();
+    COPYCAT_CHECK_ARG(env.obs_dim(info.obs_mode) == info.obs_dim, "policy expects ", info.obs_dim,
+                      " observation values; ", env.spec().name, " gives ", env.obs_dim(info.obs_mode));
+    obs_.resize(info.obs_dim);
+    window_ = std::make_unique<HistoryWindow>(info.history, info.obs_dim);
+    env.Observe(info.obs_mode, obs_.data());
+    window_->Reset(obs_.data());
+    first_ = true;
+  }
+  void Act(const sim::Env& env, double* action) override {
+    if (!first_) {
+      env.Observe(policy_->info().obs_mode, obs_.data());
+      window_->Push(obs_.data());
+    }
+    first_ = false;
+    const nn::Mat& a = policy_->Act(window_->window());
+    for (Eigen::Index i = 0; i < a.rows(); ++i) action[i] = a(i, 0);
+  }
+
+ private:
+  std::unique_ptr<Policy> own_;
+  Policy* policy_;
+  std::unique_ptr<HistoryWindow> window_;
+  std::vector<double> obs_;
+  bool first_ = true;
+};
+
+}  // namespace
+
+std::unique_ptr<sim::Actor> MakePolicyActor(Policy& policy) { return std::make_unique<HistoryActor>(policy); }
+std::unique_ptr<sim::Actor> MakePolicyActor(const std::string& path) { return std::make_unique<HistoryActor>(path); }
 
 }  // namespace copycat::il

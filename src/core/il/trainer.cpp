@@ -19,6 +19,8 @@
 #include "copycat/common/table.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/data/windows.h"
+#include "copycat/il/ccil.h"
+#include "copycat/il/keyframe.h"
 #include "copycat/nn/loss.h"
 
 namespace copycat::il {
@@ -263,6 +265,55 @@ void TruncateCurve(const std::string& path, int64_t iteration) {
 
 }  // namespace
 
+std::unique_ptr<MethodHooks> MethodHooksFor(const TrainOptions& options) {
+  if (options.method == "keyframe") return MakeKeyframeHooks(options.keyframe);
+  if (options.method == "ccil") return MakeCcilHooks(options.ccil, options.seed);
+  return std::make_unique<MethodHooks>();
+}
+
+std::vector<TrainPhase> TrainPhases(const TrainOptions& options, const FcaModel& model, bool staged,
+                                    bool warm_start) {
+  const int64_t n = options.iterations;
+  TrainPhase one;
+  one.first = 1;
+  one.last = n;
+  if (warm_start) one.enter = [](FcaModel& m) { m.ResetOptimizer(); };
+  const bool explicit_milestones = !options.lr_milestones.empty();
+  if (explicit_milestones) {
+    one.schedule.milestones = options.lr_milestones;
+    one.schedule.gamma = options.lr_gamma;
+  }
+  if (!staged) {
+    if (!explicit_milestones) {
+      one.schedule = nn::StepSchedule::ThreeDecays(n);
+      one.schedule.gamma = options.lr_gamma;
+    }
+    one.schedule.Validate();
+    return {one};
+  }
+  // The two-stage recipe switches to stage 2 after stage1_end iterations; without explicit
+  // lr_milestones each stage has its own three decays (each stage is a whole training), with
+  // them both stages follow the run's milestones.
+  const int64_t stage1_end =
+      std::clamp<int64_t>(std::llround(model.options().stage1_fraction * static_cast<double>(n)), 1, n - 1);
+  TrainPhase two;
+  one.last = stage1_end;
+  two.first = stage1_end + 1;
+  two.last = n;
+  two.enter = [](FcaModel& m) { m.BeginStage2(); };
+  if (explicit_milestones) {
+    two.schedule = one.schedule;
+  } else {
+    one.schedule = nn::StepSchedule::ThreeDecays(stage1_end);
+    two.schedule = nn::StepSchedule::ThreeDecays(n - stage1_end);
+    one.schedule.gamma = two.schedule.gamma = options.lr_gamma;
+    two.origin = stage1_end;
+  }
+  one.schedule.Validate();
+  two.schedule.Validate();
+  return {one, two};
+}
+
 std::string TrainStatePath(const std::string& out) { return CheckpointStem(out) + ".state.ckpt"; }
 std::string TrainCurvePath(const std::string& out) { return CheckpointStem(out) + ".curve.csv"; }
 
@@ -273,7 +324,8 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   COPYCAT_CHECK_ARG(!(resume && warm_start != nullptr), "train: a resumed run cannot also be warm-started");
   FcaOptions model_options = options.model;
   ApplyMethod(options.method, &model_options);
-  if (options.method == "ccil") CheckCcilRobot(demos.env.robot, options.ccil);  // before hours of training
+  const std::unique_ptr<MethodHooks> hooks = MethodHooksFor(options);
+  hooks->Check(demos);  // before hours of training
   data::Windows train, test;
   MakeTrainTestWindows(demos, options, &train, &test);
   options.CheckBatchFits(train.size(), "train");
@@ -354,9 +406,6 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   }
   Policy& policy = warm_start != nullptr ? *warm_start : *own;
   FcaModel& model = policy.model();
-  // A warm start is a new training of the same weights on other data (DAgger's aggregate):
-  // fresh optimiser moments and steps, as a fresh model's, and its own schedule from its start.
-  if (warm_start != nullptr) model.ResetOptimizer();
   if (resume) {
     const YAML::Node r = saved["resume"];
     try {
@@ -383,26 +432,10 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   policy.normalizer().Apply(train.obs, &train_x);
   policy.normalizer().Apply(test.obs, &test_x);
 
-  // The two-stage recipe switches to stage 2 after stage1_end iterations; without explicit
-  // lr_milestones each stage has its own three decays (each stage is a whole training).
-  const bool staged = resume ? resumed_staged : model.options().two_stage() && model.stage() == 1;
-  const int64_t stage1_end =
-      staged ? std::clamp<int64_t>(std::llround(model.options().stage1_fraction * options.iterations), 1,
-                                   options.iterations - 1)
-             : 0;
-  nn::StepSchedule schedule, schedule2;
-  schedule.milestones = options.lr_milestones;
-  schedule.gamma = schedule2.gamma = options.lr_gamma;
-  if (schedule.milestones.empty()) {
-    schedule = nn::StepSchedule::ThreeDecays(staged ? stage1_end : options.iterations);
-    schedule2 = nn::StepSchedule::ThreeDecays(options.iterations - stage1_end);
-    schedule.gamma = schedule2.gamma = options.lr_gamma;
-  } else {
-    schedule2 = schedule;
-  }
-  schedule.Validate();
-  schedule2.Validate();
-  const bool own_schedule2 = options.lr_milestones.empty();
+  const std::vector<TrainPhase> phases =
+      TrainPhases(options, model, resume ? resumed_staged : model.options().two_stage() && model.stage() == 1,
+                  /*warm_start=*/warm_start != nullptr);
+  const bool staged = phases.size() == 2;
 
   CheckWritableFile(out, "train: --out");
   if (resume) {
@@ -423,35 +456,29 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   const std::string extra_yaml = EmitYaml(extra);
   const std::string stem = CheckpointStem(out);
 
-  // Keyframe weighting: every training window's APE, and (threshold rule) its weight.
-  std::vector<double> ape, sample_weight, batch_ape;
-  const bool keyframe = options.method == "keyframe";
-  if (keyframe) {
-    ape = ActionPredictionErrors(demos, train, options.keyframe);
-    if (options.keyframe.weighting == KeyframeWeighting::kThreshold) {
-      sample_weight = ThresholdWeights(ape, options.keyframe.top_fraction, options.keyframe.upweight);
-    }
-  }
+  hooks->Prepare(demos, train);
   const int b = options.batch;
   nn::Mat bx(train_x.rows(), b), ba(info.act_dim, b), bp(info.act_dim, b), bw(1, b);
-  batch_ape.resize(b);
+  std::vector<int64_t> picked(static_cast<size_t>(b));
   result.train_windows = train.size();
   result.test_windows = test.size();
   result.first_iteration = first;
   const double start = Now();
-  // Every run sets its schedule's factor at its first iteration, whatever state the model is
-  // in: a fresh model, a resumed one (the factor of the iteration it continues at) and a warm
-  // start alike (DAgger's rounds: the previous round left its final, decayed factor).
+  // Every phase sets its schedule's factor at its first iteration, and so does every run at its
+  // first, whatever state the model is in (a resumed run: the factor of the iteration it
+  // continues at; a warm start: the previous run left its final, decayed factor).
   double last_factor = std::nan(""), last_report = start;
   int64_t last_report_it = first - 1;
+  size_t phase = 0;
+  while (phase + 1 < phases.size() && phases[phase].last < first) ++phase;
   for (int64_t it = first; it <= options.iterations; ++it) {
-    if (staged && it == stage1_end + 1) {
-      model.BeginStage2();
+    if (it > phases[phase].last) ++phase;
+    const TrainPhase& ph = phases[phase];
+    if (it == ph.first) {
+      if (ph.enter) ph.enter(model);
       last_factor = std::nan("");
     }
-    const bool in_stage2 = staged && it > stage1_end;
-    const double factor =
-        in_stage2 && own_schedule2 ? schedule2.Factor(it - 1 - stage1_end) : schedule.Factor(it - 1);
+    const double factor = ph.schedule.Factor(it - 1 - ph.origin);
     if (!(factor == last_factor)) {
       model.SetLearningRateFactor(factor);
       last_factor = factor;
@@ -461,13 +488,10 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       bx.col(j) = train_x.col(k);
       ba.col(j) = train.act.col(k);
       bp.col(j) = train.prev_act.col(k);
-      if (keyframe) {
-        batch_ape[j] = ape[k];
-        if (!sample_weight.empty()) bw(0, j) = static_cast<nn::Scalar>(sample_weight[k]);
-      }
+      picked[static_cast<size_t>(j)] = k;
     }
-    if (keyframe && sample_weight.empty()) SoftmaxBatchWeights(batch_ape, options.keyframe.temperature, &bw);
-    const FcaLosses losses = model.TrainStep(bx, ba, bp, keyframe ? &bw : nullptr);
+    const bool weighted = hooks->BatchWeights(picked, &bw);
+    const FcaLosses losses = model.TrainStep(bx, ba, bp, weighted ? &bw : nullptr);
     if (!std::isfinite(losses.total) || !std::isfinite(losses.d)) {
       throw FailedPrecondition(StrCat("train: the loss is not finite at iteration ", it, " (bc ", losses.bc,
                                       ", kl ", losses.kl, ", adversary ", losses.adversary, ", D ", losses.d,
@@ -526,11 +550,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   result.iterations_per_s =
       static_cast<double>(options.iterations - first + 1) / std::max(Now() - start, 1e-9);
   result.seconds = result.resumed_seconds + (Now() - start);
-  if (options.method == "ccil") {  // after the training rate: the episodes are not iterations
-    result.ccil = InterveneOnTrainedPolicy(result.kept, demos.env, options.ccil, options.seed);
-    result.env_episodes = result.ccil.episodes;
-    if (warm_start != nullptr) warm_start->model().SetGraphMask(result.ccil.mask.cast<nn::Scalar>());
-  }
+  hooks->Finish(demos, policy, &result);  // after the training rate: what it does is not iterations
   return result;
 }
 

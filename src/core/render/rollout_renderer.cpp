@@ -74,7 +74,7 @@ void AddDistanceMarks(const mjData& d, mjvScene* scene) {
 struct RolloutRenderer::Impl {
   struct Tile {
     std::unique_ptr<sim::Env> env;
-    std::unique_ptr<eval::Actor> actor;
+    std::unique_ptr<sim::Actor> actor;
     mjvScene scene;
     mjvCamera camera;
     TileStatus status;

@@ -19,7 +19,7 @@
 #include "copycat/common/rng.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/probe.h"
-#include "copycat/eval/regressor.h"
+#include "copycat/nn/regressor.h"
 #include "copycat/experiment/source.h"
 #include "copycat/il/trainer.h"
 #include "copycat/nn/checkpoint.h"
@@ -51,10 +51,10 @@ TEST(Regressor, LearnsALinearMapAndCannotPredictNoise) {
   nn::FillNormal(rng, &tx);
   nn::Mat w(2, 4);
   w << 0.5, -0.2, 0.1, 0.3, -0.4, 0.2, 0.0, 0.6;
-  eval::RegressorOptions o;
+  nn::RegressorOptions o;
   o.epochs = 60;
   o.batch = 64;
-  EXPECT_LT(eval::FitRegressorTestMse(x, w * x, tx, w * tx, o), 5e-3);
+  EXPECT_LT(nn::FitRegressorTestMse(x, w * x, tx, w * tx, o), 5e-3);
   // Targets independent of the inputs, variance 0.25 in each of 2 dims: the best test MSE
   // is their total variance, 0.5; an over-fitting probe does worse, never better.
   nn::Mat y(2, 2000), ty(2, 500);
@@ -62,10 +62,10 @@ TEST(Regressor, LearnsALinearMapAndCannotPredictNoise) {
   nn::FillNormal(rng, &ty);
   y *= 0.5f;
   ty *= 0.5f;
-  const double mse = eval::FitRegressorTestMse(x, y, tx, ty, o);
+  const double mse = nn::FitRegressorTestMse(x, y, tx, ty, o);
   EXPECT_GT(mse, 0.45);
   EXPECT_LT(mse, 0.7);
-  EXPECT_THROW(eval::FitRegressorTestMse(x, y.leftCols(10), tx, ty, o), InvalidArgument);
+  EXPECT_THROW(nn::FitRegressorTestMse(x, y.leftCols(10), tx, ty, o), InvalidArgument);
 }
 
 // Demonstrations whose a_{t-1} is a_t minus a known step: predictable from a_t alone.
@@ -107,7 +107,7 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
   const data::DemoSet demos = Demos(6, 200);
   const std::unique_ptr<il::Policy> small = SmallPolicy();
   il::Policy& policy = *small;
-  eval::RegressorOptions ro;
+  nn::RegressorOptions ro;
   ro.epochs = 200;
   ro.batch = 64;
   const eval::ProbeResult p = eval::ProbeAdversary(policy, demos, 0.34, 3, ro);
@@ -132,7 +132,7 @@ TEST(AdversaryProbe, PreviousActionFromTheCurrentOneOnSmoothData) {
 
 TEST(AdversaryProbe, StandardisedEmbeddingIsBlindToItsScaleAndOffset) {
   const data::DemoSet demos = Demos(6, 200);
-  eval::RegressorOptions ro;
+  nn::RegressorOptions ro;
   ro.epochs = 100;
   ro.batch = 64;
   const std::unique_ptr<il::Policy> plain_policy = SmallPolicy(), scaled_policy = SmallPolicy();
@@ -195,7 +195,7 @@ TEST(HistoryAblation, MeasuresWhatTheOlderObservationsAreWorthToThePolicy) {
   };
   const std::unique_ptr<il::Policy> sees = make(0), dropout = make(0.5), dropout_blind = make(0.5);
   blind(*dropout_blind);
-  eval::RegressorOptions ro;
+  nn::RegressorOptions ro;
   ro.epochs = 1;
   const eval::HistoryAblation a = eval::AblateHistory(*sees, demos, 0.34, 3, 4, 7);
   EXPECT_EQ(a.as_served, eval::ProbeAdversary(*sees, demos, 0.34, 3, ro).test_bc);

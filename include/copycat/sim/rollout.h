@@ -14,7 +14,7 @@ namespace copycat {
 class Progress;
 }
 
-namespace copycat::eval {
+namespace copycat::sim {
 
 // Acts on one environment step by step; one instance per worker thread.
 class Actor {
@@ -46,4 +46,4 @@ struct ReturnStats {
 };
 ReturnStats Summarize(const std::vector<EpisodeResult>& results);
 
-}  // namespace copycat::eval
+}  // namespace copycat::sim

@@ -1,11 +1,11 @@
-#include "copycat/eval/rollout.h"
+#include "copycat/sim/rollout.h"
 
 #include <cmath>
 
 #include "copycat/common/progress.h"
 #include "copycat/common/thread_pool.h"
 
-namespace copycat::eval {
+namespace copycat::sim {
 
 std::vector<EpisodeResult> RunEpisodes(const sim::EnvOptions& options, int episodes, uint64_t seed,
                                        int threads, const std::function<std::unique_ptr<Actor>()>& make_actor,
@@ -75,4 +75,4 @@ ReturnStats Summarize(const std::vector<EpisodeResult>& results) {
   return s;
 }
 
-}  // namespace copycat::eval
+}  // namespace copycat::sim

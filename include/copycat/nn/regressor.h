@@ -8,7 +8,7 @@
 
 #include "copycat/nn/types.h"
 
-namespace copycat::eval {
+namespace copycat::nn {
 
 struct RegressorOptions {
   int hidden = 300;
@@ -26,4 +26,4 @@ double FitRegressorTestMse(const nn::Mat& x, const nn::Mat& y, const nn::Mat& tx
                            const RegressorOptions& options, const nn::Mat* predict_x = nullptr,
                            nn::Mat* predictions = nullptr);
 
-}  // namespace copycat::eval
+}  // namespace copycat::nn

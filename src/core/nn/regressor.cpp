@@ -1,4 +1,4 @@
-#include "copycat/eval/regressor.h"
+#include "copycat/nn/regressor.h"
 
 #include <algorithm>
 #include <numeric>
@@ -10,7 +10,7 @@
 #include "copycat/nn/loss.h"
 #include "copycat/nn/mlp.h"
 
-namespace copycat::eval {
+namespace copycat::nn {
 
 double FitRegressorTestMse(const nn::Mat& x, const nn::Mat& y, const nn::Mat& tx, const nn::Mat& ty,
                            const RegressorOptions& o, const nn::Mat* predict_x, nn::Mat* predictions) {
@@ -60,4 +60,4 @@ double FitRegressorTestMse(const nn::Mat& x, const nn::Mat& y, const nn::Mat& tx
   return test_mse;
 }
 
-}  // namespace copycat::eval
+}  // namespace copycat::nn

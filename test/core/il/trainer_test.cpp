@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <utility>
 
 #include "copycat/data/windows.h"
@@ -584,6 +585,56 @@ TEST(Train, IterationCountsAreBoundedAndScaleWithoutOverflow) {
   TrainOptions big = o;
   big.iterations = kMaxIterations + 1;
   EXPECT_THROW(big.Validate(), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace copycat::il
+
+namespace copycat::il {
+namespace {
+
+// The curve's lr_factor column by iteration.
+std::map<int64_t, double> CurveFactors(const std::string& curve) {
+  std::ifstream in(curve);
+  std::string line;
+  std::getline(in, line);
+  std::map<int64_t, double> f;
+  while (std::getline(in, line)) {
+    std::vector<std::string> v;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) v.push_back(x);
+    f[std::stoll(v[0])] = std::stod(v[8]);  // iteration, ..., lr_factor (column 9)
+  }
+  return f;
+}
+
+// Stage 2 of FCA's two-stage recipe is a phase of its own: it enters at stage1_end + 1 with
+// its schedule's factor 1 (read back from the optimisers), after stage 1 ended decayed, and
+// decays again by its own end. A run resumed inside stage 2 continues at the factor there.
+TEST(Train, EachPhaseStartsItsOwnScheduleAndAResumeContinuesIt) {
+  const data::DemoSet s = Synthetic(4, 30);
+  TrainOptions o = SmallOptions("fca", 60, 1, 1000);
+  const std::string dir = ::testing::TempDir() + "/phases_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  Train(s, o, dir + "/whole.ckpt");
+  const std::map<int64_t, double> f = CurveFactors(TrainCurvePath(dir + "/whole.ckpt"));
+  ASSERT_EQ(f.size(), 60u);
+  EXPECT_DOUBLE_EQ(f.at(1), 1.0);
+  EXPECT_NEAR(f.at(30), 0.01, 1e-12);  // stage 1: decays at 10 and 20 (the third at its end)
+  EXPECT_DOUBLE_EQ(f.at(31), 1.0);     // stage 2 enters at its own start
+  EXPECT_NEAR(f.at(41), 0.1, 1e-12);
+  EXPECT_NEAR(f.at(60), 0.01, 1e-12);
+  // Stopped after iteration 45 and resumed: the same factors from 46 on.
+  struct Stop {};
+  EXPECT_THROW(Train(s, o, dir + "/parts.ckpt",
+                     [](const TrainProgress& p) {
+                       if (p.iteration == 45) throw Stop{};
+                     }),
+               Stop);
+  Train(s, o, dir + "/parts.ckpt", nullptr, nullptr, /*resume=*/true);
+  const std::map<int64_t, double> g = CurveFactors(TrainCurvePath(dir + "/parts.ckpt"));
+  EXPECT_EQ(g, f);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ add_library(copycat_core
   src/core/eval/predictability.cpp
   src/core/eval/probe.cpp
   src/core/nn/regressor.cpp
+  src/core/sim/robot_file.cpp
   src/core/sim/rollout.cpp
   src/core/experiment/claim.cpp
   src/core/experiment/experiment.cpp
@@ -187,6 +188,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/sim/env_test.cpp
     test/core/sim/gym_semantics_test.cpp
     test/core/sim/reference_model_test.cpp
+    test/core/sim/robot_file_test.cpp
     test/core/sim/test_util.cpp
     test/core/sim/vec_env_test.cpp
   )

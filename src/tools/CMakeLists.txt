@@ -10,6 +10,7 @@ add_executable(copycat
   envs_command.cpp
   experiment_command.cpp
   render_command.cpp
+  robot_command.cpp
   slurm_launcher.cpp
   expert_commands.cpp
   ${PROJECT_SOURCE_DIR}/bench/env_bench.cpp

@@ -18,5 +18,6 @@ int RunTrain(const std::vector<std::string>& args);
 int RunPipeline(const std::vector<std::string>& args);
 int RunExperiment(const std::vector<std::string>& args);
 int RunRender(const std::vector<std::string>& args);
+int RunRobot(const std::vector<std::string>& args);
 
 }  // namespace copycat::cli

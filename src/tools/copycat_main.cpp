@@ -34,6 +34,8 @@ const Command kCommands[] = {
      &copycat::cli::RunExperiment},
     {"evaluate", "roll a policy out; mean and std return (--json)", &copycat::cli::RunEvaluate},
     {"render", "tiled MP4 (or PNG frames) of policies' rollouts, headless", &copycat::cli::RunRender},
+    {"robot", "robot files for any MuJoCo robot: init (a starting file from a model), check",
+     &copycat::cli::RunRobot},
     {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
 };
 

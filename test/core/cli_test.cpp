@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -502,6 +503,42 @@ TEST(Cli, TrainExpertCheckpointsSelectsAndResumes) {
   r = Copycat("train-expert --env hopper --config " + dir + "/tiny.yaml --out " + out);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("is for robot 'reacher', not 'hopper'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+// `copycat robot init` on a model none of the six robots is, then `check` on what it wrote; a
+// second init does not overwrite it; a bad robot file is one error line naming the key.
+TEST(Cli, RobotInitWritesAFileThatCheckReadsBack) {
+  const std::string dir = ::testing::TempDir() + "/cli_robot_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string model = std::string(COPYCAT_SOURCE_DIR) + "/test/data/robots/three_link_arm.xml";
+  CliRun r = Copycat("robot init --model " + model + " --out " + dir + "/arm.yaml --frame-skip 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("control period 0.01 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 2       | wrist_motor    | effort | -0.5 | 0.5  |"), std::string::npos) << r.out;
+  r = Copycat("robot check --robot " + dir + "/arm.yaml");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("| target_y"), std::string::npos) << r.out;
+  r = Copycat("robot init --model " + model + " --out " + dir + "/arm.yaml");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("exists; pass --force to overwrite it"), std::string::npos) << r.err;
+  {
+    std::ifstream in(dir + "/arm.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    s.replace(s.find("- shoulder"), 10, "- shouldr");
+    std::ofstream(dir + "/typo.yaml") << s;
+  }
+  r = Copycat("robot check --robot " + dir + "/typo.yaml");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("robot.observe[0]: the model has no joint 'shouldr'; its hinge and slide joints: shoulder"),
+            std::string::npos)
+      << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ add_library(copycat_core
   src/core/eval/predictability.cpp
   src/core/eval/probe.cpp
   src/core/nn/regressor.cpp
+  src/core/sim/generic_task.cpp
   src/core/sim/robot_file.cpp
   src/core/sim/rollout.cpp
   src/core/experiment/claim.cpp

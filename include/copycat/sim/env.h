@@ -60,6 +60,9 @@ struct EnvOptions {
   ContactForces contact_forces = ContactForces::kMujoco150;
   bool clip_actions = false;  // clip to ctrlrange before the step (costs then use the clipped action)
   std::string model_path;     // empty: the package's models/<robot>.xml
+  // A robot file (sim/robot_file.h) instead of one of the six robots: its robot, model, timing
+  // and task (sim/generic_task.h); `robot` and `model_path` are then not used.
+  std::string robot_file;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -70,6 +73,7 @@ struct EnvOptions {
     v("contact_forces", self.contact_forces);
     v("clip_actions", self.clip_actions);
     v("model_path", self.model_path);
+    v("robot_file", self.robot_file);
   }
   void Validate() const;
 };
@@ -114,9 +118,10 @@ class Env {
   std::vector<double> Observe(ObsMode mode) const;
 
   int obs_dim(ObsMode mode) const;
-  int action_dim() const { return model_->nu; }
-  double action_low(int i) const { return model_->actuator_ctrlrange[2 * i]; }
-  double action_high(int i) const { return model_->actuator_ctrlrange[2 * i + 1]; }
+  // The commands a policy sends (the six robots: every actuator; a robot file: its `command`).
+  int action_dim() const { return task_->CommandDim(*model_); }
+  double action_low(int i) const { return task_->CommandLow(*model_, i); }
+  double action_high(int i) const { return task_->CommandHigh(*model_, i); }
 
   const EnvOptions& options() const { return options_; }
   const RobotSpec& spec() const { return task_->spec(); }
@@ -155,6 +160,9 @@ class Env {
 
 // Loads and validates the model of `options` (shared by copies).
 SharedMjModel LoadEnvModel(const EnvOptions& options);
+
+// The task of `options`: one of the six robots, or the robot file's (GenericTask).
+std::unique_ptr<Task> MakeEnvTask(const EnvOptions& options);
 
 // The model path EnvOptions resolves to.
 std::string ResolveModelPath(const EnvOptions& options);

@@ -24,6 +24,9 @@ struct RobotSpec {
   int full_obs_dim = 0;              // gym's observation, for the expert
   int positions_obs_dim = 0;         // the positional part only (DESIGN §5), for the learner
   bool uses_contact_forces = false;  // reads cfrc_ext (Ant, Humanoid)
+  // A robot file's robot (sim/generic_task.h): its own control period and episode length,
+  // whatever the protocol (gym_frame_skip and gym_episode_steps hold them), reward as is.
+  bool own_timing = false;
 };
 
 class Task {
@@ -58,8 +61,17 @@ class Task {
   virtual void FullObservation(const mjModel& m, const mjData& d, double* out) const = 0;
   virtual void PositionObservation(const mjModel& m, const mjData& d, double* out) const = 0;
 
+  // The commands a policy sends and where they go. The six robots: every actuator, in the
+  // model's order, limited by its ctrlrange, copied into ctrl as they are.
+  virtual int CommandDim(const mjModel& m) const { return m.nu; }
+  virtual double CommandLow(const mjModel& m, int i) const { return m.actuator_ctrlrange[2 * i]; }
+  virtual double CommandHigh(const mjModel& m, int i) const { return m.actuator_ctrlrange[2 * i + 1]; }
+  virtual void ApplyCommand(const mjModel& m, const double* command, mjData& d) const;
+
  protected:
   int BodyId(const mjModel& m, const char* name) const;
+  // For a task whose sizes come from the model it binds to (the robot file's).
+  RobotSpec& mutable_spec() { return spec_; }
 
  private:
   RobotSpec spec_;
@@ -70,6 +82,8 @@ const std::vector<std::string>& RobotNames();
 
 // Throws InvalidArgument listing the known robots for an unknown name.
 std::unique_ptr<Task> MakeTask(const std::string& robot);
+// The task of a robot file (sim/robot_file.h): a GenericTask (sim/generic_task.h).
+std::unique_ptr<Task> MakeRobotFileTask(const std::string& robot_file);
 
 // Helpers shared by the tasks.
 double SumSquares(const double* x, int n);

@@ -24,7 +24,11 @@ int InstabilityCount(const mjData& d) {
 }  // namespace
 
 void EnvOptions::Validate() const {
-  MakeTask(robot);  // throws for an unknown robot name
+  if (robot_file.empty()) {
+    MakeTask(robot);  // throws for an unknown robot name
+  } else {
+    COPYCAT_CHECK_ARG(FileExists(robot_file), "env.robot_file '", robot_file, "' does not exist");
+  }
   COPYCAT_CHECK_ARG(frame_skip >= 0, "env.frame_skip is ", frame_skip,
                     "; expected >= 1, or 0 for the protocol's");
   COPYCAT_CHECK_ARG(max_episode_steps >= 0, "env.max_episode_steps is ", max_episode_steps,
@@ -33,6 +37,13 @@ void EnvOptions::Validate() const {
 
 Timing ResolveTiming(const EnvOptions& options, const RobotSpec& spec, double timestep_s) {
   Timing t;
+  if (spec.own_timing) {  // a robot file's: the same under either protocol
+    t.frame_skip = options.frame_skip > 0 ? options.frame_skip : spec.gym_frame_skip;
+    t.max_episode_steps = options.max_episode_steps > 0 ? options.max_episode_steps : spec.gym_episode_steps;
+    t.reward_scale = 1.0;
+    t.dt_s = timestep_s * t.frame_skip;
+    return t;
+  }
   const bool paper = options.protocol == Protocol::kPaper;
   t.frame_skip = options.frame_skip > 0 ? options.frame_skip : (paper ? 1 : spec.gym_frame_skip);
   t.max_episode_steps = options.max_episode_steps > 0
@@ -43,7 +54,12 @@ Timing ResolveTiming(const EnvOptions& options, const RobotSpec& spec, double ti
   return t;
 }
 
+std::unique_ptr<Task> MakeEnvTask(const EnvOptions& options) {
+  return options.robot_file.empty() ? MakeTask(options.robot) : MakeRobotFileTask(options.robot_file);
+}
+
 std::string ResolveModelPath(const EnvOptions& options) {
+  if (!options.robot_file.empty()) return MakeRobotFileTask(options.robot_file)->spec().model_file;
   if (!options.model_path.empty()) return options.model_path;
   return FindDataFile(MakeTask(options.robot)->spec().model_file);
 }
@@ -51,20 +67,20 @@ std::string ResolveModelPath(const EnvOptions& options) {
 SharedMjModel LoadEnvModel(const EnvOptions& options) {
   options.Validate();
   UniqueMjModel model = LoadMjModel(ResolveModelPath(options));
-  MakeTask(options.robot)->Bind(*model);  // reject a model of another robot early
+  MakeEnvTask(options)->Bind(*model);  // reject a model of another robot early
   return SharedMjModel(model.release(), MjModelDeleter());
 }
 
 Env::Env(const EnvOptions& options) : Env(options, LoadEnvModel(options)) {}
 
 Env::Env(const EnvOptions& options, SharedMjModel model)
-    : options_(options), task_(MakeTask(options.robot)), model_(std::move(model)) {
+    : options_(options), task_(MakeEnvTask(options)), model_(std::move(model)) {
   options_.Validate();
   COPYCAT_CHECK_ARG(model_ != nullptr, options_.robot, ": no model given");
   task_->Bind(*model_);
   data_ = MakeMjData(model_.get());
   timing_ = ResolveTiming(options_, task_->spec(), model_->opt.timestep);
-  action_buffer_.assign(model_->nu, 0.0);
+  action_buffer_.assign(action_dim(), 0.0);
 }
 
 void Env::Reset(uint64_t seed) {
@@ -93,8 +109,9 @@ StepResult Env::Step(const double* action, int size) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   const std::string& name = task_->spec().name;
-  if (size != m->nu) {
-    throw InvalidArgument(StrCat(name, ": action has ", size, " elements; expected ", m->nu));
+  const int nu = action_dim();
+  if (size != nu) {
+    throw InvalidArgument(StrCat(name, ": action has ", size, " elements; expected ", nu));
   }
   for (int i = 0; i < size; ++i) {
     if (!std::isfinite(action[i])) {
@@ -116,7 +133,7 @@ StepResult Env::Step(const double* action, int size) {
   }
 
   const double before = task_->BeforeStep(*m, *d, used);
-  std::copy(used, used + size, d->ctrl);
+  task_->ApplyCommand(*m, used, *d);
   const int warnings_before = InstabilityCount(*d);
   for (int k = 0; k < timing_.frame_skip; ++k) mj_step(m, d);
   ComputeDerived();

@@ -5,6 +5,7 @@
 
 #include "copycat/common/check.h"
 #include "copycat/sim/ant.h"
+#include "copycat/sim/generic_task.h"
 #include "copycat/sim/humanoid.h"
 #include "copycat/sim/planar.h"
 #include "copycat/sim/reacher.h"
@@ -18,6 +19,10 @@ void Task::Bind(const mjModel& m) {
 }
 
 double Task::ForwardPosition(const mjModel&, const mjData&) const { return std::nan(""); }
+
+void Task::ApplyCommand(const mjModel& m, const double* command, mjData& d) const {
+  std::copy(command, command + m.nu, d.ctrl);
+}
 
 int Task::BodyId(const mjModel& m, const char* name) const {
   const int id = mj_name2id(&m, mjOBJ_BODY, name);
@@ -58,6 +63,10 @@ bool AllFinite(const double* x, int n) {
 
 void CopyClipped(const double* x, int n, double low, double high, double* out) {
   for (int i = 0; i < n; ++i) out[i] = std::clamp(x[i], low, high);
+}
+
+std::unique_ptr<Task> MakeRobotFileTask(const std::string& robot_file) {
+  return std::make_unique<GenericTask>(LoadRobotFile(robot_file));
 }
 
 }  // namespace copycat::sim

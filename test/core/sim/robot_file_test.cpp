@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
+#include "copycat/sim/env.h"
 
 namespace copycat::sim {
 namespace {
@@ -155,6 +157,79 @@ TEST(RobotFile, BadFilesAreRefusedNamingTheKeyAndTheFile) {
   const std::string beside = (std::filesystem::path(TempDir()) / "nope.xml").lexically_normal().string();
   EXPECT_NE(missing.find("robot.model: '" + beside + "' does not exist"), std::string::npos) << missing;
   EXPECT_NE(ErrorOf(TempDir() + "/none.yaml").find("does not exist"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace copycat::sim
+
+namespace copycat::sim {
+namespace {
+
+// The robot of a robot file as an environment: its sizes, its commands into the actuators it
+// names (the others stay 0), its timing under either protocol, and its task's reward and
+// termination, each against a hand computation on the compiled model.
+TEST(GenericTask, TheRobotFilesRobotStepsAsItsFileSays) {
+  EnvOptions o;
+  o.robot_file = Write("arm_env.yaml", ArmFile());
+  Env env(o);
+  EXPECT_EQ(env.spec().name, "arm");
+  EXPECT_EQ(env.action_dim(), 2);                 // shoulder and elbow; the wrist motor is not commanded
+  EXPECT_EQ(env.obs_dim(ObsMode::kPositions), 3);  // shoulder, elbow, wrist
+  EXPECT_EQ(env.obs_dim(ObsMode::kFull), env.model()->nq + env.model()->nv);
+  EXPECT_EQ(env.timing().frame_skip, 5);  // 0.01 s / 0.002 s
+  EXPECT_EQ(env.timing().max_episode_steps, 1000);
+  EXPECT_DOUBLE_EQ(env.timing().reward_scale, 1.0);
+  o.protocol = Protocol::kGym;
+  EXPECT_EQ(Env(o).timing().frame_skip, 5);  // the file's timing under either protocol
+  env.Reset(3);
+  const std::vector<double> a = {0.5, -0.25};
+  const StepResult r = env.Step(a);
+  const mjModel* m = env.model();
+  const mjData* d = env.data();
+  EXPECT_EQ(d->ctrl[mj_name2id(m, mjOBJ_ACTUATOR, "shoulder_motor")], 0.5);
+  EXPECT_EQ(d->ctrl[mj_name2id(m, mjOBJ_ACTUATOR, "elbow_motor")], -0.25);
+  EXPECT_EQ(d->ctrl[mj_name2id(m, mjOBJ_ACTUATOR, "wrist_motor")], 0.0);
+  const int tip = mj_name2id(m, mjOBJ_SITE, "fingertip"), target = mj_name2id(m, mjOBJ_SITE, "target");
+  double sq = 0;
+  for (int k = 0; k < 3; ++k) sq += std::pow(d->site_xpos[3 * tip + k] - d->site_xpos[3 * target + k], 2);
+  EXPECT_DOUBLE_EQ(r.reward, -std::sqrt(sq) - 0.1 * (0.25 + 0.0625));
+  EXPECT_FALSE(r.done());
+  const std::vector<double> obs = env.Observe(ObsMode::kPositions);
+  EXPECT_EQ(obs[1], d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "elbow")]]);
+  EXPECT_THROW(env.Step(std::vector<double>{0.1, 0.2, 0.3}), InvalidArgument);  // 3 values for 2 commands
+  // Clipping goes to the file's limits.
+  o.clip_actions = true;
+  o.protocol = Protocol::kPaper;
+  Env clipped(o);
+  clipped.Reset(3);
+  clipped.Step(std::vector<double>{5.0, -5.0});
+  EXPECT_EQ(clipped.data()->ctrl[mj_name2id(m, mjOBJ_ACTUATOR, "shoulder_motor")], 1.0);
+  EXPECT_EQ(clipped.data()->ctrl[mj_name2id(m, mjOBJ_ACTUATOR, "elbow_motor")], -1.0);
+}
+
+TEST(GenericTask, ATerminationRangeEndsTheEpisode) {
+  const std::string walker = Write("walker_env.yaml",
+                                   "robot:\n  name: walker\n  model: " + Data("planar_walker.xml") +
+                                       "\n  observe: [left_hip, left_knee, right_hip, right_knee]\n"
+                                       "  observe_velocities: [left_hip]\n"
+                                       "  command: [{actuator: left_hip_servo, kind: position, low: -1, high: 1}]\n"
+                                       "  task:\n    forward_velocity: {body: torso, weight: 1}\n"
+                                       "    alive_bonus: 1\n"
+                                       "    terminate_outside: [{body: torso, low: 0.8, high: 2}]\n");
+  EnvOptions o;
+  o.robot_file = walker;
+  Env env(o);
+  EXPECT_EQ(env.obs_dim(ObsMode::kPositions), 5);  // four positions and one velocity
+  env.Reset(0);
+  // Unpowered legs fold: the torso falls below 0.8 m and the episode ends, terminated.
+  int steps = 0;
+  StepResult r;
+  do {
+    r = env.Step(std::vector<double>{0.0});
+    ++steps;
+  } while (!r.done() && steps < 1000);
+  EXPECT_TRUE(r.terminated) << "after " << steps << " steps the torso is at " << env.data()->xpos[3 * 1 + 2];
+  EXPECT_LT(steps, 1000);
 }
 
 }  // namespace

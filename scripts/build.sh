@@ -25,6 +25,9 @@ cmake -S "$COPYCAT_ROOT" -B "$COPYCAT_BUILD" \
   exit 1
 }
 cmake --build "$COPYCAT_BUILD" -- -j"${COPYCAT_JOBS:-$(nproc)}"
+# The devel space sits inside the package: tools that crawl it for packages (catkin_lint,
+# catkin build) skip it, as they skip build/.
+touch "$COPYCAT_DEVEL/CATKIN_IGNORE"
 
 # Put `copycat` on PATH (it stays rosrun-able from the devel space too), but never take the
 # command over from another checkout without being told to.

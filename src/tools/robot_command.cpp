@@ -14,8 +14,8 @@ namespace {
 void PrintSummary(const sim::RobotFile& r, const mjModel& m) {
   std::cout << "robot " << r.name << ": model " << r.ModelPath() << " (timestep " << m.opt.timestep
             << " s), control period " << (r.control_period_s > 0 ? r.control_period_s : m.opt.timestep)
-            << " s, " << r.episode_steps << "-step episodes, " << (r.has_task() ? "a task" : "no task (imitation only)")
-            << "\n";
+            << " s, " << r.episode_steps << "-step episodes, "
+            << (r.has_task() ? "a task" : "no task (imitation only)") << "\n";
   Table t({"observed joint", "velocity too"});
   for (const auto& j : r.observe) {
     bool v = false;
@@ -26,7 +26,8 @@ void PrintSummary(const sim::RobotFile& r, const mjModel& m) {
   Table c({"command", "actuator", "kind", "low", "high"});
   for (size_t i = 0; i < r.command.size(); ++i) {
     const auto& s = r.command[i];
-    c.AddRow({std::to_string(i), s.actuator, EnumToString(s.kind), Format("%g", s.low), Format("%g", s.high)});
+    c.AddRow(
+        {std::to_string(i), s.actuator, EnumToString(s.kind), Format("%g", s.low), Format("%g", s.high)});
   }
   std::cout << c.ToMarkdown();
 }
@@ -48,8 +49,9 @@ int RunInit(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(!FileExists(out) || args.Has("force"), "--out '", out,
                     "' exists; pass --force to overwrite it");
   CheckWritableFile(out, "copycat robot init: --out");
-  const sim::RobotFile r = sim::InitRobotFile(args.Get("model"), out, args.Has("name") ? args.Get("name") : "",
-                                         static_cast<int>(args.GetInt("frame-skip")));
+  const sim::RobotFile r =
+      sim::InitRobotFile(args.Get("model"), out, args.Has("name") ? args.Get("name") : "",
+                         static_cast<int>(args.GetInt("frame-skip")));
   WriteFileAtomic(out, RobotFileYaml(r), "robot file");
   const sim::UniqueMjModel m = sim::LoadMjModel(r.ModelPath());
   PrintSummary(sim::LoadRobotFile(out), *m);

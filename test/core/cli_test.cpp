@@ -173,6 +173,13 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   }
   const CliRun digits = Copycat("train --method bc_oh --demos x.bag --iterations 30000000000000000000000");
   EXPECT_NE(digits.err.find("expected an integer (at most 19 digits)"), std::string::npos) << digits.err;
+  // An output that cannot be written is refused before the recording, not after it.
+  const CliRun dir_out = Copycat("record --env hopper --transitions 1000000 --out " + ::testing::TempDir());
+  EXPECT_EQ(dir_out.code, 1);
+  EXPECT_NE(dir_out.err.find("--out '" + ::testing::TempDir() + "' is a directory; expected a file name"),
+            std::string::npos)
+      << dir_out.err;
+  EXPECT_EQ(dir_out.err.find("record hopper"), std::string::npos) << "it recorded first: " << dir_out.err;
   const CliRun seed = Copycat("record --env hopper --seed -1");
   EXPECT_NE(seed.err.find("--seed is -1; expected >= 0"), std::string::npos) << seed.err;
   const CliRun robot = Copycat("record --env hopperx --out /dev/null");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <ros/master.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <signal.h>
@@ -428,6 +429,40 @@ TEST(BadInput, RejectedWhileTheLoopKeepsRunning) {
   const uint64_t mid = steps();
   ros::WallDuration(0.5).sleep();
   EXPECT_GT(steps(), mid + 50) << "the loop stopped after the rejected policies";
+
+  // /clock goes out at most ~clock_rate_hz (100) in wall time (and at each episode's start),
+  // not at every step: counted over a measured wall-time window while the loop steps.
+  {
+    std::mutex clock_mutex;
+    int clocks = 0;
+    ros::Subscriber clock_sub = nh.subscribe<rosgraph_msgs::Clock>(
+        "/clock", 10000, [&](const rosgraph_msgs::Clock::ConstPtr&) {
+          std::lock_guard<std::mutex> l(clock_mutex);
+          ++clocks;
+        });
+    for (int i = 0; i < 200 && clock_sub.getNumPublishers() == 0; ++i) ros::WallDuration(0.05).sleep();
+    ASSERT_GT(clock_sub.getNumPublishers(), 0u) << "no /clock publisher in a lock-step graph";
+    ros::WallDuration(0.3).sleep();
+    const auto at_start = status();
+    const ros::WallTime t0 = ros::WallTime::now();
+    {
+      std::lock_guard<std::mutex> l(clock_mutex);
+      clocks = 0;
+    }
+    ros::WallDuration(1.5).sleep();
+    int counted;
+    {
+      std::lock_guard<std::mutex> l(clock_mutex);
+      counted = clocks;
+    }
+    const double window = (ros::WallTime::now() - t0).toSec();
+    const auto at_end = status();
+    const double episodes = static_cast<double>(at_end.episode - at_start.episode);
+    EXPECT_GT(counted, 0);
+    // At most one per 10 ms of the window (plus one for a message in flight at each edge) and
+    // one per episode started in it.
+    EXPECT_LE(counted, window / 0.01 + 2 + episodes) << counted << " /clock messages in " << window << " s";
+  }
 
   // Services around pause: step needs pause; reset while paused works and stays paused.
   std_srvs::Trigger step;

@@ -44,9 +44,10 @@ enum class CommandKind { kEffort, kPosition, kVelocity };
 namespace copycat {
 template <>
 struct EnumNames<sim::CommandKind> {
-  static constexpr std::pair<sim::CommandKind, const char*> kValues[] = {{sim::CommandKind::kEffort, "effort"},
-                                                                         {sim::CommandKind::kPosition, "position"},
-                                                                         {sim::CommandKind::kVelocity, "velocity"}};
+  static constexpr std::pair<sim::CommandKind, const char*> kValues[] = {
+      {sim::CommandKind::kEffort, "effort"},
+      {sim::CommandKind::kPosition, "position"},
+      {sim::CommandKind::kVelocity, "velocity"}};
 };
 }  // namespace copycat
 
@@ -87,7 +88,8 @@ struct SiteDistanceTerm {  // minus the distance between two sites, times weight
   }
 };
 
-struct RangeTerm {  // the episode ends when a body's height (world z) or a joint's position leaves [low, high]
+struct RangeTerm {  // the episode ends when a body's height (world z) or a joint's position leaves [low,
+                    // high]
   std::string body, joint;  // exactly one
   double low = -std::numeric_limits<double>::infinity(), high = std::numeric_limits<double>::infinity();
   template <typename Self, typename V>

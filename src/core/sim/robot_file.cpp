@@ -45,9 +45,10 @@ int CheckJoint(const RobotFile& r, const mjModel& m, const std::string& key, con
   const int id = mj_name2id(&m, mjOBJ_JOINT, joint.c_str());
   COPYCAT_CHECK_ARG(id >= 0, Where(r, key), ": the model has no joint '", joint,
                     "'; its hinge and slide joints: ", Names(ObservableJoints(m)));
-  COPYCAT_CHECK_ARG(m.jnt_type[id] == mjJNT_HINGE || m.jnt_type[id] == mjJNT_SLIDE, Where(r, key), ": joint '",
-                    joint, "' is a ", m.jnt_type[id] == mjJNT_FREE ? "free" : "ball",
-                    " joint; expected a hinge or slide joint (one position each): ", Names(ObservableJoints(m)));
+  COPYCAT_CHECK_ARG(
+      m.jnt_type[id] == mjJNT_HINGE || m.jnt_type[id] == mjJNT_SLIDE, Where(r, key), ": joint '", joint,
+      "' is a ", m.jnt_type[id] == mjJNT_FREE ? "free" : "ball",
+      " joint; expected a hinge or slide joint (one position each): ", Names(ObservableJoints(m)));
   return id;
 }
 
@@ -65,26 +66,29 @@ void RobotFile::Validate() const {
                     ": empty; expected the joints whose positions the policy sees");
   COPYCAT_CHECK_ARG(!command.empty(), Where(*this, "command"),
                     ": empty; expected the actuators the policy commands");
-  COPYCAT_CHECK_ARG(control_period_s >= 0 && std::isfinite(control_period_s), Where(*this, "control_period_s"),
-                    " is ", control_period_s, "; expected > 0 seconds, or 0 for the model's timestep");
-  COPYCAT_CHECK_ARG(episode_steps >= 1, Where(*this, "episode_steps"), " is ", episode_steps, "; expected >= 1");
+  COPYCAT_CHECK_ARG(control_period_s >= 0 && std::isfinite(control_period_s),
+                    Where(*this, "control_period_s"), " is ", control_period_s,
+                    "; expected > 0 seconds, or 0 for the model's timestep");
+  COPYCAT_CHECK_ARG(episode_steps >= 1, Where(*this, "episode_steps"), " is ", episode_steps,
+                    "; expected >= 1");
   COPYCAT_CHECK_ARG(reset_noise >= 0 && std::isfinite(reset_noise), Where(*this, "reset_noise"), " is ",
                     reset_noise, "; expected >= 0");
   for (size_t i = 0; i < command.size(); ++i) {
     const CommandSpec& c = command[i];
     COPYCAT_CHECK_ARG(std::isfinite(c.low) && std::isfinite(c.high) && c.low < c.high,
-                      Where(*this, StrCat("command[", i, "]")), " (", c.actuator, "): limits ", c.low, "..", c.high,
-                      "; expected finite low < high");
+                      Where(*this, StrCat("command[", i, "]")), " (", c.actuator, "): limits ", c.low, "..",
+                      c.high, "; expected finite low < high");
   }
   const SiteDistanceTerm& d = task.site_distance;
   COPYCAT_CHECK_ARG(d.from.empty() == d.to.empty(), Where(*this, "task.site_distance"),
                     ": needs both `from` and `to` (or neither)");
   for (size_t i = 0; i < task.terminate_outside.size(); ++i) {
     const RangeTerm& t = task.terminate_outside[i];
-    COPYCAT_CHECK_ARG(t.body.empty() != t.joint.empty(), Where(*this, StrCat("task.terminate_outside[", i, "]")),
+    COPYCAT_CHECK_ARG(t.body.empty() != t.joint.empty(),
+                      Where(*this, StrCat("task.terminate_outside[", i, "]")),
                       ": expected exactly one of `body` (its height) and `joint` (its position)");
-    COPYCAT_CHECK_ARG(t.low < t.high, Where(*this, StrCat("task.terminate_outside[", i, "]")), ": range ", t.low,
-                      "..", t.high, "; expected low < high");
+    COPYCAT_CHECK_ARG(t.low < t.high, Where(*this, StrCat("task.terminate_outside[", i, "]")), ": range ",
+                      t.low, "..", t.high, "; expected low < high");
   }
 }
 
@@ -143,8 +147,8 @@ void CheckRobotFile(const RobotFile& r, const mjModel& m) {
     COPYCAT_CHECK_ARG(commanded.insert(c.actuator).second, Where(r, key), ": actuator '", c.actuator,
                       "' is listed twice");
     const CommandKind kind = ActuatorKind(m, a);
-    COPYCAT_CHECK_ARG(c.kind == kind, Where(r, key), ": actuator '", c.actuator, "' is a ", EnumToString(kind),
-                      " actuator in the model, not ", EnumToString(c.kind));
+    COPYCAT_CHECK_ARG(c.kind == kind, Where(r, key), ": actuator '", c.actuator, "' is a ",
+                      EnumToString(kind), " actuator in the model, not ", EnumToString(c.kind));
     if (m.actuator_ctrllimited[a]) {
       const double lo = m.actuator_ctrlrange[2 * a], hi = m.actuator_ctrlrange[2 * a + 1];
       COPYCAT_CHECK_ARG(c.low >= lo - 1e-12 && c.high <= hi + 1e-12, Where(r, key), ": limits ", c.low, "..",
@@ -152,7 +156,8 @@ void CheckRobotFile(const RobotFile& r, const mjModel& m) {
     }
   }
   const RobotTaskSpec& t = r.task;
-  if (!t.forward_velocity.body.empty()) CheckBody(r, m, "task.forward_velocity.body", t.forward_velocity.body);
+  if (!t.forward_velocity.body.empty())
+    CheckBody(r, m, "task.forward_velocity.body", t.forward_velocity.body);
   if (!t.site_distance.from.empty()) {
     CheckSite(r, m, "task.site_distance.from", t.site_distance.from);
     CheckSite(r, m, "task.site_distance.to", t.site_distance.to);

@@ -63,7 +63,8 @@ TEST(Paths, AnOutputThatCannotBeWrittenIsRefusedUpFront) {
     CheckWritableFile(dir, "copycat record: --out");
     ADD_FAILURE() << "a directory was accepted";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("copycat record: --out '" + dir + "' is a directory; expected a file name"),
+    EXPECT_NE(std::string(e.what()).find("copycat record: --out '" + dir +
+                                         "' is a directory; expected a file name"),
               std::string::npos)
         << e.what();
   }

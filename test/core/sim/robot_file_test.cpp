@@ -17,7 +17,9 @@
 namespace copycat::sim {
 namespace {
 
-std::string Data(const std::string& name) { return std::string(COPYCAT_SOURCE_DIR) + "/test/data/robots/" + name; }
+std::string Data(const std::string& name) {
+  return std::string(COPYCAT_SOURCE_DIR) + "/test/data/robots/" + name;
+}
 
 std::string TempDir() {
   const std::string dir = ::testing::TempDir() + "/copycat_robot_" + std::to_string(::getpid());
@@ -45,7 +47,9 @@ std::string ArmFile(const std::string& from = "", const std::string& to = "") {
   std::string text =
       "robot:\n"
       "  name: arm\n"
-      "  model: " + Data("three_link_arm.xml") + "\n"
+      "  model: " +
+      Data("three_link_arm.xml") +
+      "\n"
       "  control_period_s: 0.01\n"
       "  observe: [shoulder, elbow, wrist]\n"
       "  command:\n"
@@ -79,7 +83,8 @@ TEST(RobotFile, InitListsTheModelsJointsAndActuatorsAndRoundTrips) {
   WriteFileAtomic(out, RobotFileYaml(r));
   const RobotFile back = LoadRobotFile(out);
   EXPECT_EQ(RobotFileYaml(back), RobotFileYaml(r));
-  EXPECT_EQ(std::filesystem::canonical(back.ModelPath()), std::filesystem::canonical(Data("three_link_arm.xml")));
+  EXPECT_EQ(std::filesystem::canonical(back.ModelPath()),
+            std::filesystem::canonical(Data("three_link_arm.xml")));
 }
 
 TEST(RobotFile, AFreeRootIsNotObservedAndServoKindsComeFromTheModel) {
@@ -115,7 +120,8 @@ TEST(RobotFile, BadFilesAreRefusedNamingTheKeyAndTheFile) {
        "robot.observe[1]: the model has no joint 'nope'; its hinge and slide joints: shoulder, elbow, wrist, "
        "target_x, target_y"},
       {"actuator", "actuator: elbow_motor", "actuator: knee_motor",
-       "robot.command[1]: the model has no actuator 'knee_motor'; its actuators: shoulder_motor, elbow_motor, "
+       "robot.command[1]: the model has no actuator 'knee_motor'; its actuators: shoulder_motor, "
+       "elbow_motor, "
        "wrist_motor"},
       {"key", "  control_period_s: 0.01\n", "  control_period_s: 0.01\n  speed: 3\n",
        ": robot: unknown key 'speed'; expected one of:"},
@@ -128,7 +134,8 @@ TEST(RobotFile, BadFilesAreRefusedNamingTheKeyAndTheFile) {
        "robot.command[1]: limits -3..1 of actuator 'elbow_motor' leave its ctrlrange -1..1"},
       {"site", "to: target", "to: goal",
        "robot.task.site_distance.to: the model has no site 'goal'; its sites: fingertip, target"},
-      {"type", "control_period_s: 0.01", "control_period_s: fast", "robot.control_period_s: expected a number"},
+      {"type", "control_period_s: 0.01", "control_period_s: fast",
+       "robot.control_period_s: expected a number"},
   };
   for (const Case& c : cases) {
     const std::string path = Write("bad_" + c.name + ".yaml", ArmFile(c.from, c.to));
@@ -137,16 +144,19 @@ TEST(RobotFile, BadFilesAreRefusedNamingTheKeyAndTheFile) {
     EXPECT_NE(e.find(path), std::string::npos) << c.name << ": the file is not named: " << e;
   }
   // A free joint cannot be observed as one position.
-  const std::string walker = Write("bad_free.yaml",
-                                   "robot:\n  name: w\n  model: " + Data("planar_walker.xml") +
-                                       "\n  observe: [root]\n  command: [{actuator: left_hip_servo, kind: "
-                                       "position, low: -1, high: 1}]\n");
-  EXPECT_NE(ErrorOf(walker).find("robot.observe[0]: joint 'root' is a free joint; expected a hinge or slide joint"),
-            std::string::npos)
+  const std::string walker =
+      Write("bad_free.yaml", "robot:\n  name: w\n  model: " + Data("planar_walker.xml") +
+                                 "\n  observe: [root]\n  command: [{actuator: left_hip_servo, kind: "
+                                 "position, low: -1, high: 1}]\n");
+  EXPECT_NE(
+      ErrorOf(walker).find("robot.observe[0]: joint 'root' is a free joint; expected a hinge or slide joint"),
+      std::string::npos)
       << ErrorOf(walker);
   // A model MuJoCo refuses: MuJoCo's own message.
-  const std::string broken = Write("broken.xml", "<mujoco><worldbody><body><joint type='bogus'/></body></worldbody></mujoco>");
-  const std::string e = ErrorOf(Write("bad_model.yaml", ArmFile("model: " + Data("three_link_arm.xml"), "model: " + broken)));
+  const std::string broken =
+      Write("broken.xml", "<mujoco><worldbody><body><joint type='bogus'/></body></worldbody></mujoco>");
+  const std::string e =
+      ErrorOf(Write("bad_model.yaml", ArmFile("model: " + Data("three_link_arm.xml"), "model: " + broken)));
   EXPECT_NE(e.find("robot.model: MuJoCo refuses the model"), std::string::npos) << e;
   EXPECT_NE(e.find("bogus"), std::string::npos) << e;
   // The top level, a missing model file, a missing robot file.
@@ -173,7 +183,7 @@ TEST(GenericTask, TheRobotFilesRobotStepsAsItsFileSays) {
   o.robot_file = Write("arm_env.yaml", ArmFile());
   Env env(o);
   EXPECT_EQ(env.spec().name, "arm");
-  EXPECT_EQ(env.action_dim(), 2);                 // shoulder and elbow; the wrist motor is not commanded
+  EXPECT_EQ(env.action_dim(), 2);                  // shoulder and elbow; the wrist motor is not commanded
   EXPECT_EQ(env.obs_dim(ObsMode::kPositions), 3);  // shoulder, elbow, wrist
   EXPECT_EQ(env.obs_dim(ObsMode::kFull), env.model()->nq + env.model()->nv);
   EXPECT_EQ(env.timing().frame_skip, 5);  // 0.01 s / 0.002 s
@@ -208,14 +218,14 @@ TEST(GenericTask, TheRobotFilesRobotStepsAsItsFileSays) {
 }
 
 TEST(GenericTask, ATerminationRangeEndsTheEpisode) {
-  const std::string walker = Write("walker_env.yaml",
-                                   "robot:\n  name: walker\n  model: " + Data("planar_walker.xml") +
-                                       "\n  observe: [left_hip, left_knee, right_hip, right_knee]\n"
-                                       "  observe_velocities: [left_hip]\n"
-                                       "  command: [{actuator: left_hip_servo, kind: position, low: -1, high: 1}]\n"
-                                       "  task:\n    forward_velocity: {body: torso, weight: 1}\n"
-                                       "    alive_bonus: 1\n"
-                                       "    terminate_outside: [{body: torso, low: 0.8, high: 2}]\n");
+  const std::string walker = Write(
+      "walker_env.yaml", "robot:\n  name: walker\n  model: " + Data("planar_walker.xml") +
+                             "\n  observe: [left_hip, left_knee, right_hip, right_knee]\n"
+                             "  observe_velocities: [left_hip]\n"
+                             "  command: [{actuator: left_hip_servo, kind: position, low: -1, high: 1}]\n"
+                             "  task:\n    forward_velocity: {body: torso, weight: 1}\n"
+                             "    alive_bonus: 1\n"
+                             "    terminate_outside: [{body: torso, low: 0.8, high: 2}]\n");
   EnvOptions o;
   o.robot_file = walker;
   Env env(o);

@@ -55,12 +55,13 @@ TEST(Layering, CoreModulesDependDownwardsOnly) {
       {"common", {}},
       {"sim", {"common"}},
       {"nn", {"common"}},
-      {"data", {"common", "sim", "nn"}},
-      {"rl", {"common", "sim", "nn", "data"}},
-      {"il", {"common", "sim", "nn", "data", "rl"}},
-      {"eval", {"common", "sim", "nn", "data", "rl", "il"}},
-      {"experiment", {"common", "sim", "nn", "data", "rl", "il", "eval"}},
-      {"render", {"common", "sim", "nn", "data", "rl", "il", "eval"}},
+      {"control", {"common", "sim"}},
+      {"data", {"common", "sim", "nn", "control"}},
+      {"rl", {"common", "sim", "nn", "data", "control"}},
+      {"il", {"common", "sim", "nn", "data", "rl", "control"}},
+      {"eval", {"common", "sim", "nn", "data", "rl", "il", "control"}},
+      {"experiment", {"common", "sim", "nn", "data", "rl", "il", "eval", "control"}},
+      {"render", {"common", "sim", "nn", "data", "rl", "il", "eval", "control"}},
   };
   const std::regex module_of(R"((include/copycat|src/core)/([a-z_]+)/)");
   const std::regex include(R"(#\s*include\s*"copycat/([a-z_]+)/)");

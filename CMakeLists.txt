@@ -88,6 +88,7 @@ add_library(copycat_core
   src/core/common/progress.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
+  src/core/control/command_guard.cpp
   src/core/control/joint_state_buffer.cpp
   src/core/data/demonstrations.cpp
   src/core/data/windows.cpp
@@ -184,6 +185,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/manifest_test.cpp
     test/core/common/options_test.cpp
     test/core/common/paths_test.cpp
+    test/core/control/command_guard_test.cpp
     test/core/control/joint_state_buffer_test.cpp
     test/core/common/progress_test.cpp
     test/core/common/table_test.cpp

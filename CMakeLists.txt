@@ -46,6 +46,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_msgs
   tf2_ros
   topic_tools
+  trajectory_msgs
 )
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -69,7 +70,7 @@ catkin_package(
   LIBRARIES copycat_core copycat_render copycat_ros
   CFG_EXTRAS copycat_imitation-extras.cmake
   CATKIN_DEPENDS geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
-                 std_srvs tf2_msgs tf2_ros topic_tools
+                 std_srvs tf2_msgs tf2_ros topic_tools trajectory_msgs
   DEPENDS EIGEN3
 )
 

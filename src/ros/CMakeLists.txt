@@ -6,6 +6,7 @@ add_library(copycat_ros
   conversions.cpp
   demo_bag.cpp
   node_params.cpp
+  standard_io.cpp
   policy_node.cpp
   sim_node.cpp
 )
@@ -22,7 +23,8 @@ install(TARGETS copycat_nodelets LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTIN
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(ros_glue_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/demo_bag_test.cpp
-                   ${PROJECT_SOURCE_DIR}/test/ros/node_params_test.cpp)
+                   ${PROJECT_SOURCE_DIR}/test/ros/node_params_test.cpp
+                   ${PROJECT_SOURCE_DIR}/test/ros/standard_io_test.cpp)
   target_link_libraries(ros_glue_tests copycat_ros ${catkin_LIBRARIES})
   target_compile_definitions(ros_glue_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The bag fuzz target's corpus, replayed (the core targets' replay is fuzz_replay_tests).

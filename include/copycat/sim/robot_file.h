@@ -169,6 +169,11 @@ std::string RobotFileYaml(const RobotFile& robot);
 RobotFile InitRobotFile(const std::string& model_path, const std::string& out_path, const std::string& name,
                         int frame_skip);
 
+// The joint each commanded actuator drives, in the file's command order (what a
+// trajectory_msgs/JointTrajectory names). InvalidArgument naming the actuator for one that
+// drives a tendon or a site, not a joint.
+std::vector<std::string> CommandJoints(const RobotFile& robot, const mjModel& model);
+
 // The joint names of kinds hinge and slide, and the actuator names, of a compiled model.
 std::vector<std::string> ObservableJoints(const mjModel& model);
 std::vector<std::string> ActuatorNames(const mjModel& model);

@@ -110,6 +110,18 @@ std::vector<std::string> ObservableJoints(const mjModel& m) {
   return out;
 }
 
+std::vector<std::string> CommandJoints(const RobotFile& r, const mjModel& m) {
+  std::vector<std::string> out;
+  for (const CommandSpec& c : r.command) {
+    const int a = mj_name2id(&m, mjOBJ_ACTUATOR, c.actuator.c_str());
+    COPYCAT_CHECK_ARG(a >= 0, Where(r, "command"), ": the model has no actuator '", c.actuator, "'");
+    COPYCAT_CHECK_ARG(m.actuator_trntype[a] == mjTRN_JOINT, Where(r, "command"), ": actuator '", c.actuator,
+                      "' drives a tendon or site, not a joint; a joint trajectory cannot name it");
+    out.push_back(mj_id2name(&m, mjOBJ_JOINT, m.actuator_trnid[2 * a]));
+  }
+  return out;
+}
+
 std::vector<std::string> ActuatorNames(const mjModel& m) { return ObjectNames(m, mjOBJ_ACTUATOR, m.nu); }
 
 CommandKind ActuatorKind(const mjModel& m, int a) {

@@ -8,5 +8,8 @@ inline constexpr char kFullState[] = "full_state";
 inline constexpr char kJointStates[] = "joint_states";
 inline constexpr char kStepInfo[] = "step_info";
 inline constexpr char kAction[] = "action";
+// A robot file's commands, as ros_control takes them (copycat_ros/standard_io.h).
+inline constexpr char kCommand[] = "command";                   // std_msgs/Float64MultiArray
+inline constexpr char kJointTrajectory[] = "joint_trajectory";  // trajectory_msgs/JointTrajectory
 
 }  // namespace copycat_ros::topics

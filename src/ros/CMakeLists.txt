@@ -43,6 +43,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/hot_swap.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/robot_file_sim.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/startup_errors.test
               DEPENDENCIES sim_node policy_node expert_node demo_recorder trainer_node dagger_node copycat copycat_nodelets)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client_seeds.test DEPENDENCIES sim_node)

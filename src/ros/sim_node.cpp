@@ -40,6 +40,7 @@
 #include "copycat_ros/inline_queue.h"
 #include "copycat_ros/node_params.h"
 #include "copycat_ros/nodes.h"
+#include "copycat_ros/standard_io.h"
 #include "copycat_ros/topics.h"
 
 namespace copycat_ros {
@@ -80,6 +81,11 @@ class LatencyHistogram {
 struct Arrival {  // an action as it arrived
   copycat_imitation::Action::ConstPtr msg;
   std::chrono::steady_clock::time_point at;
+  // A standard command (robot files: Float64MultiArray or JointTrajectory, no step number) in
+  // place of msg: it answers the current step. `why` is set when it did not decode.
+  bool standard = false;
+  std::vector<double> command;
+  std::string why;
 };
 
 class SimNodeImpl : public SimNode {
@@ -89,6 +95,11 @@ class SimNodeImpl : public SimNode {
     sim::EnvOptions o;
     o.robot = p.Get<std::string>("robot", "hopper");
     o.model_path = p.Get<std::string>("model", "");
+    // Any robot from a robot file (sim/robot_file.h): its joint_states, and commands as
+    // ros_control takes them, on `command` (Float64MultiArray) and `joint_trajectory`.
+    o.robot_file = p.Get<std::string>("robot_config", "");
+    COPYCAT_CHECK_ARG(o.robot_file.empty() || o.model_path.empty(),
+                      "~robot_config and ~model exclude each other (the robot file names its model)");
     o.protocol = copycat::EnumFromString<sim::Protocol>(p.Get<std::string>("protocol", "paper"), "~protocol");
     o.clip_actions = p.Get("clip_actions", true);
     const std::string mode = p.Get<std::string>("mode", "lockstep");
@@ -133,7 +144,12 @@ class SimNodeImpl : public SimNode {
     nu_ = env_->action_dim();
     action_.assign(nu_, 0.0);
     held_.assign(nu_, 0.0);
-    JointsFromUrdf(o.robot);
+    if (o.robot_file.empty()) {
+      JointsFromUrdf(o.robot);
+    } else {
+      robot_file_ = copycat::sim::LoadRobotFile(o.robot_file);
+      JointsFromRobotFile();
+    }
 
     ros::NodeHandle nh = nh_in;
     obs_pub_ = nh.advertise<copycat_imitation::Observation>(topics::kObservation, 100);
@@ -147,6 +163,13 @@ class SimNodeImpl : public SimNode {
     action_nh.setCallbackQueue(&inline_queue_);
     action_sub_ = action_nh.subscribe(topics::kAction, 100, &SimNodeImpl::OnAction, this,
                                       ros::TransportHints().tcpNoDelay());
+    if (!o.robot_file.empty()) {
+      layout_ = MakeTrajectoryLayout(robot_file_, *env_->model());
+      command_sub_ = action_nh.subscribe(topics::kCommand, 1, &SimNodeImpl::OnCommand, this,
+                                         ros::TransportHints().tcpNoDelay());
+      trajectory_sub_ = action_nh.subscribe(topics::kJointTrajectory, 1, &SimNodeImpl::OnTrajectory, this,
+                                            ros::TransportHints().tcpNoDelay());
+    }
     reset_srv_ = pnh_.advertiseService("reset", &SimNodeImpl::OnReset, this);
     pause_srv_ = pnh_.advertiseService("pause", &SimNodeImpl::OnPause, this);
     step_srv_ = pnh_.advertiseService("step", &SimNodeImpl::OnStep, this);
@@ -161,8 +184,13 @@ class SimNodeImpl : public SimNode {
   void Run(bool standalone) override {
     // Start only when the graph is there: the first observation must not go unheard.
     for (int n = 0; Running(); ++n) {
-      const int subs = static_cast<int>(obs_pub_.getNumSubscribers() + full_pub_.getNumSubscribers());
-      if (subs >= wait_for_subscribers_ && (realtime_ || action_sub_.getNumPublishers() > 0)) break;
+      const int subs = static_cast<int>(obs_pub_.getNumSubscribers() + full_pub_.getNumSubscribers() +
+                                        (command_sub_ ? joints_pub_.getNumSubscribers() : 0));
+      const int actors = static_cast<int>(action_sub_.getNumPublishers() +
+                                          (command_sub_ ? command_sub_.getNumPublishers() +
+                                                              trajectory_sub_.getNumPublishers()
+                                                        : 0));
+      if (subs >= wait_for_subscribers_ && (realtime_ || actors > 0)) break;
       if (n % 20 == 19) {
         ROS_WARN(
             "sim_node: waiting for %d observation/full_state subscriber(s) (have %d) and an action publisher",
@@ -219,14 +247,44 @@ class SimNodeImpl : public SimNode {
     }
   }
 
+  void JointsFromRobotFile() {
+    const mjModel* m = env_->model();
+    for (const std::string& j : robot_file_.observe) {
+      const int id = mj_name2id(m, mjOBJ_JOINT, j.c_str());
+      joint_names_.push_back(j);
+      joint_qpos_.push_back(m->jnt_qposadr[id]);
+      joint_dof_.push_back(m->jnt_dofadr[id]);
+    }
+  }
+
   // --- callbacks --------------------------------------------------------------------
   // Any thread, possibly inside our own PublishObservation (mutex_ held): the inbox only.
   void OnAction(const copycat_imitation::Action::ConstPtr& msg) {
+    Arrival a;
+    a.msg = msg;
+    a.at = std::chrono::steady_clock::now();
+    Deliver(std::move(a));
+  }
+  void Deliver(Arrival a) {
     {
       std::lock_guard<std::mutex> lock(inbox_mutex_);
-      inbox_.push_back({msg, std::chrono::steady_clock::now()});
+      inbox_.push_back(std::move(a));
     }
     inbox_cv_.notify_one();
+  }
+  void OnCommand(const std_msgs::Float64MultiArray::ConstPtr& msg) {
+    Arrival a;
+    a.at = std::chrono::steady_clock::now();
+    a.standard = true;
+    if (!CommandFromArray(*msg, static_cast<size_t>(nu_), &a.command, &a.why)) a.why = "command: " + a.why;
+    Deliver(std::move(a));
+  }
+  void OnTrajectory(const trajectory_msgs::JointTrajectory::ConstPtr& msg) {
+    Arrival a;
+    a.at = std::chrono::steady_clock::now();
+    a.standard = true;
+    if (!CommandFromTrajectory(*msg, layout_, &a.command, &a.why)) a.why = "joint_trajectory: " + a.why;
+    Deliver(std::move(a));
   }
 
   bool Running() const { return ros::ok() && !stop_; }
@@ -258,6 +316,20 @@ class SimNodeImpl : public SimNode {
   }
 
   void ProcessAction(const Arrival& arrival) {
+    if (arrival.standard) {  // no step number: it answers the current step (lock-step), or the next tick
+      if (!arrival.why.empty()) {
+        Reject(arrival.why);
+        return;
+      }
+      if (have_action_ && !realtime_) {
+        ++status_.duplicate_actions;
+        return;
+      }
+      action_ = arrival.command;
+      have_action_ = true;
+      latency_.Add(std::chrono::duration<double, std::micro>(arrival.at - observed_at_).count());
+      return;
+    }
     const copycat_imitation::Action::ConstPtr& msg = arrival.msg;
     if (!action_source_.empty() && msg->source != action_source_) {
       // Two publishers on one action topic (an expert_node beside a client): the other one's
@@ -402,6 +474,10 @@ class SimNodeImpl : public SimNode {
       js.header.stamp = stamp;
       js.name = joint_names_;
       for (int adr : joint_qpos_) js.position.push_back(env_->data()->qpos[adr]);
+      for (int adr : joint_dof_) {  // a robot file's joints: velocity and actuator effort too
+        js.velocity.push_back(env_->data()->qvel[adr]);
+        js.effort.push_back(env_->data()->qfrc_actuator[adr]);
+      }
       joints_pub_.publish(js);
     }
     if (publish_tf_) PublishTf(stamp);
@@ -550,7 +626,9 @@ class SimNodeImpl : public SimNode {
   int max_episodes_ = 0, wait_for_subscribers_ = 1;
   std::string mode_;
   std::vector<std::string> joint_names_;
-  std::vector<int> joint_qpos_;
+  std::vector<int> joint_qpos_, joint_dof_;
+  copycat::sim::RobotFile robot_file_;  // with ~robot_config
+  TrajectoryLayout layout_;
 
   std::mutex mutex_;
   bool paused_ = false, have_action_ = false;
@@ -577,7 +655,7 @@ class SimNodeImpl : public SimNode {
   LatencyHistogram latency_;
 
   InlineCallbackQueue inline_queue_;
-  ros::Subscriber action_sub_;
+  ros::Subscriber action_sub_, command_sub_, trajectory_sub_;
   ros::ServiceServer reset_srv_, pause_srv_, step_srv_;
   tf2_ros::TransformBroadcaster tf_;
 };

@@ -33,6 +33,7 @@ if(COPYCAT_FUZZ)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
   geometry_msgs
   message_generation
   nodelet
@@ -69,7 +70,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES copycat_core copycat_render copycat_ros
   CFG_EXTRAS copycat_imitation-extras.cmake
-  CATKIN_DEPENDS geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
+  CATKIN_DEPENDS diagnostic_msgs geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_msgs tf2_ros topic_tools trajectory_msgs
   DEPENDS EIGEN3
 )

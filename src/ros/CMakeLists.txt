@@ -9,6 +9,7 @@ add_library(copycat_ros
   standard_io.cpp
   policy_node.cpp
   sim_node.cpp
+  standard_policy_node.cpp
 )
 target_include_directories(copycat_ros PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(copycat_ros SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
@@ -40,10 +41,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(graph_tests SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})
   target_link_libraries(graph_tests copycat_ros ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
   add_dependencies(graph_tests sim_node expert_node policy_node demo_recorder dagger_node copycat_nodelets)
+  target_compile_definitions(graph_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/hot_swap.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/robot_file_sim.test DEPENDENCIES sim_node)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/standard_policy.test DEPENDENCIES graph_tests policy_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/startup_errors.test
               DEPENDENCIES sim_node policy_node expert_node demo_recorder trainer_node dagger_node copycat copycat_nodelets)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client_seeds.test DEPENDENCIES sim_node)

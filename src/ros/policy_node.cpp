@@ -38,6 +38,7 @@ class PolicyNodeImpl : public PolicyNode {
  public:
   PolicyNodeImpl(ros::NodeHandle nh, const ros::NodeHandle& pnh) : pnh_(pnh) {
     NodeParams p(pnh_);
+    p.Get<std::string>("io", "copycat");  // read by PolicyNode::Create
     const std::string initial = p.Get<std::string>("policy", "");
     robot_ = p.Get<std::string>("robot", "");
     p.CheckNoUnknown();
@@ -234,7 +235,16 @@ class PolicyNodeImpl : public PolicyNode {
 
 }  // namespace
 
+// src/ros/standard_policy_node.cpp
+std::unique_ptr<PolicyNode> MakeStandardPolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
+
 std::unique_ptr<PolicyNode> PolicyNode::Create(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) {
+  // ~io: copycat (the package's own topics, the default) or standard (a ros_control loop).
+  std::string io = "copycat";
+  pnh.param<std::string>("io", io, "copycat");
+  COPYCAT_CHECK_ARG(io == "copycat" || io == "standard", "~io is '", io,
+                    "'; expected copycat (observation/action topics) or standard (joint_states in, command out)");
+  if (io == "standard") return MakeStandardPolicyNode(nh, pnh);
   return std::make_unique<PolicyNodeImpl>(nh, pnh);
 }
 

@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 #include <ros/master.h>
 #include <ros/ros.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Float64MultiArray.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <signal.h>
@@ -19,6 +23,7 @@
 #include <unistd.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -631,6 +636,122 @@ TEST(TfLinks, EveryUrdfLinkResolvesFromWorldAtTheFirstObservation) {
     EXPECT_TRUE(buffer.canTransform("world", link->name, ros::Time::now(), ros::Duration(30), &error))
         << link->name << " at now(): " << error;
   }
+}
+
+
+// policy_node ~io:=standard on the test arm's robot file (none of the six robots), fed by this
+// test's own joint_states (no sim: the test controls what arrives), commanding on `command`.
+// Every safety feature in turn: commands within the file's limits and finite, nothing until
+// every observed joint was heard, a NaN state refused and counted, the watchdog stops the
+// commands when joint_states stops, the e-stop stops them until released, and /diagnostics
+// reports it all.
+TEST(StandardPolicy, AGuardedPolicyInARosControlLoop) {
+  const std::string dir = ::testing::TempDir();
+  const std::string policy = MakePolicy(dir + "/arm_policy.ckpt", 11, "three_link_arm", 5, 3);
+  const std::string robot = std::string(COPYCAT_SOURCE_DIR) + "/test/data/robots/three_link_arm.yaml";
+  ros::NodeHandle nh;
+  std::mutex m;
+  std::vector<std::vector<double>> commands;
+  diagnostic_msgs::DiagnosticStatus diag;
+  ros::Subscriber cmd_sub = nh.subscribe<std_msgs::Float64MultiArray>(
+      "command", 1000, [&](const std_msgs::Float64MultiArray::ConstPtr& c) {
+        std::lock_guard<std::mutex> l(m);
+        commands.push_back(c->data);
+      });
+  ros::Subscriber diag_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& a) {
+        std::lock_guard<std::mutex> l(m);
+        for (const auto& st : a->status) {
+          if (st.name.find("policy_node") != std::string::npos) diag = st;
+        }
+      });
+  ros::Publisher states = nh.advertise<sensor_msgs::JointState>("joint_states", 100);
+  ros::Publisher estop = nh.advertise<std_msgs::Bool>("estop", 1, /*latch=*/true);
+  char self[4096] = {0};
+  ASSERT_GT(readlink("/proc/self/exe", self, sizeof(self) - 1), 0);
+  const std::string exe = std::string(self).substr(0, std::string(self).rfind('/')) + "/policy_node";
+  const std::string a1 = "_robot_config:=" + robot, a2 = "_policy:=" + policy;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(exe.c_str(), exe.c_str(), "__name:=std_policy", "_io:=standard", a1.c_str(), a2.c_str(),
+          "_stale_after_s:=0.2", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  const auto count = [&] {
+    std::lock_guard<std::mutex> l(m);
+    return commands.size();
+  };
+  const auto diag_value = [&](const std::string& key) {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& kv : diag.values) {
+      if (kv.key == key) return kv.value;
+    }
+    return std::string();
+  };
+  // Publishes joint_states for `seconds`: `joints` with positions `q`.
+  const auto publish = [&](double seconds, std::vector<std::string> joints, std::vector<double> q) {
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::WallTime::now() < until) {
+      sensor_msgs::JointState js;
+      js.header.stamp = ros::Time::now();
+      js.name = joints;
+      js.position = q;
+      states.publish(js);
+      ros::WallDuration(0.01).sleep();
+    }
+  };
+  const std::vector<std::string> all = {"target_y", "wrist", "shoulder", "extra_joint", "elbow", "target_x"};
+  const std::vector<double> q = {0.1, 0.3, -0.2, 5.0, 0.4, 0.25};
+  for (int i = 0; i < 400 && (states.getNumSubscribers() == 0 || cmd_sub.getNumPublishers() == 0); ++i) {
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_GT(states.getNumSubscribers(), 0u) << "policy_node never subscribed";
+  // Four of the five observed joints only: it never commands.
+  publish(1.0, {"shoulder", "elbow", "wrist", "target_x"}, {0.1, 0.2, 0.3, 0.4});
+  EXPECT_EQ(count(), 0u) << "commanded with a joint (target_y) never heard";
+  // All of them, shuffled, with an extra joint: commands, within limits and finite.
+  publish(2.0, all, q);
+  const size_t running = count();
+  EXPECT_GT(running, 10u);
+  {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& c : commands) {
+      ASSERT_EQ(c.size(), 3u);
+      EXPECT_TRUE(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]));
+      EXPECT_TRUE(c[0] >= -1 && c[0] <= 1 && c[1] >= -1 && c[1] <= 1 && c[2] >= -0.5 && c[2] <= 0.5)
+          << c[0] << " " << c[1] << " " << c[2];
+    }
+  }
+  // A NaN position: refused and counted (diagnostics), never turned into a command.
+  publish(0.2, all, {0.1, std::nan(""), -0.2, 5.0, 0.4, 0.25});
+  publish(1.5, all, q);
+  EXPECT_NE(diag_value("refused_joint_states"), "") << "no diagnostics from policy_node";
+  EXPECT_NE(diag_value("refused_joint_states"), "0");
+  EXPECT_NE(diag_value("last_refused_joint_state").find("joint 'wrist' has position nan"), std::string::npos)
+      << diag_value("last_refused_joint_state");
+  // joint_states stops: within stale_after_s (0.2 s) the commands stop too.
+  ros::WallDuration(0.5).sleep();
+  const size_t stopped = count();
+  ros::WallDuration(0.7).sleep();
+  EXPECT_EQ(count(), stopped) << "still commanding on stale joint_states";
+  ros::WallDuration(1.2).sleep();  // the next diagnostics say so
+  EXPECT_NE(diag_value("watchdog_trips"), "0");
+  // The e-stop: no command while engaged, though joint_states is fresh; back when released.
+  std_msgs::Bool b;
+  b.data = true;
+  estop.publish(b);
+  ros::WallDuration(0.5).sleep();
+  const size_t before_estop = count();
+  publish(1.0, all, q);
+  EXPECT_EQ(count(), before_estop) << "commanded while the e-stop was engaged";
+  b.data = false;
+  estop.publish(b);
+  publish(1.0, all, q);
+  EXPECT_GT(count(), before_estop) << "did not resume after the e-stop was released";
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
 }
 
 int main(int argc, char** argv) {

@@ -76,6 +76,8 @@ Env::Env(const EnvOptions& options) : Env(options, LoadEnvModel(options)) {}
 Env::Env(const EnvOptions& options, SharedMjModel model)
     : options_(options), task_(MakeEnvTask(options)), model_(std::move(model)) {
   options_.Validate();
+  // A robot file's robot goes by the file's name (what a recording and a policy record).
+  if (!options_.robot_file.empty()) options_.robot = task_->spec().name;
   COPYCAT_CHECK_ARG(model_ != nullptr, options_.robot, ": no model given");
   task_->Bind(*model_);
   data_ = MakeMjData(model_.get());

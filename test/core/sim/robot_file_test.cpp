@@ -183,6 +183,7 @@ TEST(GenericTask, TheRobotFilesRobotStepsAsItsFileSays) {
   o.robot_file = Write("arm_env.yaml", ArmFile());
   Env env(o);
   EXPECT_EQ(env.spec().name, "arm");
+  EXPECT_EQ(env.options().robot, "arm");  // not EnvOptions' default "hopper"
   EXPECT_EQ(env.action_dim(), 2);                  // shoulder and elbow; the wrist motor is not commanded
   EXPECT_EQ(env.obs_dim(ObsMode::kPositions), 3);  // shoulder, elbow, wrist
   EXPECT_EQ(env.obs_dim(ObsMode::kFull), env.model()->nq + env.model()->nv);

@@ -92,6 +92,7 @@ add_library(copycat_core
   src/core/common/thread_pool.cpp
   src/core/control/command_guard.cpp
   src/core/control/joint_state_buffer.cpp
+  src/core/control/reference.cpp
   src/core/data/demonstrations.cpp
   src/core/data/windows.cpp
   src/core/eval/evaluate.cpp
@@ -189,6 +190,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/common/paths_test.cpp
     test/core/control/command_guard_test.cpp
     test/core/control/joint_state_buffer_test.cpp
+    test/core/control/reference_test.cpp
     test/core/common/progress_test.cpp
     test/core/common/table_test.cpp
     test/core/common/thread_pool_test.cpp

@@ -46,6 +46,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test DEPENDENCIES graph_tests)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/robot_file_sim.test DEPENDENCIES sim_node)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/scripted_expert.test DEPENDENCIES sim_node scripted_expert)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/standard_policy.test DEPENDENCIES graph_tests policy_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/startup_errors.test
               DEPENDENCIES sim_node policy_node expert_node demo_recorder trainer_node dagger_node copycat copycat_nodelets)
@@ -60,7 +61,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # The nodes: thin entry points over core and the glue above.
-foreach(node sim_node expert_node policy_node demo_recorder trainer_node dagger_node)
+foreach(node sim_node expert_node policy_node demo_recorder trainer_node dagger_node scripted_expert)
   add_executable(${node} nodes/${node}.cpp)
   target_link_libraries(${node} copycat_ros ${catkin_LIBRARIES} ${URDFDOM_LIBRARIES})
   target_include_directories(${node} SYSTEM PRIVATE ${URDFDOM_INCLUDE_DIRS})

@@ -34,11 +34,10 @@ class StandardPolicyNode : public PolicyNode {
     const std::string robot_config = p.Get<std::string>("robot_config", "");
     const std::string command_type = p.Get<std::string>("command_type", "array");
     double rate_hz = p.Get("rate_hz", 0.0);
-    copycat::control::GuardOptions g;
-    g.stale_after_s = p.Get("stale_after_s", 0.1);
-    g.max_delta = p.Get("max_delta", 0.0);
-    g.on_stale = copycat::EnumFromString<copycat::control::OnStale>(p.Get<std::string>("on_stale", "stop"),
-                                                                    "~on_stale");
+    const double stale_after_s = p.Get("stale_after_s", 0.1);
+    const double max_delta = p.Get("max_delta", 0.0);
+    const auto on_stale = copycat::EnumFromString<copycat::control::OnStale>(
+        p.Get<std::string>("on_stale", "stop"), "~on_stale");
     p.CheckNoUnknown();
     COPYCAT_CHECK_ARG(!robot_config.empty(), "~io standard needs ~robot_config (the robot file)");
     COPYCAT_CHECK_ARG(!policy.empty(), "~io standard needs ~policy (a checkpoint trained for that robot)");
@@ -59,13 +58,13 @@ class StandardPolicyNode : public PolicyNode {
     COPYCAT_CHECK_ARG(robot_.observe_velocities.empty(),
                       "~io standard: observe_velocities is not served yet (joint positions only, the paper's "
                       "setting)");
-    const double period = robot_.control_period_s > 0 ? robot_.control_period_s : model->opt.timestep;
+    const double period = copycat::sim::ControlPeriod(robot_, *model);
     if (rate_hz <= 0) rate_hz = 1.0 / period;
     period_s_ = 1.0 / rate_hz;
-    for (const auto& c : robot_.command) {
-      g.low.push_back(c.low);
-      g.high.push_back(c.high);
-    }
+    copycat::control::GuardOptions g = copycat::control::GuardOptionsFor(robot_);
+    g.stale_after_s = stale_after_s;
+    g.max_delta = max_delta;
+    g.on_stale = on_stale;
     guard_ = std::make_unique<copycat::control::CommandGuard>(g);
     // A window of history periods, with a period's slack.
     buffer_ =

@@ -13,9 +13,8 @@ namespace {
 
 void PrintSummary(const sim::RobotFile& r, const mjModel& m) {
   std::cout << "robot " << r.name << ": model " << r.ModelPath() << " (timestep " << m.opt.timestep
-            << " s), control period " << (r.control_period_s > 0 ? r.control_period_s : m.opt.timestep)
-            << " s, " << r.episode_steps << "-step episodes, "
-            << (r.has_task() ? "a task" : "no task (imitation only)") << "\n";
+            << " s), control period " << sim::ControlPeriod(r, m) << " s, " << r.episode_steps
+            << "-step episodes, " << (r.has_task() ? "a task" : "no task (imitation only)") << "\n";
   Table t({"observed joint", "velocity too"});
   for (const auto& j : r.observe) {
     bool v = false;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "copycat/common/options.h"
+#include "copycat/sim/robot_file.h"
 
 namespace copycat::control {
 enum class OnStale { kStop, kHold, kZero };
@@ -53,6 +54,9 @@ struct GuardHealth {
   double state_age_s = 0;  // at the last tick (inf before the first state)
   std::string last_event;  // the last thing that withheld or changed a command, in words
 };
+
+// The limits of a robot file's commands, with the other options at their defaults.
+GuardOptions GuardOptionsFor(const sim::RobotFile& robot);
 
 struct GuardDecision {
   bool send = false;

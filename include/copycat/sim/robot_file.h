@@ -169,6 +169,10 @@ std::string RobotFileYaml(const RobotFile& robot);
 RobotFile InitRobotFile(const std::string& model_path, const std::string& out_path, const std::string& name,
                         int frame_skip);
 
+// The control period of `robot` on its compiled model: control_period_s, or the timestep
+// where the file sets none.
+double ControlPeriod(const RobotFile& robot, const mjModel& model);
+
 // The joint each commanded actuator drives, in the file's command order (what a
 // trajectory_msgs/JointTrajectory names). InvalidArgument naming the actuator for one that
 // drives a tendon or a site, not a joint.

@@ -22,6 +22,15 @@ void GuardOptions::Validate() const {
                     stale_after_s, "; expected > 0");
 }
 
+GuardOptions GuardOptionsFor(const sim::RobotFile& robot) {
+  GuardOptions g;
+  for (const auto& c : robot.command) {
+    g.low.push_back(c.low);
+    g.high.push_back(c.high);
+  }
+  return g;
+}
+
 CommandGuard::CommandGuard(GuardOptions options) : options_((options.Validate(), std::move(options))) {
   last_sent_.assign(options_.low.size(), 0.0);
   health_.state_age_s = std::numeric_limits<double>::infinity();

@@ -28,9 +28,7 @@ void GenericTask::Bind(const mjModel& m) {
   s.nq = m.nq;
   s.nv = m.nv;
   s.nu = m.nu;
-  s.gym_frame_skip = robot_.control_period_s > 0
-                         ? static_cast<int>(std::llround(robot_.control_period_s / m.opt.timestep))
-                         : 1;
+  s.gym_frame_skip = static_cast<int>(std::llround(ControlPeriod(robot_, m) / m.opt.timestep));
   s.full_obs_dim = m.nq + m.nv;
   s.positions_obs_dim = static_cast<int>(robot_.observe.size() + robot_.observe_velocities.size());
   obs_qpos_.clear();

@@ -110,6 +110,10 @@ std::vector<std::string> ObservableJoints(const mjModel& m) {
   return out;
 }
 
+double ControlPeriod(const RobotFile& r, const mjModel& m) {
+  return r.control_period_s > 0 ? r.control_period_s : m.opt.timestep;
+}
+
 std::vector<std::string> CommandJoints(const RobotFile& r, const mjModel& m) {
   std::vector<std::string> out;
   for (const CommandSpec& c : r.command) {

@@ -32,14 +32,10 @@ int Main() {
   const copycat::sim::UniqueMjModel model = copycat::sim::LoadMjModel(robot.ModelPath());
   const copycat::control::ReferenceTracker tracker(robot, copycat::sim::CommandJoints(robot, *model),
                                                    copycat::control::LoadReference(reference_path));
-  copycat::control::GuardOptions g;
-  for (const auto& c : robot.command) {
-    g.low.push_back(c.low);
-    g.high.push_back(c.high);
-  }
+  copycat::control::GuardOptions g = copycat::control::GuardOptionsFor(robot);
   g.stale_after_s = stale_after_s;
   copycat::control::CommandGuard guard(g);
-  const double period = robot.control_period_s > 0 ? robot.control_period_s : model->opt.timestep;
+  const double period = copycat::sim::ControlPeriod(robot, *model);
 
   std::mutex mutex;
   std::map<std::string, std::pair<double, double>> state;  // joint -> (position, velocity)

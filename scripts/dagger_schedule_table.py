@@ -42,7 +42,8 @@ def main(argv):
     print("| robot | method | seeds | per_round | carried | BC-OH | per_round − carried | per_round − BC-OH |")
     print("|---|---|---|---|---|---|---|---|")
     for robot in ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]:
-        for method in sorted({m for (r, m) in new if r == robot}, key=lambda m: int(m.split("_")[1])):
+        for method in sorted({m for (r, m) in new if r == robot and m.startswith("dagger_")},
+                             key=lambda m: int(m.split("_")[1])):
             a, b, c = new[(robot, method)], old.get((robot, method), []), old.get((robot, "bc_oh"), [])
             row = ["%.3f ± %.3f" % (statistics.mean(v), statistics.pstdev(v)) if v else "-" for v in (a, b, c)]
             diffs = []

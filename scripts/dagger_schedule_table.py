@@ -2,7 +2,8 @@
 """The DAgger rows with each round's own schedule (dagger_schedule: per_round) next to the
 carried ones and BC-OH: per robot and budget, the normalized return (mean +- population std over
 seeds) and the 95% percentile-bootstrap intervals (10,000 resamples, seeded 0) of per_round minus
-carried and of per_round minus BC-OH.
+carried and of per_round minus BC-OH (BC-OH from the per_round file when it holds BC-OH cells, the
+same machine's, else from the carried one).
 
 usage: dagger_schedule_table.py PER_ROUND_results.csv TABLE1_results.csv
 """
@@ -44,7 +45,9 @@ def main(argv):
     for robot in ["hopper", "walker2d", "half_cheetah", "ant", "humanoid", "reacher"]:
         for method in sorted({m for (r, m) in new if r == robot and m.startswith("dagger_")},
                              key=lambda m: int(m.split("_")[1])):
-            a, b, c = new[(robot, method)], old.get((robot, method), []), old.get((robot, "bc_oh"), [])
+            # BC-OH from the same run as the per_round cells where it has them (the same machine).
+            c = new.get((robot, "bc_oh")) or old.get((robot, "bc_oh"), [])
+            a, b = new[(robot, method)], old.get((robot, method), [])
             row = ["%.3f ± %.3f" % (statistics.mean(v), statistics.pstdev(v)) if v else "-" for v in (a, b, c)]
             diffs = []
             for other in (b, c):

@@ -111,6 +111,7 @@ add_library(copycat_core
   src/core/il/dagger.cpp
   src/core/il/fca.cpp
   src/core/il/keyframe.cpp
+  src/core/il/methods.cpp
   src/core/il/policy.cpp
   src/core/il/trainer.cpp
   src/core/nn/adam.cpp

@@ -1,8 +1,9 @@
 // What a method adds to the one training loop of il::Train, owned by the method's own file:
 // keyframe's per-sample weights (il/keyframe.h), CCIL's intervention after training
-// (il/ccil.h). il::Train asks MethodHooksFor(options) once per run; a method without an extra
-// phase gets these defaults, which add nothing. The learning-rate schedule and the warm-start
-// rule are not hooks: they live in il::Train alone (il/trainer.h, "Warm starts").
+// (il/ccil.h), registered with the method (il/methods.h). il::Train asks MethodHooksFor(options)
+// once per run; a method without an extra phase gets these defaults, which add nothing. The
+// learning-rate schedule and the warm-start rule are not hooks: they live in il::Train alone
+// (il/trainer.h, "Warm starts").
 #pragma once
 
 #include <cstdint>

@@ -15,6 +15,7 @@
 #include "copycat/il/ccil.h"
 #include "copycat/il/keyframe.h"
 #include "copycat/il/method_hooks.h"
+#include "copycat/il/methods.h"
 #include "copycat/il/policy.h"
 
 namespace copycat::il {
@@ -132,9 +133,6 @@ struct TrainPhase {
 std::vector<TrainPhase> TrainPhases(const TrainOptions& options, const FcaModel& model, bool staged,
                                     bool warm_start);
 
-// The hooks of options.method (il/method_hooks.h): keyframe's and ccil's, else none.
-std::unique_ptr<MethodHooks> MethodHooksFor(const TrainOptions& options);
-
 // "test loss 0.0123", or "no test loss" when the test split was empty (final_test_bc is NaN).
 std::string TestLossText(const TrainResult& result);
 
@@ -185,13 +183,5 @@ std::string CheckpointRunId(const std::string& path);
 // iterations > 0, that budget (keep_from and report_every scale with it).
 TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config,
                                  const std::string& robot, int64_t iterations);
-
-// The method names and the options each one implies on top of a base config.
-const std::vector<std::string>& MethodNames();
-// The behavioural-cloning baselines (bc_so, bc_oh, bc_oh_rnn, dropout_bc): the methods that
-// do nothing against copycat shortcuts. Every other method (FCA and its ablations, the
-// methods after it, DAgger) is compared with BC-OH in an experiment's claims.
-bool IsBaseline(const std::string& method);
-void ApplyMethod(const std::string& method, FcaOptions* model);
 
 }  // namespace copycat::il

@@ -191,13 +191,13 @@ CellConfig ResolveCellConfig(const ExperimentOptions& o, const std::string& meth
 }
 
 // What the trainer refuses only as a cell starts, refused for the whole grid before any
-// demonstrations are recorded: CCIL on a robot it does not run on, and, under the window split
+// demonstrations are recorded: a method on a robot it does not run on (CCIL's), and, under the window split
 // (where the size of the training set is known now), a batch larger than the training windows.
 void CheckCellConfig(const ExperimentOptions& o, const DemoSource& source, const std::string& method,
                      const std::string& robot, const CellConfig& c) {
   il::TrainOptions t = c.train;
   source.Apply(o.TransitionsFor(robot), &t);
-  if (t.method == "ccil") il::CheckCcilRobot(robot, t.ccil);
+  if (const auto& check = il::FindMethod(t.method).check_robot) check(robot, t);
   if (t.split == data::DataSplit::kWindow)
     t.CheckBatchFits(t.train_windows, StrCat("experiment: ", method, " on ", robot));
 }

@@ -5,6 +5,7 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/progress.h"
+#include "copycat/il/methods.h"
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
 #include "copycat/sim/rollout.h"
@@ -125,5 +126,17 @@ class CcilHooks : public MethodHooks {
 std::unique_ptr<MethodHooks> MakeCcilHooks(const CcilOptions& options, uint64_t seed) {
   return std::make_unique<CcilHooks>(options, seed);
 }
+
+namespace {
+// BC on the graph-parameterised input, then the intervention.
+const bool kRegistered = RegisterMethod(
+    {"ccil", MethodFamily::kSuccessor,
+     [](FcaOptions* o) {
+       WithoutBottleneckOrAdversary(o);
+       o->graph_mask = true;
+     },
+     [](const TrainOptions& o) { return MakeCcilHooks(o.ccil, o.seed); },
+     [](const std::string& robot, const TrainOptions& o) { CheckCcilRobot(robot, o.ccil); }});
+}  // namespace
 
 }  // namespace copycat::il

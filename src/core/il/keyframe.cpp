@@ -7,6 +7,8 @@
 
 #include "copycat/common/check.h"
 #include "copycat/common/rng.h"
+#include "copycat/il/methods.h"
+#include "copycat/il/trainer.h"
 #include "copycat/nn/regressor.h"
 
 namespace copycat::il {
@@ -128,5 +130,12 @@ class KeyframeHooks : public MethodHooks {
 std::unique_ptr<MethodHooks> MakeKeyframeHooks(const KeyframeOptions& options) {
   return std::make_unique<KeyframeHooks>(options);
 }
+
+namespace {
+// BC-OH with the sample weights.
+const bool kRegistered =
+    RegisterMethod({"keyframe", MethodFamily::kSuccessor, WithoutBottleneckOrAdversary,
+                    [](const TrainOptions& o) { return MakeKeyframeHooks(o.keyframe); }, nullptr});
+}  // namespace
 
 }  // namespace copycat::il

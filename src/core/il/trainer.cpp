@@ -19,8 +19,6 @@
 #include "copycat/common/table.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/data/windows.h"
-#include "copycat/il/ccil.h"
-#include "copycat/il/keyframe.h"
 #include "copycat/nn/loss.h"
 
 namespace copycat::il {
@@ -29,67 +27,6 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
-
-const std::vector<std::string>& MethodNames() {
-  static const std::vector<std::string> kNames = {
-      // the paper's baselines, FCA and its ablations
-      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib",
-      "fca_no_ib_no_tca", "fca_joint", "fca_frozen_encoder",
-      // the methods after FCA (docs/methods.md)
-      "keyframe", "rap", "palr", "palr_b64", "ccil"};
-  return kNames;
-}
-
-bool IsBaseline(const std::string& m) {
-  return m == "bc_so" || m == "bc_oh" || m == "bc_oh_rnn" || m == "dropout_bc";
-}
-
-void ApplyMethod(const std::string& m, FcaOptions* o) {
-  // keyframe: BC-OH with per-sample weights (the trainer computes them, il/keyframe.h).
-  const bool bc = IsBaseline(m) || m == "keyframe";
-  if (bc) {
-    o->bottleneck = false;
-    o->adversary = false;
-  }
-  if (m == "palr" || m == "palr_b64") {  // palr_b64: the same at this protocol's batch (its config)
-    o->bottleneck = false;
-    o->adversary = false;
-    if (o->hscic_weight == 0) o->hscic_weight = 10;  // the PALR paper's beta
-  }
-  if (m == "ccil") {
-    o->bottleneck = false;
-    o->adversary = false;
-    o->graph_mask = true;
-  }
-  if (m == "rap") {
-    o->bottleneck = false;
-    o->adversary = false;
-    o->residual_branches = true;
-  }
-  if (m == "bc_so") o->mask_history = true;
-  if (m == "bc_oh_rnn") o->encoder = EncoderType::kGru;
-  if (m == "dropout_bc" && o->input_dropout == 0) o->input_dropout = 0.5;
-  if (m == "fca_no_adversary") o->adversary = false;
-  if (m == "fca_no_tca") o->target_conditioned = false;
-  if (m == "fca_no_ib") o->bottleneck = false;
-  if (m == "fca_no_ib_no_tca") {  // the paper's Table 4 "w/o IB & TCA": the unconditioned adversary alone
-    o->bottleneck = false;
-    o->target_conditioned = false;
-  }
-  // The bottleneck methods follow the appendix's two stages (TCA, then IB-F on its E);
-  // fca_joint is the one-stage variant, fca_frozen_encoder keeps E fixed in stage 2.
-  if (m == "fca" || m == "fca_no_adversary" || m == "fca_no_tca" || m == "fca_frozen_encoder") {
-    o->ib_recipe = IbRecipe::kTwoStage;
-  }
-  if (m == "fca_frozen_encoder") o->stage2_frozen_encoder = true;
-  if (m == "fca_joint") o->ib_recipe = IbRecipe::kJoint;
-  if (bc || m == "rap" || m == "palr" ||
-      std::find(MethodNames().begin(), MethodNames().end(), m) != MethodNames().end())
-    return;
-  std::string names;
-  for (const auto& n : MethodNames()) names += (names.empty() ? "" : ", ") + n;
-  throw InvalidArgument(StrCat("unknown method '", m, "'; expected one of: ", names));
-}
 
 TrainOptions ResolveTrainOptions(const std::string& method, const std::string& config,
                                  const std::string& robot, int64_t iterations) {
@@ -142,8 +79,8 @@ void TrainOptions::Validate() const {
   COPYCAT_CHECK_ARG(lr_gamma > 0, "train.lr_gamma is ", lr_gamma, "; expected > 0");
   COPYCAT_CHECK_ARG(train_windows >= 0 && test_windows >= 0,
                     "train.train_windows and train.test_windows must be >= 0");
-  if (method == "keyframe") keyframe.Validate();
-  if (method == "ccil") ccil.Validate();
+  keyframe.Validate();  // every section, whichever method reads it: the defaults are valid
+  ccil.Validate();
   COPYCAT_CHECK_ARG(!probe.two_stage() || iterations >= 2, "train.iterations is ", iterations,
                     "; the two-stage method '", method, "' needs >= 2 (one per stage)");
 }
@@ -264,12 +201,6 @@ void TruncateCurve(const std::string& path, int64_t iteration) {
 }
 
 }  // namespace
-
-std::unique_ptr<MethodHooks> MethodHooksFor(const TrainOptions& options) {
-  if (options.method == "keyframe") return MakeKeyframeHooks(options.keyframe);
-  if (options.method == "ccil") return MakeCcilHooks(options.ccil, options.seed);
-  return std::make_unique<MethodHooks>();
-}
 
 std::vector<TrainPhase> TrainPhases(const TrainOptions& options, const FcaModel& model, bool staged,
                                     bool warm_start) {

@@ -390,6 +390,80 @@ TEST(Methods, EachAblationSwitchesOffItsOwnParts) {
   }
 }
 
+// The registry holds every method of config/methods/, in the order --help lists them, and
+// knows which are the paper's baselines.
+TEST(Methods, TheRegistryListsEveryMethodOnce) {
+  const std::vector<std::string> expected = {
+      "bc_so", "bc_oh", "bc_oh_rnn", "dropout_bc", "fca", "fca_no_adversary", "fca_no_tca", "fca_no_ib",
+      "fca_no_ib_no_tca", "fca_joint", "fca_frozen_encoder", "ccil", "keyframe", "palr", "palr_b64", "rap"};
+  EXPECT_EQ(MethodNames(), expected);
+  for (const std::string& m : expected) {
+    EXPECT_EQ(IsBaseline(m), m == "bc_so" || m == "bc_oh" || m == "bc_oh_rnn" || m == "dropout_bc") << m;
+  }
+  EXPECT_FALSE(IsBaseline("dagger_100"));  // not a registered method: compared with BC-OH
+  EXPECT_FALSE(IsBaseline("gail"));
+  // The methods with an extra phase have their hooks; CCIL refuses Ant before a grid starts.
+  EXPECT_TRUE(FindMethod("keyframe").hooks);
+  EXPECT_TRUE(FindMethod("ccil").hooks);
+  EXPECT_FALSE(FindMethod("fca").hooks);
+  TrainOptions ccil;
+  ccil.method = "ccil";
+  EXPECT_THROW(FindMethod("ccil").check_robot("ant", ccil), InvalidArgument);
+  EXPECT_NO_THROW(FindMethod("ccil").check_robot("hopper", ccil));
+}
+
+// A method is its own file: registered here, outside il/, with its own options and hooks, it
+// trains through il::Train, which calls each hook, and its name goes into the policy.
+struct CountingHooks : MethodHooks {
+  explicit CountingHooks(std::map<std::string, int>* calls) : calls(calls) {}
+  void Check(const data::DemoSet&) override { ++(*calls)["check"]; }
+  void Prepare(const data::DemoSet&, const data::Windows& train) override {
+    ++(*calls)["prepare"];
+    (*calls)["windows"] = static_cast<int>(train.size());
+  }
+  bool BatchWeights(const std::vector<int64_t>& picked, nn::Mat* weights) override {
+    ++(*calls)["batch"];
+    nn::EnsureShape(*weights, 1, static_cast<int>(picked.size()));
+    weights->setOnes();
+    return true;
+  }
+  void Finish(const data::DemoSet&, Policy& policy, TrainResult* result) override {
+    ++(*calls)["finish"];
+    (*calls)["kept"] = static_cast<int>(result->kept.size());
+    (*calls)["gru"] = policy.model().options().encoder == EncoderType::kGru;
+  }
+  std::map<std::string, int>* calls;
+};
+
+TEST(Methods, AMethodRegisteredInItsOwnFileTrains) {
+  std::map<std::string, int> calls;
+  RegisterMethod({"test_counting", MethodFamily::kSuccessor,
+                  [](FcaOptions* o) {
+                    WithoutBottleneckOrAdversary(o);
+                    o->encoder = EncoderType::kGru;
+                  },
+                  [&calls](const TrainOptions&) { return std::make_unique<CountingHooks>(&calls); }, nullptr});
+  const std::vector<std::string> names = MethodNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "test_counting"), names.end());
+  const data::DemoSet s = Synthetic(4, 12);
+  TrainOptions o = SmallOptions("test_counting", 30, 10, 20);
+  o.test_fraction = 0;
+  const std::string out = ::testing::TempDir() + "/test_counting_" + std::to_string(::getpid()) + ".ckpt";
+  const TrainResult r = Train(s, o, out);
+  UnregisterMethod("test_counting");
+  EXPECT_THROW(FindMethod("test_counting"), InvalidArgument);
+  EXPECT_EQ(calls["check"], 1);
+  EXPECT_EQ(calls["prepare"], 1);
+  EXPECT_EQ(calls["windows"], 4 * 11);
+  EXPECT_EQ(calls["batch"], 30);
+  EXPECT_EQ(calls["finish"], 1);
+  EXPECT_EQ(calls["kept"], static_cast<int>(r.kept.size()));
+  EXPECT_EQ(calls["gru"], 1);  // its options were applied
+  EXPECT_EQ(Policy::Load(out)->info().method, "test_counting");
+  for (const auto& p : r.kept) std::remove(p.c_str());
+  std::remove(out.c_str());
+}
+
 TEST(ActionPredictability, CopiedActionsArePredictableRandomOnesAreNot) {
   Rng rng(5);
   std::vector<Eigen::MatrixXd> copy, noise;

@@ -93,11 +93,14 @@ add_library(copycat_core
   src/core/control/command_guard.cpp
   src/core/control/joint_state_buffer.cpp
   src/core/control/reference.cpp
+  src/core/data/align.cpp
   src/core/data/demonstrations.cpp
+  src/core/data/recording.cpp
   src/core/data/windows.cpp
   src/core/eval/evaluate.cpp
   src/core/eval/predictability.cpp
   src/core/eval/probe.cpp
+  src/core/eval/tracking.cpp
   src/core/nn/regressor.cpp
   src/core/sim/generic_task.cpp
   src/core/sim/robot_file.cpp
@@ -192,6 +195,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/control/command_guard_test.cpp
     test/core/control/joint_state_buffer_test.cpp
     test/core/control/reference_test.cpp
+    test/core/data/align_test.cpp
     test/core/common/progress_test.cpp
     test/core/common/table_test.cpp
     test/core/common/thread_pool_test.cpp

@@ -28,6 +28,12 @@ struct DemoSet {
   uint64_t seed = 0;
   std::string expert_checksum;  // of the expert checkpoint file
   std::string expert_path;
+  // false: the episodes come from a recording (data/recording.h) whose rewards are not known
+  // (zero); a return or a normalised score of them means nothing.
+  bool rewards_known = true;
+  // Where episodes that were not recorded here came from (YAML text: the import's source,
+  // options and report); empty for the package's own recordings.
+  std::string provenance;
   std::vector<Episode> episodes;
 
   int64_t transitions() const;

@@ -51,6 +51,8 @@ std::string Metadata(const DemoSet& set) {
   meta["env"] = SaveOptions(set.env);
   meta["software_version"] = SoftwareVersion();
   meta["mujoco_version"] = sim::MujocoVersion();
+  meta["rewards_known"] = set.rewards_known;
+  if (!set.provenance.empty()) meta["provenance"] = YAML::Load(set.provenance);
   meta["transitions"] = set.transitions();
   meta["episodes"] = static_cast<int64_t>(set.episodes.size());
   return EmitYaml(meta);

@@ -66,6 +66,12 @@ struct BagReadReport {
   std::vector<std::string> dropped;     // raw bags: each incomplete episode and what it lost
 };
 
+// Opens `path` for reading after checking that it is a bag whose records fit the file (a crafted
+// length field cannot make rosbag allocate what it claims). InvalidArgument naming the bag: it
+// does not exist (and, where `<path>.partial` does, how to recover it), is a directory, is
+// unindexed (run `rosbag reindex`), or is not a bag.
+void OpenBagForReading(const std::string& path, rosbag::Bag* bag);
+
 // Reads a demonstration bag. Throws copycat::InvalidArgument naming the bag and the
 // problem (not a bag, unindexed/truncated: run `rosbag reindex`, missing metadata,
 // inconsistent sizes, a step missing one of its four messages).

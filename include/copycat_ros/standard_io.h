@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "copycat/control/joint_state_buffer.h"
+#include "copycat/data/recording.h"
 #include "copycat/sim/robot_file.h"
 
 namespace copycat_ros {
@@ -30,6 +31,12 @@ namespace copycat_ros {
 // match its names.
 bool AddJointState(const sensor_msgs::JointState& msg, double receive_time_s,
                    copycat::control::JointStateBuffer* buffer, std::string* why);
+
+// JointState -> a recording's state sample (data/recording.h): the observation and the full
+// state, by name, strictly: a message that names some observed joints must name all of them.
+copycat::data::JointStateDecoder::Result DecodeJointState(const sensor_msgs::JointState& msg,
+                                                          const copycat::data::JointStateDecoder& decoder,
+                                                          double* out, std::string* why);
 
 // The command as ros_control's group controllers take it.
 std_msgs::Float64MultiArray CommandArrayMsg(const std::vector<double>& command);

@@ -5,6 +5,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(copycat_ros
   conversions.cpp
   demo_bag.cpp
+  message_bounds.cpp
+  recording.cpp
   node_params.cpp
   standard_io.cpp
   policy_node.cpp
@@ -25,6 +27,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(ros_glue_tests ${PROJECT_SOURCE_DIR}/test/gtest_main.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/demo_bag_test.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/node_params_test.cpp
+                   ${PROJECT_SOURCE_DIR}/test/ros/recording_test.cpp
                    ${PROJECT_SOURCE_DIR}/test/ros/standard_io_test.cpp)
   target_link_libraries(ros_glue_tests copycat_ros ${catkin_LIBRARIES})
   target_compile_definitions(ros_glue_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -47,6 +50,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/rospy_client.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/robot_file_sim.test DEPENDENCIES sim_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/scripted_expert.test DEPENDENCIES sim_node scripted_expert)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/robot_loop.test DEPENDENCIES sim_node scripted_expert policy_node copycat)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/standard_policy.test DEPENDENCIES graph_tests policy_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/startup_errors.test
               DEPENDENCIES sim_node policy_node expert_node demo_recorder trainer_node dagger_node copycat copycat_nodelets)

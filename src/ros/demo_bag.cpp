@@ -21,6 +21,7 @@
 #include "copycat_imitation/Observation.h"
 #include "copycat_imitation/StepInfo.h"
 #include "copycat_ros/conversions.h"
+#include "copycat_ros/message_bounds.h"
 #include "copycat_ros/topics.h"
 
 namespace copycat_ros {
@@ -317,44 +318,22 @@ void CheckBagFraming(const std::string& path) {
   }
 }
 
-// roscpp sizes a message's arrays from their length fields before it checks that the bytes
-// are there (a 1 KB message can make it allocate a gigabyte). The step messages are laid out
-// as Header (seq, stamp, frame_id) then episode, step, then for Observation/FullState/Action a
-// float64[] (and Action's string source); their lengths are checked against the message's
-// own size here, before it is deserialized. (A layout change to msg/*.msg must follow here;
-// the round-trip tests would catch a mismatch.)
+// The step messages are laid out as Header then episode, step, then for Observation/FullState/
+// Action a float64[] (and Action's string source); their lengths are checked against the
+// message's own size before it is deserialized (copycat_ros/message_bounds.h). (A layout change
+// to msg/*.msg must follow here; the round-trip tests would catch a mismatch.)
 void CheckStepMessage(const std::string& path, const rosbag::MessageInstance& m, bool has_array,
                       bool has_string) {
-  const uint32_t size = m.size();
-  std::vector<uint8_t> buf(size);
-  ros::serialization::OStream os(buf.data(), size);
-  m.write(os);
-  size_t i = 0;
-  auto fail = [&](const char* what) {
-    throw InvalidArgument(StrCat("bag '", path, "': a ", m.getTopic(), " message's ", what, " runs past its ",
-                                 size, " bytes; not a valid bag"));
-  };
-  auto need = [&](uint64_t n, const char* what) {
-    if (n > size - i) fail(what);
-    i += n;
-  };
-  auto length = [&](const char* what) {
-    need(4, what);
-    uint32_t n;
-    std::memcpy(&n, buf.data() + i - 4, 4);
-    return n;
-  };
-  need(12, "header");
-  need(length("frame_id"), "frame_id");
-  need(8, "episode/step");
-  if (has_array) need(uint64_t{8} * length("array"), "array");
-  if (has_string) need(length("source"), "source");
+  MessageBounds b(path, m);
+  b.Header();
+  b.Bytes(8, "episode/step");
+  if (has_array) b.Float64s("array");
+  if (has_string) b.String("source");
 }
 
 }  // namespace
 
-copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report,
-                                   const copycat::sim::EnvOptions* raw_env) {
+void OpenBagForReading(const std::string& path, rosbag::Bag* bag) {
   {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) {
@@ -369,9 +348,8 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
     COPYCAT_CHECK_ARG(!S_ISDIR(st.st_mode), "bag '", path, "' is a directory; expected a bag file");
   }
   CheckBagFraming(path);
-  rosbag::Bag bag;
   try {
-    bag.open(path, rosbag::bagmode::Read);
+    bag->open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {
     throw InvalidArgument(
         StrCat("bag '", path, "': unindexed (the writer was killed before closing it); run `rosbag reindex ",
@@ -379,6 +357,12 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   } catch (const rosbag::BagException& e) {
     throw InvalidArgument(StrCat("bag '", path, "': cannot be read as a rosbag: ", e.what()));
   }
+}
+
+copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* report,
+                                   const copycat::sim::EnvOptions* raw_env) {
+  rosbag::Bag bag;
+  OpenBagForReading(path, &bag);
   copycat::data::DemoSet set;
   std::map<uint32_t, std::map<uint32_t, StepRecord>> steps;
   BagReadReport local;
@@ -415,6 +399,8 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
         set.seed = meta["seed"].as<uint64_t>(0);
         set.expert_checksum = meta["expert_checksum"].as<std::string>("");
         set.expert_path = meta["expert_path"].as<std::string>("");
+        set.rewards_known = meta["rewards_known"].as<bool>(true);
+        set.provenance = meta["provenance"] ? copycat::EmitYaml(meta["provenance"]) : std::string();
         have_meta = true;
       } else if (auto o = m.instantiate<copycat_imitation::Observation>()) {
         StepRecord& s = steps[o->episode][o->step];

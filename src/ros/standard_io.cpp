@@ -20,6 +20,12 @@ bool AddJointState(const sensor_msgs::JointState& msg, double receive_time_s,
   return buffer->Add(stamp, msg.name, msg.position, why);
 }
 
+copycat::data::JointStateDecoder::Result DecodeJointState(const sensor_msgs::JointState& msg,
+                                                          const copycat::data::JointStateDecoder& decoder,
+                                                          double* out, std::string* why) {
+  return decoder.Decode(msg.name, msg.position, msg.velocity, out, why);
+}
+
 std_msgs::Float64MultiArray CommandArrayMsg(const std::vector<double>& command) {
   std_msgs::Float64MultiArray m;
   m.layout.dim.resize(1);

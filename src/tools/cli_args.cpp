@@ -1,5 +1,6 @@
 #include "cli_args.h"
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -38,6 +39,7 @@ constexpr Range kRanges[] = {
     {"tile-height", 16, 8192},
     {"probe-epochs", 1, 1000000},
     {"history-ablation", 1, 100000},
+    {"history", 1, 1000},
     {"max-parallel", 0, 1000000},  // 0: no limit
     {"cell", 0, kBillion},
     {"realtime-priority", 0, 99},
@@ -149,10 +151,10 @@ double Args::GetDouble(const std::string& name) const {
   try {
     size_t used = 0;
     const double x = std::stod(v, &used);
-    if (used == v.size()) return x;
+    if (used == v.size() && std::isfinite(x)) return x;
   } catch (const std::exception&) {
   }
-  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected a number"));
+  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected a finite number"));
 }
 
 std::string Args::Usage() const {

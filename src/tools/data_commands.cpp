@@ -17,7 +17,10 @@
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
+#include "copycat/data/recording.h"
+#include "copycat/sim/robot_file.h"
 #include "copycat_ros/demo_bag.h"
+#include "copycat_ros/recording.h"
 #include "demo_source.h"
 
 namespace copycat::cli {
@@ -124,20 +127,100 @@ int TrainDagger(const Args& args, const data::DemoSet& demos) {
 
 }  // namespace
 
+namespace {
+
+// import-bag --robot: a plain recording of a robot file's standard topics.
+int ImportStandardRecording(const Args& args) {
+  data::ImportOptions o;
+  o.state_topic = args.Get("state-topic");
+  o.command_topic = args.Get("command-topic");
+  o.marker_topic = args.Get("marker-topic");
+  o.align.mode = EnumFromString<data::AlignMode>(args.Get("align"), "--align");
+  o.command_delay_s = args.GetDouble("command-delay-s");
+  o.align.min_ticks = static_cast<int>(args.GetInt("history"));
+  // The limits default to multiples of the control period, which the robot file gives.
+  const sim::RobotFile robot = sim::LoadRobotFile(args.Get("robot"));
+  sim::EnvOptions env;
+  env.robot_file = args.Get("robot");
+  const double period = sim::Env(env).timing().dt_s;
+  o.align.period_s = period;
+  o.align.max_gap_s = args.Has("max-gap-s") ? args.GetDouble("max-gap-s") : 5 * period;
+  o.align.max_jitter_s = args.Has("max-jitter-s") ? args.GetDouble("max-jitter-s") : period;
+  const copycat_ros::RecordingImport got = copycat_ros::ImportRecording(args.Get("in"), args.Get("robot"), o);
+  const data::AlignReport& r = got.report;
+  Table t({"episode", "start s", "duration s", "ticks", "state holds", "command holds", "largest gap s", "on"});
+  for (size_t e = 0; e < r.episodes.size(); ++e) {
+    const data::EpisodeReport& x = r.episodes[e];
+    t.AddRow({std::to_string(e), Format("%.3f", x.start_s), Format("%.3f", x.duration_s), std::to_string(x.ticks),
+              std::to_string(x.state_holds), std::to_string(x.command_holds), Format("%.4f", x.largest_gap_s),
+              x.largest_gap_topic});
+  }
+  std::cout << t.ToMarkdown();
+  constexpr size_t kShown = 20;
+  for (size_t i = 0; i < r.drops.size() && i < kShown; ++i) {
+    std::cerr << Format("copycat import-bag: dropped %s at %.6f s: %s\n", r.drops[i].topic.c_str(),
+                        r.drops[i].time_s, r.drops[i].why.c_str());
+  }
+  if (r.drops.size() > kShown) {
+    std::cerr << Format("copycat import-bag: ... and %zu more drops (all in the output's metadata, "
+                        "provenance.drops)\n",
+                        r.drops.size() - kShown);
+  }
+  copycat_ros::WriteDemoBag(args.Get("out"), got.set);
+  std::cout << Format(
+      "imported %s from %s (%s %lld messages, %s %s %lld messages): %zu episodes, %lld ticks at %.4f s (%s); "
+      "%zu samples dropped, %lld episodes shorter than %d ticks dropped (%lld ticks), %lld gaps over %.3f s, "
+      "%lld jittered samples reordered, %lld restarts, %lld state messages naming no observed joint; %lld "
+      "command values outside the robot file's limits (kept); state delay %.4f s, commands %.4f s after "
+      "the latest state (median) -> %s\n",
+      robot.name.c_str(), args.Get("in").c_str(), got.options.state_topic.c_str(),
+      static_cast<long long>(got.state_messages), got.options.command_topic.c_str(), got.command_type.c_str(), static_cast<long long>(got.command_messages),
+      got.set.episodes.size(), static_cast<long long>(got.set.transitions()), period,
+      EnumToString(o.align.mode).c_str(), r.drops.size(), static_cast<long long>(r.short_episodes),
+      o.align.min_ticks, static_cast<long long>(r.short_ticks), static_cast<long long>(r.gaps), o.align.max_gap_s,
+      static_cast<long long>(r.reordered), static_cast<long long>(r.restarts),
+      static_cast<long long>(got.ignored_state_messages), static_cast<long long>(got.out_of_limits),
+      r.state_delay_s, r.command_after_state_s, args.Get("out").c_str());
+  return 0;
+}
+
+}  // namespace
+
 int RunImportBag(const std::vector<std::string>& argv) {
   Args args(
       "import-bag",
-      "Turns a plain `rosbag record` of the package's topics (observation, full_state, action,\n"
-      "step_info, under any namespace) into a demonstration bag that `copycat train` takes.\n"
-      "Episodes the recording joined late or left early are dropped and counted; so is an\n"
-      "episode that lost a step or a message inside it, named on stderr with what it lost.",
+      "Turns a recording into a demonstration bag that `copycat train` takes.\n"
+      "\n"
+      "With --robot: a plain `rosbag record` of a robot's standard topics (sensor_msgs/JointState,\n"
+      "and std_msgs/Float64MultiArray or trajectory_msgs/JointTrajectory commands) at any rates.\n"
+      "The states are resampled at the robot file's control period on their header stamps, the\n"
+      "commands held; episodes start at gaps, restarts of the clock and markers; drops are named\n"
+      "(docs/your_robot.md, \"Record, import, train, evaluate\").\n"
+      "\n"
+      "With --env: a `rosbag record` of the package's own topics (observation, full_state, action,\n"
+      "step_info, under any namespace). Episodes the recording joined late or left early are\n"
+      "dropped and counted; so is an episode that lost a step or a message inside it.",
       {{"in", "the rosbag record bag", true, ""},
-       {"env", "robot the topics came from", true, ""},
-       {"protocol", "paper or gym: the protocol the sim ran", true, "paper"},
-       {"expert", "the expert that acted (provenance: its path and checksum go into the metadata)", true, ""},
+       {"robot", "robot file (sim/robot_file.h): the recording is of its standard topics", true, ""},
+       {"state-topic", "--robot: the sensor_msgs/JointState topic", true, "/joint_states"},
+       {"command-topic", "--robot: the Float64MultiArray or JointTrajectory command topic", true, "/command"},
+       {"marker-topic", "--robot: std_msgs/Bool or Empty; each message starts a new episode", true, ""},
+       {"align", "--robot: hold (the latest state at or before each tick) or linear", true, "hold"},
+       {"max-gap-s", "--robot: a longer gap in either stream starts a new episode", true, "5 control periods"},
+       {"max-jitter-s", "--robot: stamps going back by at most this are reordered, further: a restart", true,
+        "1 control period"},
+       {"command-delay-s", "--robot: subtracted from the receive time of commands without a stamp", true, "0"},
+       {"history", "--robot: episodes of fewer ticks are dropped (the policy's history window)", true, "2"},
+       {"env", "robot the package's topics came from", true, ""},
+       {"protocol", "--env: paper or gym, the protocol the sim ran", true, "paper"},
+       {"expert", "--env: the expert that acted (provenance: its path and checksum go into the metadata)", true,
+        ""},
        {"out", "demonstration bag to write", true, "demos.bag"}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
-  COPYCAT_CHECK_ARG(args.Has("in") && args.Has("env"), "copycat import-bag: --in and --env are required");
+  COPYCAT_CHECK_ARG(args.Has("in") && (args.Has("env") != args.Has("robot")),
+                    "copycat import-bag: --in and one of --robot (a recording of standard topics) or --env (of the "
+                    "package's topics) are required");
+  if (args.Has("robot")) return ImportStandardRecording(args);
   sim::EnvOptions env;
   env.robot = args.Get("env");
   env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");

@@ -20,10 +20,13 @@
 #include "copycat/common/table.h"
 #include "copycat/eval/evaluate.h"
 #include "copycat/eval/probe.h"
+#include "copycat/eval/tracking.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/il/policy.h"
 #include "copycat/rl/import_expert.h"
 #include "copycat/rl/trpo.h"
+#include "copycat/data/windows.h"
+#include "copycat/sim/robot_file.h"
 #include "copycat/sim/task.h"
 #include "copycat_ros/demo_bag.h"
 
@@ -188,6 +191,74 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+
+// evaluate --robot --demos: closed-loop tracking of the demonstrations (eval/tracking.h).
+int EvaluateTrackingCommand(const Args& args) {
+  COPYCAT_CHECK_ARG(args.Has("policy") && args.Has("demos"),
+                    "copycat evaluate: --robot needs --policy and --demos (the demonstrations to track)");
+  const data::DemoSet demos = copycat_ros::ReadDemoBag(args.Get("demos"));
+  const sim::RobotFile robot = sim::LoadRobotFile(args.Get("robot"));
+  COPYCAT_CHECK_ARG(demos.env.robot == robot.name, "copycat evaluate: '", args.Get("demos"), "' holds demonstrations of '",
+                    demos.env.robot, "', --robot is '", robot.name, "'");
+  auto policy = il::Policy::Load(args.Get("policy"));
+  const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
+  std::vector<int> which;
+  std::string chosen;
+  if (args.Has("all-demos")) {
+    for (int e = 0; e < static_cast<int>(demos.episodes.size()); ++e) which.push_back(e);
+    chosen = "every demonstration";
+  } else {
+    // The held-out trajectories of the trainer's default split (train.test_fraction 0.2, the seed).
+    const data::Split split = data::SplitByTrajectory(static_cast<int>(demos.episodes.size()), 0.2, seed);
+    which = split.test;
+    COPYCAT_CHECK_ARG(!which.empty(), "copycat evaluate: '", args.Get("demos"), "' has ", demos.episodes.size(),
+                      " demonstration(s), too few to hold one out; give --all-demos to track the training ones");
+    chosen = Format("the %zu held out by the trainer's split (test_fraction 0.2, seed %llu)", which.size(),
+                    static_cast<unsigned long long>(seed));
+  }
+  // Our robot file, not the one the bag names, drives the sim: they must agree on the robot.
+  data::DemoSet run = demos;
+  run.env.robot_file = args.Get("robot");
+  const eval::TrackingResult r = eval::EvaluateTracking(run, which, *policy, args.Has("trace"));
+  if (args.Has("trace")) {
+    MakeParentDirs(args.Get("trace"));
+    WriteFileAtomic(args.Get("trace"), eval::TrackingTraceCsv(demos, r), "trace");
+    std::cerr << "copycat evaluate: trace of " << r.episodes.size() << " rollouts -> " << args.Get("trace") << "\n";
+  }
+  // The held-out BC loss on the same demonstrations.
+  const data::Windows w = data::MakeWindows(demos, which, policy->info().history);
+  const double bc = w.size() > 0 ? static_cast<double>((policy->Act(w.obs) - w.act).colwise().squaredNorm().mean())
+                                 : std::nan("");
+  if (args.Has("json")) {
+    JsonObject j;
+    j.Add("policy", args.Get("policy")).Add("robot", robot.name).Add("demos", args.Get("demos"));
+    j.Add("episodes", static_cast<int64_t>(r.episodes.size())).Add("max_ticks", static_cast<int64_t>(r.max_ticks));
+    j.Add("policy_rmse", r.policy_rmse).Add("zero_rmse", r.zero_rmse).Add("replay_rmse", r.replay_rmse);
+    j.Add("bc_loss", bc);
+    if (r.has_task) j.Add("policy_return", r.policy_return);
+    std::cout << j.Finish() << "\n";
+    return 0;
+  }
+  Table t({"demo", "ticks", "policy RMSE", "zero command RMSE", "open-loop replay RMSE", "policy ended"});
+  for (const auto& e : r.episodes) {
+    t.AddRow({std::to_string(e.demo), std::to_string(e.ticks), Format("%.4f", e.policy_rmse),
+              Format("%.4f", e.zero_rmse), Format("%.4f", e.replay_rmse),
+              e.policy_terminated ? "terminated" : "-"});
+  }
+  t.AddRow({"mean", "", Format("%.4f", r.policy_rmse), Format("%.4f", r.zero_rmse), Format("%.4f", r.replay_rmse), ""});
+  std::cout << "closed-loop tracking of " << chosen << " of " << args.Get("demos") << " by " << args.Get("policy")
+            << " (joint-position RMSE against the demonstration, rollouts of at most " << r.max_ticks
+            << " ticks from its initial state):\n"
+            << t.ToMarkdown();
+  std::cout << Format("held-out BC loss %.5f (%lld windows)", bc, static_cast<long long>(w.size()));
+  if (r.has_task) std::cout << Format("; policy return %.2f (the robot file's task)", r.policy_return);
+  std::cout << "\n";
+  return 0;
+}
+
+}  // namespace
+
 int RunEvaluate(const std::vector<std::string>& argv) {
   Args args(
       "evaluate",
@@ -197,6 +268,12 @@ int RunEvaluate(const std::vector<std::string>& argv) {
       "the bounds.",
       {{"policy", "checkpoint (expert/trpo or policy/*)", true, ""},
        {"env", "robot (must match the policy)", true, ""},
+       {"robot",
+        "a robot file: closed-loop tracking of --demos instead of returns (the joint-position RMSE of the "
+        "policy, a zero command and the open-loop replay, from each demonstration's initial state)",
+        true, ""},
+       {"demos", "with --robot: the demonstration bag (copycat import-bag --robot)", true, ""},
+       {"all-demos", "with --robot: track every demonstration, not only those the trainer held out", false, ""},
        {"protocol", "gym or paper", true, "paper"},
        {"episodes", "number of episodes", true, "50"},
        {"seed", "random seed", true, "0"},
@@ -239,6 +316,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         "joint-position observation, the action, reward, done (scripts/plot_trace.py draws them)",
         true, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
+  if (args.Has("robot")) return EvaluateTrackingCommand(args);
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
   COPYCAT_CHECK_ARG(!args.Has("predictability-seed") || args.Has("predictability"),
                     "copycat evaluate: --predictability-seed needs --predictability");

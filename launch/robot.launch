@@ -1,7 +1,7 @@
 <launch>
   <!-- Your robot (docs/your_robot.md): sim_node serving a robot file in real time, driven by the
        scripted expert or by a policy with standard messages only, and optionally a plain
-       rosbag record of joint_states and command.
+       rosbag record of joint_states, command and episode_start.
        roslaunch copycat_imitation robot.launch robot_config:=robot.yaml expert:=scripted reference:=ref.yaml record:=out.bag
        roslaunch copycat_imitation robot.launch robot_config:=robot.yaml policy:=policy.ckpt
        The nodes are robot_sim, robot_expert and robot_policy (their status: robot_sim/status,
@@ -12,7 +12,7 @@
   <arg name="policy" default="" doc="optional: a policy checkpoint for this robot, served by policy_node ~io:=standard"/>
   <arg name="expert" default="" doc="optional: scripted (scripted_expert on `reference`)"/>
   <arg name="reference" default="" doc="with expert:=scripted: the reference YAML (control/reference.h)"/>
-  <arg name="record" default="" doc="optional: a bag to record joint_states and command into (plain rosbag record)"/>
+  <arg name="record" default="" doc="optional: a bag to record joint_states, command and episode_start into (plain rosbag record)"/>
   <arg name="stale_after_s" default="0.1" doc="policy: the watchdog's limit"/>
   <node name="robot_sim" pkg="copycat_imitation" type="sim_node" output="screen">
     <param name="robot_config" value="$(arg robot_config)"/>
@@ -34,5 +34,5 @@
     <param name="stale_after_s" value="$(arg stale_after_s)"/>
   </node>
   <node if="$(eval record != '')" name="record" pkg="rosbag" type="record" output="screen"
-        args="-O $(arg record) --tcpnodelay joint_states command"/>
+        args="-O $(arg record) --tcpnodelay joint_states command episode_start"/>
 </launch>

@@ -15,6 +15,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Header.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -156,6 +157,7 @@ class SimNodeImpl : public SimNode {
     full_pub_ = nh.advertise<copycat_imitation::FullState>(topics::kFullState, 100);
     info_pub_ = nh.advertise<copycat_imitation::StepInfo>(topics::kStepInfo, 100);
     joints_pub_ = nh.advertise<sensor_msgs::JointState>(topics::kJointStates, 10);
+    episode_start_pub_ = nh.advertise<std_msgs::Header>(topics::kEpisodeStart, 10);
     status_pub_ = pnh_.advertise<copycat_imitation::SimStatus>("status", 10, /*latch=*/true);
     if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     // Actions are latched where they arrive (see the top of this file).
@@ -469,6 +471,12 @@ class SimNodeImpl : public SimNode {
       }
     }
     full_pub_.publish(FullStateMsg(episode_, step_, env_->Observe(sim::ObsMode::kFull), stamp));
+    if (step_ == 0) {  // stamped as the episode's first state: where a recording's import cuts
+      std_msgs::Header h;
+      h.seq = episode_;
+      h.stamp = stamp;
+      episode_start_pub_.publish(h);
+    }
     if (publish_joint_states_) {
       sensor_msgs::JointState js;
       js.header.stamp = stamp;
@@ -645,7 +653,7 @@ class SimNodeImpl : public SimNode {
   double clock_rate_hz_ = 100;
   std::chrono::steady_clock::time_point clock_at_{};
 
-  ros::Publisher obs_pub_, full_pub_, info_pub_, joints_pub_, status_pub_, clock_pub_;
+  ros::Publisher obs_pub_, full_pub_, info_pub_, joints_pub_, episode_start_pub_, status_pub_, clock_pub_;
   std::mutex inbox_mutex_;  // after mutex_ when both are taken
   std::condition_variable inbox_cv_;
   std::vector<Arrival> inbox_, taken_;

@@ -4,16 +4,11 @@ robot file's observed joints by name (position, velocity, effort), commands as
 std_msgs/Float64MultiArray on `command` in the file's order and as trajectory_msgs/JointTrajectory
 on `joint_trajectory`; a command of the wrong length or with a NaN is refused and counted."""
 import math
-import os
-import sys
 import threading
 import time
 import unittest
 
-for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-    path = os.path.join(prefix, "lib", "python3", "dist-packages")
-    if prefix and os.path.isdir(path) and path not in sys.path:
-        sys.path.insert(0, path)
+import ros_test_util  # noqa: F401,E402  (ROS's modules on sys.path)
 
 import rospy  # noqa: E402
 import rostest  # noqa: E402

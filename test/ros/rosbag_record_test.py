@@ -9,21 +9,16 @@ runs `copycat import-bag` (every episode complete: none dropped, no gap) and `co
 on the result."""
 import os
 import re
-import signal
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 import unittest
-import xmlrpc.client
 
-for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-    path = os.path.join(prefix, "lib", "python3", "dist-packages")
-    if prefix and os.path.isdir(path) and path not in sys.path:
-        sys.path.insert(0, path)
+import ros_test_util  # noqa: F401,E402  (ROS's modules on sys.path)
+from ros_test_util import connected_topics, copycat, start_recorder, stop_group  # noqa: E402
 
-import rosgraph  # noqa: E402
 import rospy  # noqa: E402
 import rostest  # noqa: E402
 from copycat_imitation.msg import StepInfo  # noqa: E402
@@ -32,14 +27,6 @@ from std_srvs.srv import SetBool  # noqa: E402
 TOPICS = ["/observation", "/full_state", "/action", "/step_info"]
 EPISODES = 3
 RECORDER = "/raw_record"
-
-
-def copycat():
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-        exe = os.path.join(prefix, "lib", "copycat_imitation", "copycat")
-        if os.access(exe, os.X_OK):
-            return exe
-    return "copycat"
 
 
 class RosbagRecordOfALiveRun(unittest.TestCase):
@@ -56,29 +43,18 @@ class RosbagRecordOfALiveRun(unittest.TestCase):
             if m.terminated or m.truncated:
                 self.episodes += 1
 
-    def connected_topics(self):
-        """The topics the recorder has a live inbound connection on (its bus info)."""
-        try:
-            uri = rosgraph.Master("/rosbag_record_test").lookupNode(RECORDER)
-            code, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo("/rosbag_record_test")
-        except Exception:  # not up yet
-            return set()
-        # [id, destination, direction, transport, topic, connected, ...]
-        return {c[4] for c in info if code == 1 and c[2] == "i" and c[5]}
-
     def run_copycat(self, *args):
         r = subprocess.run([copycat()] + list(args), capture_output=True, text=True, timeout=600)
         self.assertEqual(r.returncode, 0, "copycat %s failed:\n%s%s" % (args[0], r.stdout, r.stderr))
         return r.stdout
 
     def test_record_import_train(self):
-        record = subprocess.Popen(
-            ["rosbag", "record", "-O", self.raw, "--tcpnodelay", "__name:=" + RECORDER[1:]] + TOPICS,
-            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+        record = start_recorder(self.raw, RECORDER[1:], TOPICS)
         try:
             deadline = time.time() + 60
-            while not set(TOPICS) <= self.connected_topics():
-                self.assertLess(time.time(), deadline, "rosbag record connected to %s only" % self.connected_topics())
+            while not set(TOPICS) <= connected_topics(RECORDER, "/rosbag_record_test"):
+                self.assertLess(time.time(), deadline, "rosbag record connected to %s only" %
+                                connected_topics(RECORDER, "/rosbag_record_test"))
                 time.sleep(0.1)
             rospy.wait_for_service("sim/pause", timeout=30)
             self.assertTrue(rospy.ServiceProxy("sim/pause", SetBool)(False).success)
@@ -91,17 +67,7 @@ class RosbagRecordOfALiveRun(unittest.TestCase):
                 time.sleep(0.1)
             time.sleep(1.0)  # the recorder's last messages
         finally:
-            # `rosbag record` runs the recorder binary as a child: the bag is closed (renamed
-            # from .active) only when every process of the group has exited.
-            os.killpg(record.pid, signal.SIGINT)
-            record.wait(timeout=60)
-            deadline = time.time() + 60
-            while time.time() < deadline:
-                try:
-                    os.killpg(record.pid, 0)
-                except ProcessLookupError:
-                    break
-                time.sleep(0.05)
+            stop_group(record)
         with self.lock:
             steps = self.steps
         self.assertTrue(os.path.exists(self.raw), record.stderr.read().decode(errors="replace"))

@@ -3,16 +3,11 @@
 every ~reset gets exactly one episode, whose first observation the reply names, with no
 action timeout. Run by rospy_client_seeds.test three times: started paused, not paused, and
 with an expert_node publishing on the same action topic (refused by ~action_source)."""
-import os
-import sys
 import threading
 import time
 import unittest
 
-for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-    path = os.path.join(prefix, "lib", "python3", "dist-packages")
-    if prefix and os.path.isdir(path) and path not in sys.path:
-        sys.path.insert(0, path)
+import ros_test_util  # noqa: F401,E402  (ROS's modules on sys.path)
 
 import rospy  # noqa: E402
 import rostest  # noqa: E402

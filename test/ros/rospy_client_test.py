@@ -1,18 +1,13 @@
 #!/usr/bin/env python3
 """An independent client of sim_node, in rospy: it only knows the topics and services."""
 import math
-import os
-import sys
 import threading
 import time
 import unittest
 
 # catkin's run_tests may start this script with an empty PYTHONPATH; the generated message
 # modules live in the devel space, which CMAKE_PREFIX_PATH names.
-for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-    path = os.path.join(prefix, "lib", "python3", "dist-packages")
-    if prefix and os.path.isdir(path) and path not in sys.path:
-        sys.path.insert(0, path)
+import ros_test_util  # noqa: F401,E402  (ROS's modules on sys.path)
 
 import rospy  # noqa: E402
 import rostest  # noqa: E402

@@ -3,16 +3,11 @@
 elbow's positions track the targets it publishes on expert/reference far better than an arm
 that stands still does, and every command stays within the robot file's limits."""
 import math
-import os
-import sys
 import threading
 import time
 import unittest
 
-for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-    path = os.path.join(prefix, "lib", "python3", "dist-packages")
-    if prefix and os.path.isdir(path) and path not in sys.path:
-        sys.path.insert(0, path)
+import ros_test_util  # noqa: F401,E402  (ROS's modules on sys.path)
 
 import rospy  # noqa: E402
 import rostest  # noqa: E402
@@ -67,7 +62,8 @@ class ScriptedExpert(unittest.TestCase):
             tracking = rmse([s[j] - s[j + 1] for s in samples])
             still = rmse([samples[0][j] - s[j + 1] for s in samples])  # an arm that never moved
             print("%s: tracking RMSE %.4f, standing still %.4f" % (name, tracking, still))
-            # Measured 2026-12-22: shoulder 0.132 against 0.538, elbow 0.107 against 0.256.
+            # Measured 2026-12-22 with the gains of three_link_arm_reference.yaml: shoulder 0.19
+            # against 0.46, elbow 0.05 against 0.29.
             self.assertLess(tracking, 0.7 * still, name)
 
 

@@ -5,16 +5,12 @@ and in roslaunch's per-process log file. Each node is started as a user would, w
 import os
 import signal
 import subprocess
-import sys
 import tempfile
 import threading
 import time
 import unittest
 
-for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-    path = os.path.join(prefix, "lib", "python3", "dist-packages")
-    if prefix and os.path.isdir(path) and path not in sys.path:
-        sys.path.insert(0, path)
+import ros_test_util  # noqa: F401,E402  (ROS's modules on sys.path)
 
 import rospy  # noqa: E402
 import rostest  # noqa: E402

@@ -11,6 +11,7 @@
 //     joints:
 //       - {joint: shoulder, amplitude: 0.6, frequency_hz: 0.5}
 //       - {joint: elbow, times: [0, 1, 2], positions: [0, 0.8, 0]}
+//       - {joint: wrist, offset: 0, kp: 0.2, kd: 0.01}   # its own gains
 #pragma once
 
 #include <string>
@@ -25,9 +26,15 @@ struct JointReference {
   std::string joint;
   double offset = 0, amplitude = 0, frequency_hz = 0, phase = 0;  // the sinusoid
   std::vector<double> times, positions;                           // or waypoints (times ascending)
+  // This joint's gains; below 0: the reference's (a light wrist needs far smaller ones than a
+  // shoulder: with the command held for a control period, kd x period / inertia above about 2
+  // makes the damping itself oscillate).
+  double kp = -1, kd = -1;
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
     v("joint", self.joint);
+    v("kp", self.kp);
+    v("kd", self.kd);
     v("offset", self.offset);
     v("amplitude", self.amplitude);
     v("frequency_hz", self.frequency_hz);
@@ -67,7 +74,8 @@ class ReferenceTracker {
  private:
   std::vector<sim::CommandKind> kinds_;
   std::vector<std::string> joints_;
-  std::vector<const JointReference*> ref_;  // per command, null: none
+  std::vector<int> ref_;             // per command, its entry in reference_.joints (-1: none)
+  std::vector<double> kp_, kd_;      // per command
   Reference reference_;
 };
 

@@ -23,6 +23,8 @@ void Reference::Validate() const {
   for (size_t i = 0; i < joints.size(); ++i) {
     const JointReference& j = joints[i];
     COPYCAT_CHECK_ARG(!j.joint.empty(), "reference.joints[", i, "]: no joint name");
+    COPYCAT_CHECK_ARG(std::isfinite(j.kp) && std::isfinite(j.kd), "reference.joints[", i, "] (", j.joint,
+                      "): kp ", j.kp, " and kd ", j.kd, "; expected finite values (below 0: the reference's)");
     COPYCAT_CHECK_ARG(j.times.size() == j.positions.size(), "reference.joints[", i, "] (", j.joint,
                       "): ", j.times.size(), " times but ", j.positions.size(), " positions");
     for (size_t k = 1; k < j.times.size(); ++k) {
@@ -41,20 +43,28 @@ ReferenceTracker::ReferenceTracker(const sim::RobotFile& robot, std::vector<std:
   COPYCAT_CHECK_ARG(joints_.size() == robot.command.size(), "reference: ", joints_.size(), " joints for ",
                     robot.command.size(), " commands");
   for (const auto& c : robot.command) kinds_.push_back(c.kind);
-  ref_.assign(joints_.size(), nullptr);
-  for (const JointReference& j : reference_.joints) {
+  ref_.assign(joints_.size(), -1);
+  kp_.assign(joints_.size(), reference_.kp);
+  kd_.assign(joints_.size(), reference_.kd);
+  for (size_t r = 0; r < reference_.joints.size(); ++r) {
+    const JointReference& j = reference_.joints[r];
     const auto at = std::find(joints_.begin(), joints_.end(), j.joint);
     std::string driven;
     for (const auto& k : joints_) driven += (driven.empty() ? "" : ", ") + k;
     COPYCAT_CHECK_ARG(at != joints_.end(), "reference: joint '", j.joint,
                       "' is driven by none of the robot file's commands; they drive: ", driven);
-    ref_[static_cast<size_t>(at - joints_.begin())] = &j;
+    const size_t i = static_cast<size_t>(at - joints_.begin());
+    ref_[i] = static_cast<int>(r);
+    if (j.kp >= 0) kp_[i] = j.kp;
+    if (j.kd >= 0) kd_[i] = j.kd;
   }
 }
 
 std::vector<double> ReferenceTracker::Targets(double t, const std::vector<double>& q) const {
   std::vector<double> out(joints_.size());
-  for (size_t i = 0; i < joints_.size(); ++i) out[i] = ref_[i] != nullptr ? ref_[i]->Target(t) : q[i];
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    out[i] = ref_[i] >= 0 ? reference_.joints[static_cast<size_t>(ref_[i])].Target(t) : q[i];
+  }
   return out;
 }
 
@@ -68,10 +78,10 @@ std::vector<double> ReferenceTracker::Command(double t, const std::vector<double
         c[i] = target[i];
         break;
       case sim::CommandKind::kVelocity:
-        c[i] = reference_.kp * (target[i] - q[i]);
+        c[i] = kp_[i] * (target[i] - q[i]);
         break;
       default:
-        c[i] = reference_.kp * (target[i] - q[i]) - reference_.kd * qdot[i];
+        c[i] = kp_[i] * (target[i] - q[i]) - kd_[i] * qdot[i];
     }
   }
   return c;

@@ -34,6 +34,7 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs
+  diagnostic_updater
   geometry_msgs
   message_generation
   nodelet

@@ -27,6 +27,7 @@
   <depend>trajectory_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>

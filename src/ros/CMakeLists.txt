@@ -9,6 +9,7 @@ add_library(copycat_ros
   recording.cpp
   node_params.cpp
   standard_io.cpp
+  policy_loading.cpp
   policy_node.cpp
   sim_node.cpp
   standard_policy_node.cpp

@@ -7,7 +7,6 @@
 // switch at the next observation tick (the window carries over: bumpless), give up after
 // the timeout; on any failure the old policy keeps control and the status says why.
 #include <ros/callback_queue.h>
-#include <sys/stat.h>
 
 #include <condition_variable>
 #include <mutex>
@@ -20,6 +19,7 @@
 #include "copycat_ros/conversions.h"
 #include "copycat_ros/inline_queue.h"
 #include "copycat_ros/node_params.h"
+#include "copycat_ros/policy_loading.h"
 #include "copycat_ros/nodes.h"
 #include "copycat_ros/topics.h"
 
@@ -29,10 +29,7 @@ namespace {
 using copycat::StrCat;
 using Srv = copycat_imitation::LoadPolicy;
 
-struct Loaded {
-  std::unique_ptr<copycat::il::Policy> policy;
-  std::string checksum;
-};
+using Loaded = LoadedPolicy;
 
 class PolicyNodeImpl : public PolicyNode {
  public:
@@ -70,31 +67,9 @@ class PolicyNodeImpl : public PolicyNode {
   // checkpoint must not delay a tick.
   void Validate(const std::string& path, const copycat::il::PolicyInfo* in_control, Srv::Response* res,
                 Loaded* out) {
-    struct stat st {};
-    if (path.empty() || ::stat(path.c_str(), &st) != 0) {
-      res->status = Srv::Response::NOT_FOUND;
-      res->message = StrCat("policy checkpoint '", path, "' does not exist");
-      return;
-    }
     Loaded l;
-    try {
-      const copycat::nn::Checkpoint c = copycat::nn::Checkpoint::Load(path);
-      if (c.kind.rfind("policy/", 0) != 0) {
-        res->status = Srv::Response::INCOMPATIBLE;
-        res->message = StrCat("'", path, "' holds '", c.kind, "', not an imitation policy (policy/*)");
-        return;
-      }
-      l.policy = copycat::il::Policy::FromCheckpoint(c);
-      const std::string bytes = c.Serialize();
-      char buf[20];
-      std::snprintf(buf, sizeof(buf), "%016llx",
-                    static_cast<unsigned long long>(copycat::nn::Fnv1a(bytes.data(), bytes.size())));
-      l.checksum = buf;
-    } catch (const std::exception& e) {
-      res->status = Srv::Response::CORRUPT;
-      res->message = e.what();
-      return;
-    }
+    LoadPolicyCheckpoint(path, res, &l);
+    if (res->status != Srv::Response::OK) return;
     const copycat::il::PolicyInfo& n = l.policy->info();
     std::string why;
     if (!robot_.empty() && n.robot != robot_) why = StrCat("robot '", n.robot, "', expected '", robot_, "'");
@@ -113,7 +88,6 @@ class PolicyNodeImpl : public PolicyNode {
       res->message = StrCat("'", path, "' rejected: ", why);
       return;
     }
-    res->status = Srv::Response::OK;
     *out = std::move(l);
   }
 
@@ -127,11 +101,7 @@ class PolicyNodeImpl : public PolicyNode {
       std::lock_guard<std::mutex> lock(mutex_);
       if (window_ && window_started_ && window_->window().rows() == dim) window = window_->window();
     }
-    const copycat::nn::Mat& a = candidate->policy->Act(window);
-    if (a.allFinite()) return;
-    res->status = Srv::Response::CORRUPT;
-    res->message = StrCat("'", path, "' rejected: its action on a probe window from the current episode is not "
-                          "finite (first value ", a(0, 0), ")");
+    ProbePolicy(path, *candidate->policy, window, res);
   }
 
   void Install(Loaded l) {

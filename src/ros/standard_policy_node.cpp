@@ -4,10 +4,16 @@
 // sends the policy's command through a control::CommandGuard (limits, max change, the
 // stale-state watchdog, the e-stop on `estop`, never a non-finite value) as
 // std_msgs/Float64MultiArray on `command` or trajectory_msgs/JointTrajectory on
-// `joint_trajectory` (~command_type). Its health goes to /diagnostics once a second.
-#include <diagnostic_msgs/DiagnosticArray.h>
+// `joint_trajectory` (~command_type). Its health goes to /diagnostics through
+// diagnostic_updater (once a second, ~diagnostic_period). ~load_policy swaps in another
+// checkpoint for the same robot file: loaded and checked (joints, commands, sizes, a finite
+// action on the current window) outside the tick, switched between two ticks; on any failure
+// the policy in control keeps it.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/callback_queue.h>
 #include <std_msgs/Bool.h>
 
+#include <chrono>
 #include <mutex>
 
 #include "copycat/common/check.h"
@@ -17,6 +23,7 @@
 #include "copycat/sim/robot_file.h"
 #include "copycat_ros/node_params.h"
 #include "copycat_ros/nodes.h"
+#include "copycat_ros/policy_loading.h"
 #include "copycat_ros/standard_io.h"
 #include "copycat_ros/topics.h"
 
@@ -24,6 +31,7 @@ namespace copycat_ros {
 namespace {
 
 using copycat::StrCat;
+using Srv = copycat_imitation::LoadPolicy;
 
 class StandardPolicyNode : public PolicyNode {
  public:
@@ -36,6 +44,7 @@ class StandardPolicyNode : public PolicyNode {
     double rate_hz = p.Get("rate_hz", 0.0);
     const double stale_after_s = p.Get("stale_after_s", 0.1);
     const double max_delta = p.Get("max_delta", 0.0);
+    p.Get("diagnostic_period", 1.0);  // read by diagnostic_updater itself
     const auto on_stale = copycat::EnumFromString<copycat::control::OnStale>(
         p.Get<std::string>("on_stale", "stop"), "~on_stale");
     p.CheckNoUnknown();
@@ -44,20 +53,19 @@ class StandardPolicyNode : public PolicyNode {
     COPYCAT_CHECK_ARG(command_type == "array" || command_type == "trajectory", "~command_type is '",
                       command_type, "'; expected array (Float64MultiArray) or trajectory (JointTrajectory)");
     robot_ = copycat::sim::LoadRobotFile(robot_config);
+    robot_config_ = robot_config;
     const copycat::sim::UniqueMjModel model = copycat::sim::LoadMjModel(robot_.ModelPath());
     layout_ = MakeTrajectoryLayout(robot_, *model);
-    policy_ = copycat::il::Policy::Load(policy);
-    const copycat::il::PolicyInfo& info = policy_->info();
-    const int obs = static_cast<int>(robot_.observe.size() + robot_.observe_velocities.size());
-    const int act = static_cast<int>(robot_.command.size());
-    COPYCAT_CHECK_ARG(info.robot == robot_.name, "~policy '", policy, "' was trained for robot '", info.robot,
-                      "', not the robot file's '", robot_.name, "' (", robot_config, ")");
-    COPYCAT_CHECK_ARG(info.obs_dim == obs && info.act_dim == act, "~policy '", policy, "' sees ",
-                      info.obs_dim, " values and sends ", info.act_dim, " commands; the robot file '",
-                      robot_config, "' observes ", obs, " and commands ", act);
     COPYCAT_CHECK_ARG(robot_.observe_velocities.empty(),
                       "~io standard: observe_velocities is not served yet (joint positions only, the paper's "
                       "setting)");
+    Srv::Response res;
+    LoadedPolicy loaded;
+    LoadPolicyCheckpoint(policy, &res, &loaded);
+    if (res.status == Srv::Response::OK) CheckFits(policy, *loaded.policy, &res);
+    COPYCAT_CHECK_ARG(res.status == Srv::Response::OK, "~policy: ", res.message);
+    current_ = std::move(loaded);
+    const copycat::il::PolicyInfo& info = current_.policy->info();
     const double period = copycat::sim::ControlPeriod(robot_, *model);
     if (rate_hz <= 0) rate_hz = 1.0 / period;
     period_s_ = 1.0 / rate_hz;
@@ -66,22 +74,30 @@ class StandardPolicyNode : public PolicyNode {
     g.max_delta = max_delta;
     g.on_stale = on_stale;
     guard_ = std::make_unique<copycat::control::CommandGuard>(g);
-    // A window of history periods, with a period's slack.
-    buffer_ =
-        std::make_unique<copycat::control::JointStateBuffer>(robot_.observe, (info.history + 1) * period_s_);
-    window_.resize(static_cast<size_t>(info.input_dim()));
+    // A window of history periods, with a period's slack, and at least a second (what a
+    // policy swapped in later may look back).
+    keep_s_ = std::max(1.0, (info.history + 1) * period_s_);
+    buffer_ = std::make_unique<copycat::control::JointStateBuffer>(robot_.observe, keep_s_);
     trajectory_ = command_type == "trajectory";
     if (trajectory_) {
       trajectory_pub_ = nh.advertise<trajectory_msgs::JointTrajectory>(topics::kJointTrajectory, 1);
     } else {
       command_pub_ = nh.advertise<std_msgs::Float64MultiArray>(topics::kCommand, 1);
     }
-    diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh_);
+    updater_->setHardwareID(robot_.name);
+    updater_->add("policy", this, &StandardPolicyNode::Diagnose);
     state_sub_ = nh.subscribe(topics::kJointStates, 100, &StandardPolicyNode::OnState, this,
                               ros::TransportHints().tcpNoDelay());
     estop_sub_ = nh.subscribe("estop", 1, &StandardPolicyNode::OnEstop, this);
     tick_ = nh.createWallTimer(ros::WallDuration(period_s_), &StandardPolicyNode::OnTick, this);
-    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &StandardPolicyNode::OnDiagnostics, this);
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &StandardPolicyNode::OnDiagnostics, this);
+    // The service in a thread of its own: loading a checkpoint never delays a tick.
+    ros::NodeHandle srv_nh = pnh_;
+    srv_nh.setCallbackQueue(&service_queue_);
+    srv_ = srv_nh.advertiseService("load_policy", &StandardPolicyNode::OnLoad, this);
+    service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
+    service_spinner_->start();
     ROS_INFO("policy_node: %s (%s) on robot file %s at %.1f Hz, %s commands", policy.c_str(),
              info.method.c_str(), robot_config.c_str(), rate_hz,
              trajectory_ ? "JointTrajectory" : "Float64MultiArray");
@@ -114,11 +130,8 @@ class StandardPolicyNode : public PolicyNode {
     if (!buffer_->complete()) {
       COPYCAT_WALL_THROTTLE(WARN, 1.0, "policy_node: joint_states lack joint(s) %s; not commanding",
                             buffer_->Missing().c_str());
-    } else if (buffer_->Window(now, period_s_, policy_->info().history, window_.data())) {
-      copycat::nn::Mat w(static_cast<Eigen::Index>(window_.size()), 1);
-      for (size_t i = 0; i < window_.size(); ++i)
-        w(static_cast<Eigen::Index>(i), 0) = static_cast<float>(window_[i]);
-      const copycat::nn::Mat& a = policy_->Act(w);
+    } else if (Window(current_.policy->info(), now, &window_)) {
+      const copycat::nn::Mat& a = current_.policy->Act(window_);
       command.resize(static_cast<size_t>(a.rows()));
       for (Eigen::Index i = 0; i < a.rows(); ++i) command[static_cast<size_t>(i)] = a(i, 0);
       proposal = command.data();
@@ -133,55 +146,114 @@ class StandardPolicyNode : public PolicyNode {
     } else {
       command_pub_.publish(CommandArrayMsg(d.command));
     }
+    // From the newest state the command used to its publication.
+    latency_s_ = ros::Time::now().toSec() - buffer_->latest_stamp();
+    max_latency_s_ = std::max(max_latency_s_, latency_s_);
   }
 
-  void OnDiagnostics(const ros::WallTimerEvent&) {
+  // The window of a policy of `info` at `now` from the buffer, as the network takes it; false if
+  // the oldest observation is not held yet.
+  bool Window(const copycat::il::PolicyInfo& info, double now, copycat::nn::Mat* out) {
+    scratch_.resize(static_cast<size_t>(info.input_dim()));
+    if (!buffer_->Window(now, period_s_, info.history, scratch_.data())) return false;
+    out->resize(info.input_dim(), 1);
+    for (size_t i = 0; i < scratch_.size(); ++i) (*out)(static_cast<Eigen::Index>(i), 0) = static_cast<float>(scratch_[i]);
+    return true;
+  }
+
+  // INCOMPATIBLE in `res` for a policy that cannot drive this robot file's robot, or one whose
+  // history reaches further back than the buffer keeps.
+  void CheckFits(const std::string& path, const copycat::il::Policy& p, Srv::Response* res) const {
+    std::string why = copycat::il::RobotFileMismatch(p.info(), robot_);
+    if (why.empty() && keep_s_ > 0 && (p.info().history + 1) * period_s_ > keep_s_) {
+      why = StrCat("its history of ", p.info().history, " observations reaches back further than the ", keep_s_,
+                   " s this node keeps");
+    }
+    if (why.empty()) return;
+    res->status = Srv::Response::INCOMPATIBLE;
+    res->message = StrCat("'", path, "' cannot drive the robot of '", robot_config_, "': ", why);
+  }
+
+  bool OnLoad(Srv::Request& req, Srv::Response& res) {
+    std::lock_guard<std::mutex> one_at_a_time(load_mutex_);
+    LoadedPolicy candidate;
+    LoadPolicyCheckpoint(req.path, &res, &candidate);
+    if (res.status == Srv::Response::OK) CheckFits(req.path, *candidate.policy, &res);
+    if (res.status == Srv::Response::OK) {
+      // The probe: the candidate's action on the current window (zeros before any state).
+      copycat::nn::Mat window = copycat::nn::Mat::Zero(candidate.policy->info().input_dim(), 1);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (buffer_->complete() && !Window(candidate.policy->info(), ros::Time::now().toSec(), &window)) {
+          window.setZero();
+        }
+      }
+      ProbePolicy(req.path, *candidate.policy, window, &res);
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (res.status == Srv::Response::OK) {
+      current_ = std::move(candidate);  // between two ticks: the next one acts with it
+      res.message = StrCat("'", req.path, "' in control");
+      ROS_INFO("policy_node: %s policy %s in control", current_.policy->info().method.c_str(),
+               current_.checksum.c_str());
+    } else {
+      ROS_WARN("policy_node: load_policy: %s", res.message.c_str());
+    }
+    res.checksum = current_.checksum;
+    return true;
+  }
+
+  void OnDiagnostics(const ros::WallTimerEvent&) { updater_->update(); }  // at ~diagnostic_period
+
+  void Diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
     std::lock_guard<std::mutex> lock(mutex_);
     const copycat::control::GuardHealth& h = guard_->health();
-    diagnostic_msgs::DiagnosticStatus s;
-    s.name = "policy_node: " + ros::this_node::getName();
-    s.hardware_id = robot_.name;
-    s.level =
-        h.estop || h.stale ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
-    s.message = h.estop ? "e-stop engaged" : h.stale ? "stale joint_states: not commanding" : "commanding";
-    const auto kv = [&](const std::string& k, const std::string& v) {
-      diagnostic_msgs::KeyValue x;
-      x.key = k;
-      x.value = v;
-      s.values.push_back(x);
-    };
-    kv("rate_hz", StrCat(1.0 / period_s_));
-    kv("ticks", StrCat(h.ticks));
-    kv("commands_sent", StrCat(h.sent));
-    kv("state_age_s", StrCat(h.state_age_s));
-    kv("clamped", StrCat(h.clamped));
-    kv("rate_limited", StrCat(h.rate_limited));
-    kv("refused_nonfinite_commands", StrCat(h.refused_nonfinite));
-    kv("refused_joint_states", StrCat(refused_states_));
-    kv("watchdog_trips", StrCat(h.watchdog_trips));
-    kv("last_event", h.last_event);
-    kv("last_refused_joint_state", last_refusal_);
-    diagnostic_msgs::DiagnosticArray a;
-    a.header.stamp = ros::Time::now();
-    a.status.push_back(s);
-    diagnostics_pub_.publish(a);
+    if (h.estop) {
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "e-stop engaged: not commanding");
+    } else if (h.stale) {
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "stale joint_states: not commanding");
+    } else {
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "commanding");
+    }
+    s.add("policy", current_.checksum + " (" + current_.policy->info().method + ")");
+    s.add("rate_hz", 1.0 / period_s_);
+    s.add("ticks", h.ticks);
+    s.add("commands_sent", h.sent);
+    s.add("state_age_s", h.state_age_s);
+    s.add("reaction_latency_s", latency_s_);
+    s.add("max_reaction_latency_s", max_latency_s_);
+    s.add("clamped", h.clamped);
+    s.add("rate_limited", h.rate_limited);
+    s.add("refused_nonfinite_commands", h.refused_nonfinite);
+    s.add("refused_joint_states", refused_states_);
+    s.add("watchdog_trips", h.watchdog_trips);
+    s.add("last_event", h.last_event);
+    s.add("last_refused_joint_state", last_refusal_);
+    max_latency_s_ = 0;
   }
 
   ros::NodeHandle pnh_;
   copycat::sim::RobotFile robot_;
   TrajectoryLayout layout_;
-  std::unique_ptr<copycat::il::Policy> policy_;
+  std::string robot_config_;
+  LoadedPolicy current_;
   std::unique_ptr<copycat::control::CommandGuard> guard_;
   std::unique_ptr<copycat::control::JointStateBuffer> buffer_;
-  std::vector<double> window_;
-  double period_s_ = 0.01;
+  copycat::nn::Mat window_;
+  std::vector<double> scratch_;
+  double period_s_ = 0.01, keep_s_ = 0;
+  double latency_s_ = 0, max_latency_s_ = 0;
   bool trajectory_ = false;
   uint64_t refused_states_ = 0;
   std::string last_refusal_;
-  std::mutex mutex_;
-  ros::Publisher command_pub_, trajectory_pub_, diagnostics_pub_;
+  std::mutex mutex_, load_mutex_;
+  ros::Publisher command_pub_, trajectory_pub_;
   ros::Subscriber state_sub_, estop_sub_;
   ros::WallTimer tick_, diagnostics_timer_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::CallbackQueue service_queue_;
+  ros::ServiceServer srv_;
+  std::unique_ptr<ros::AsyncSpinner> service_spinner_;
 };
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include "copycat/common/paths.h"
 #include "copycat/common/rng.h"
@@ -266,12 +267,13 @@ TEST(RecordGraph, RecorderStoppedBySigintKeepsItsFinishedEpisodes) {
 
 // Two small hopper policies with different weights (their checksums tell them apart).
 std::string MakePolicy(const std::string& path, uint64_t seed, const std::string& robot = "hopper",
-                       int obs = 5, int act = 3) {
+                       int obs = 5, int act = 3, const std::vector<std::string>& joints = {}) {
   copycat::il::PolicyInfo info;
   info.method = "bc_oh";
   info.robot = robot;
   info.obs_dim = obs;
   info.act_dim = act;
+  info.joints = joints;
   copycat::il::FcaOptions o;
   copycat::il::ApplyMethod("bc_oh", &o);
   o.width = 64;
@@ -662,7 +664,7 @@ TEST(StandardPolicy, AGuardedPolicyInARosControlLoop) {
       "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& a) {
         std::lock_guard<std::mutex> l(m);
         for (const auto& st : a->status) {
-          if (st.name.find("policy_node") != std::string::npos) diag = st;
+          if (st.name.find("std_policy") != std::string::npos) diag = st;
         }
       });
   ros::Publisher states = nh.advertise<sensor_msgs::JointState>("joint_states", 100);
@@ -749,6 +751,38 @@ TEST(StandardPolicy, AGuardedPolicyInARosControlLoop) {
   estop.publish(b);
   publish(1.0, all, q);
   EXPECT_GT(count(), before_estop) << "did not resume after the e-stop was released";
+  EXPECT_NE(diag_value("reaction_latency_s"), "");
+  // ~load_policy: what cannot drive this robot file is refused, naming why; the one that can
+  // takes control between two ticks, and the commands go on.
+  const auto load = [&](const std::string& path) {
+    LoadPolicy srv;
+    srv.request.path = path;
+    EXPECT_TRUE(ros::service::waitForService("std_policy/load_policy", ros::Duration(20)));
+    std::thread states_meanwhile([&] { publish(0.5, all, q); });
+    EXPECT_TRUE(ros::service::call("std_policy/load_policy", srv));
+    states_meanwhile.join();
+    return srv.response;
+  };
+  LoadPolicy::Response r = load(dir + "/no_such_policy.ckpt");
+  EXPECT_EQ(r.status, LoadPolicy::Response::NOT_FOUND) << r.message;
+  r = load(MakePolicy(dir + "/hopper_policy.ckpt", 12, "hopper", 5, 3));
+  EXPECT_EQ(r.status, LoadPolicy::Response::INCOMPATIBLE) << r.message;
+  EXPECT_NE(r.message.find("trained for robot 'hopper', not 'three_link_arm'"), std::string::npos) << r.message;
+  r = load(MakePolicy(dir + "/renamed_policy.ckpt", 13, "three_link_arm", 5, 3,
+                      {"shoulder", "elbow", "wrist", "target_y", "target_x"}));
+  EXPECT_EQ(r.status, LoadPolicy::Response::INCOMPATIBLE) << r.message;
+  EXPECT_NE(r.message.find("its observed joint 3 is 'target_y', the robot file's is 'target_x'"), std::string::npos)
+      << r.message;
+  const std::string before = diag_value("policy");
+  r = load(MakePolicy(dir + "/arm_policy_2.ckpt", 14, "three_link_arm", 5, 3,
+                      {"shoulder", "elbow", "wrist", "target_x", "target_y"}));
+  EXPECT_EQ(r.status, LoadPolicy::Response::OK) << r.message;
+  const size_t after_swap = count();
+  publish(1.0, all, q);
+  EXPECT_GT(count(), after_swap + 10) << "no commands after the swap";
+  ros::WallDuration(1.2).sleep();
+  EXPECT_NE(diag_value("policy"), before);
+  EXPECT_NE(diag_value("policy").find(r.checksum), std::string::npos) << diag_value("policy");
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);

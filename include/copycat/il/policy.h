@@ -5,10 +5,12 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "copycat/il/fca.h"
 #include "copycat/nn/checkpoint.h"
 #include "copycat/sim/env.h"
+#include "copycat/sim/robot_file.h"
 #include "copycat/sim/rollout.h"
 
 namespace copycat::il {
@@ -20,6 +22,10 @@ struct PolicyInfo {
   int history = 2;  // observations per window, oldest first
   int obs_dim = 0;  // one observation
   int act_dim = 0;
+  // A robot file's robot: the observed joints in the window's order (`observe`, then
+  // `<joint>/velocity` for each of `observe_velocities`) and the commanded actuators. Empty for
+  // the six gym robots and for policies trained before they were kept.
+  std::vector<std::string> joints, commands;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -29,6 +35,8 @@ struct PolicyInfo {
     v("history", self.history);
     v("obs_dim", self.obs_dim);
     v("act_dim", self.act_dim);
+    v("joints", self.joints);
+    v("commands", self.commands);
   }
   void Validate() const;
   int input_dim() const { return history * obs_dim; }
@@ -88,5 +96,11 @@ class Policy {
 // or one it loads from `path` (one per worker thread).
 std::unique_ptr<sim::Actor> MakePolicyActor(Policy& policy);
 std::unique_ptr<sim::Actor> MakePolicyActor(const std::string& path);
+
+// The joints and commands of a robot file, as PolicyInfo keeps them.
+void SetRobotFileNames(const sim::RobotFile& robot, PolicyInfo* info);
+// Why a policy cannot drive the robot of `robot` (empty: it can): another robot, other sizes, or
+// an observed joint or command that is not the robot file's (named, with the file's).
+std::string RobotFileMismatch(const PolicyInfo& policy, const sim::RobotFile& robot);
 
 }  // namespace copycat::il

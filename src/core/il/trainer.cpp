@@ -263,6 +263,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   PolicyInfo info;
   info.method = options.method;
   info.robot = demos.env.robot;
+  if (!demos.env.robot_file.empty()) SetRobotFileNames(sim::LoadRobotFile(demos.env.robot_file), &info);
   info.obs_mode = sim::ObsMode::kPositions;
   info.history = options.history;
   info.obs_dim = static_cast<int>(demos.episodes[0].positions.rows());

@@ -69,7 +69,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES copycat_core copycat_render copycat_ros
+  LIBRARIES copycat_core copycat_render copycat_hdf5 copycat_ros
   CFG_EXTRAS copycat_imitation-extras.cmake
   CATKIN_DEPENDS diagnostic_msgs geometry_msgs message_runtime nodelet pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_msgs tf2_ros topic_tools trajectory_msgs
@@ -167,13 +167,22 @@ add_library(copycat_render
 target_include_directories(copycat_render SYSTEM PRIVATE ${EGL_INCLUDE_DIR})
 target_link_libraries(copycat_render PUBLIC copycat_core PRIVATE ${EGL_LIBRARY})
 
+# robomimic's HDF5 layout: ROS-free, its own library so that only the exporter and importer
+# link libhdf5 (Debian's serial build).
+# (CMake's FindHDF5 needs the C language enabled; the package is C++ only.)
+find_path(HDF5_INCLUDE_DIR hdf5.h PATH_SUFFIXES hdf5/serial REQUIRED)
+find_library(HDF5_C_LIBRARY NAMES hdf5_serial hdf5 REQUIRED)
+add_library(copycat_hdf5 src/core/hdf5/robomimic.cpp)
+target_include_directories(copycat_hdf5 SYSTEM PRIVATE ${HDF5_INCLUDE_DIR})
+target_link_libraries(copycat_hdf5 PUBLIC copycat_core PRIVATE ${HDF5_C_LIBRARY})
+
 # ROS glue and nodes: their own directory, the only one that sees catkin's include dirs.
 add_subdirectory(src/ros)
 
 # The `copycat` command (entry point: may use the ROS glue, e.g. for bags).
 add_subdirectory(src/tools)
 
-install(TARGETS copycat_core copycat_render copycat_ros
+install(TARGETS copycat_core copycat_render copycat_hdf5 copycat_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -218,6 +227,16 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(fuzz_replay_tests test/gtest_main.cpp test/fuzz/corpus_replay_test.cpp test/fuzz/fuzz_targets.cpp)
   target_link_libraries(fuzz_replay_tests copycat_core)
   target_compile_definitions(fuzz_replay_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # robomimic's HDF5 layout: round trips, h5py's reading, bad files.
+  catkin_add_gtest(hdf5_tests test/gtest_main.cpp test/core/hdf5/robomimic_test.cpp)
+  target_include_directories(hdf5_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIR})
+  target_link_libraries(hdf5_tests copycat_hdf5 ${HDF5_C_LIBRARY})
+  target_compile_definitions(hdf5_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The HDF5 fuzz target's corpus, replayed.
+  catkin_add_gtest(fuzz_hdf5_replay_tests test/gtest_main.cpp test/fuzz/corpus_replay_test.cpp test/fuzz/hdf5_target.cpp)
+  target_link_libraries(fuzz_hdf5_replay_tests copycat_hdf5)
+  target_compile_definitions(fuzz_hdf5_replay_tests PRIVATE COPYCAT_FUZZ_HDF5 COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # A consumer built for x86-64's default ISA (the last -march wins) against the native library.
   catkin_add_gtest(abi_tests test/gtest_main.cpp test/core/common/abi_test.cpp)
@@ -291,4 +310,8 @@ if(COPYCAT_FUZZ)
     target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address)
     install(TARGETS ${target}_fuzz RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   endforeach()
+  add_executable(hdf5_fuzz test/fuzz/hdf5_fuzz.cpp test/fuzz/hdf5_target.cpp)
+  target_link_libraries(hdf5_fuzz copycat_hdf5)
+  target_compile_options(hdf5_fuzz PRIVATE -fsanitize=fuzzer,address)
+  target_link_options(hdf5_fuzz PRIVATE -fsanitize=fuzzer,address)
 endif()

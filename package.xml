@@ -28,6 +28,7 @@
   <depend>geometry_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>hdf5</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
@@ -61,6 +62,7 @@
   <test_depend>gtest</test_depend>
   <test_depend>gmock</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>python3-h5py</test_depend>
   <test_depend>catkin_lint</test_depend>
   <!-- test/slurm: a single-node Slurm (scripts/slurm_local.sh) -->
   <test_depend>slurm</test_depend>

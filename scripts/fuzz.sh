@@ -4,7 +4,7 @@
 # then runs each target for SECONDS (default 60) on its corpus, test/fuzz/corpus/<target>/,
 # where new interesting inputs are kept. A crash leaves crash-* in build-fuzz/ and stops
 # with a non-zero exit; fix it, add the input to the corpus (the replay test then keeps it).
-#   scripts/fuzz.sh [SECONDS] [TARGET ...]     (targets: checkpoint options bag)
+#   scripts/fuzz.sh [SECONDS] [TARGET ...]     (targets: checkpoint options bag recording hdf5)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh
@@ -12,7 +12,7 @@ source "$here/env.sh"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(checkpoint options bag)
+((${#targets[@]})) || targets=(checkpoint options bag recording hdf5)
 build="$COPYCAT_ROOT/build-fuzz"
 mkdir -p "$build"
 CC=clang CXX=clang++ cmake -S "$COPYCAT_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOPYCAT_FUZZ=ON \

@@ -20,5 +20,5 @@ add_executable(copycat
   ${PROJECT_SOURCE_DIR}/bench/trpo_bench.cpp
 )
 target_include_directories(copycat PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench)
-target_link_libraries(copycat PRIVATE copycat_core copycat_render copycat_ros ${catkin_LIBRARIES})
+target_link_libraries(copycat PRIVATE copycat_core copycat_render copycat_hdf5 copycat_ros ${catkin_LIBRARIES})
 add_dependencies(copycat ${PROJECT_NAME}_generate_messages_cpp)

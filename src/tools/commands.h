@@ -14,6 +14,8 @@ int RunEvaluate(const std::vector<std::string>& args);
 int RunImportExpert(const std::vector<std::string>& args);
 int RunRecord(const std::vector<std::string>& args);
 int RunImportBag(const std::vector<std::string>& args);
+int RunExport(const std::vector<std::string>& args);
+int RunImportDataset(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
 int RunPipeline(const std::vector<std::string>& args);
 int RunExperiment(const std::vector<std::string>& args);

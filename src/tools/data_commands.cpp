@@ -14,6 +14,7 @@
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/experiment/source.h"
+#include "copycat/hdf5/robomimic.h"
 #include "copycat/il/dagger.h"
 #include "copycat/il/trainer.h"
 #include "copycat/rl/trpo.h"
@@ -247,6 +248,67 @@ int RunImportBag(const std::vector<std::string>& argv) {
       env.robot.c_str(), set.episodes.size(), static_cast<long long>(set.transitions()),
       report.dropped_unfinished_episodes, report.dropped_late_episodes, report.dropped_incomplete_episodes,
       static_cast<long long>(report.messages), args.Get("out").c_str());
+  return 0;
+}
+
+int RunExport(const std::vector<std::string>& argv) {
+  Args args("export",
+            "Writes a demonstration bag as robomimic's HDF5 layout (copycat/hdf5/robomimic.h): one\n"
+            "data/demo_<i> per episode with obs/<key> per observed joint group, actions, states,\n"
+            "rewards where known and dones, every number as float64 (a round trip is bit for bit).",
+            {{"demos", "demonstration bag", true, ""},
+             {"format", "robomimic", true, "robomimic"},
+             {"out", "the HDF5 file to write", true, "demos.hdf5"}});
+  if (!args.ParseOrPrintHelp(argv)) return 0;
+  COPYCAT_CHECK_ARG(args.Has("demos"), "copycat export: --demos is required");
+  COPYCAT_CHECK_ARG(args.Get("format") == "robomimic", "copycat export: --format is '", args.Get("format"),
+                    "'; expected robomimic");
+  const data::DemoSet set = copycat_ros::ReadDemoBag(args.Get("demos"));
+  hdf5::WriteRobomimic(set, args.Get("out"));
+  std::string keys;
+  for (const auto& k : hdf5::ObsKeysOf(set.env)) keys += Format("%s%s (%d)", keys.empty() ? "" : ", ", k.name.c_str(), k.dim);
+  std::cout << Format("exported %zu demos, %lld samples of %s (obs keys: %s) -> %s\n", set.episodes.size(),
+                      static_cast<long long>(set.transitions()), set.env.robot.c_str(), keys.c_str(),
+                      args.Get("out").c_str());
+  return 0;
+}
+
+int RunImportDataset(const std::vector<std::string>& argv) {
+  Args args("import-dataset",
+            "Reads a robomimic HDF5 file into a demonstration bag that `copycat train` takes, choosing\n"
+            "the observation's keys by name (concatenated in the order given; together they must\n"
+            "give the robot's observation).",
+            {{"in", "the HDF5 file", true, ""},
+             {"format", "robomimic", true, "robomimic"},
+             {"robot", "robot file the demonstrations are of", true, ""},
+             {"env", "or one of the six robots", true, ""},
+             {"protocol", "--env: paper or gym", true, "paper"},
+             {"obs-keys", "comma-separated obs keys", true, "joint_positions[,joint_velocities]"},
+             {"out", "demonstration bag to write", true, "demos.bag"}});
+  if (!args.ParseOrPrintHelp(argv)) return 0;
+  COPYCAT_CHECK_ARG(args.Has("in") && (args.Has("robot") != args.Has("env")),
+                    "copycat import-dataset: --in and one of --robot or --env are required");
+  COPYCAT_CHECK_ARG(args.Get("format") == "robomimic", "copycat import-dataset: --format is '", args.Get("format"),
+                    "'; expected robomimic");
+  sim::EnvOptions env;
+  if (args.Has("robot")) {
+    env.robot_file = args.Get("robot");
+  } else {
+    env.robot = args.Get("env");
+    env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
+  }
+  std::vector<std::string> keys;
+  if (args.Has("obs-keys")) {
+    std::stringstream ss(args.Get("obs-keys"));
+    for (std::string k; std::getline(ss, k, ',');) {
+      if (!k.empty()) keys.push_back(k);
+    }
+  }
+  const data::DemoSet set = hdf5::ReadRobomimic(args.Get("in"), env, keys);
+  copycat_ros::WriteDemoBag(args.Get("out"), set);
+  std::cout << Format("imported %zu demos, %lld samples of %s%s -> %s\n", set.episodes.size(),
+                      static_cast<long long>(set.transitions()), set.env.robot.c_str(),
+                      set.rewards_known ? "" : " (no rewards)", args.Get("out").c_str());
   return 0;
 }
 

@@ -62,6 +62,7 @@ TEST(Layering, CoreModulesDependDownwardsOnly) {
       {"eval", {"common", "sim", "nn", "data", "rl", "il", "control"}},
       {"experiment", {"common", "sim", "nn", "data", "rl", "il", "eval", "control"}},
       {"render", {"common", "sim", "nn", "data", "rl", "il", "eval", "control"}},
+      {"hdf5", {"common", "sim", "data", "control"}},
   };
   const std::regex module_of(R"((include/copycat|src/core)/([a-z_]+)/)");
   const std::regex include(R"(#\s*include\s*"copycat/([a-z_]+)/)");

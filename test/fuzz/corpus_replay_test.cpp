@@ -23,8 +23,13 @@ int Replay(const std::string& target, void (*fn)(const uint8_t*, size_t)) {
   return n;
 }
 
-#ifdef COPYCAT_FUZZ_BAG
+#if defined(COPYCAT_FUZZ_BAG)
 TEST(FuzzCorpus, BagInputsAreAcceptedOrRefusedCleanly) { EXPECT_GE(Replay("bag", &copycat::fuzz::Bag), 2); }
+TEST(FuzzCorpus, RecordingInputsAreAcceptedOrRefusedCleanly) {
+  EXPECT_GE(Replay("recording", &copycat::fuzz::RecordingBag), 3);
+}
+#elif defined(COPYCAT_FUZZ_HDF5)
+TEST(FuzzCorpus, Hdf5InputsAreAcceptedOrRefusedCleanly) { EXPECT_GE(Replay("hdf5", &copycat::fuzz::Robomimic), 3); }
 #else
 TEST(FuzzCorpus, CheckpointInputsAreAcceptedOrRefusedCleanly) {
   EXPECT_GE(Replay("checkpoint", &copycat::fuzz::Checkpoint), 3);

@@ -13,6 +13,7 @@
 #include <ros/callback_queue.h>
 #include <std_msgs/Bool.h>
 
+#include <algorithm>
 #include <chrono>
 #include <mutex>
 
@@ -113,7 +114,21 @@ class StandardPolicyNode : public PolicyNode {
       COPYCAT_WALL_THROTTLE(WARN, 1.0, "policy_node: joint_states refused: %s", why.c_str());
       return;
     }
-    if (buffer_->complete()) guard_->StateReceived(buffer_->latest_stamp());
+    // A message that lacks an observed joint does not freshen it: counted, named, and if that
+    // joint stays unheard the watchdog trips (messages of several publishers are merged).
+    std::string lacking;
+    for (const std::string& j : buffer_->joints()) {
+      if (std::find(msg->name.begin(), msg->name.end(), j) == msg->name.end()) {
+        lacking += (lacking.empty() ? "" : ", ") + j;
+      }
+    }
+    if (!lacking.empty()) {
+      ++partial_states_;
+      last_partial_ = "lacks " + lacking;
+      COPYCAT_WALL_THROTTLE(WARN, 1.0, "policy_node: joint_states message lacks observed joint(s) %s",
+                            lacking.c_str());
+    }
+    if (buffer_->complete()) guard_->StateReceived(buffer_->fresh_stamp());
   }
 
   void OnEstop(const std_msgs::Bool::ConstPtr& msg) {
@@ -138,8 +153,10 @@ class StandardPolicyNode : public PolicyNode {
     }
     const uint64_t trips = guard_->health().watchdog_trips;
     const copycat::control::GuardDecision d = guard_->Tick(now, proposal);
-    if (guard_->health().watchdog_trips > trips)
-      ROS_WARN("policy_node: %s", guard_->health().last_event.c_str());
+    if (guard_->health().watchdog_trips > trips) {
+      ROS_WARN("policy_node: %s (the stalest joint: %s)", guard_->health().last_event.c_str(),
+               buffer_->Stalest().c_str());
+    }
     if (!d.send) return;
     if (trajectory_) {
       trajectory_pub_.publish(CommandTrajectoryMsg(layout_, d.command, 2 * period_s_, ros::Time(0)));
@@ -229,6 +246,8 @@ class StandardPolicyNode : public PolicyNode {
     s.add("watchdog_trips", h.watchdog_trips);
     s.add("last_event", h.last_event);
     s.add("last_refused_joint_state", last_refusal_);
+    s.add("partial_joint_states", partial_states_);
+    s.add("last_partial_joint_state", last_partial_);
     max_latency_s_ = 0;
   }
 
@@ -244,8 +263,8 @@ class StandardPolicyNode : public PolicyNode {
   double period_s_ = 0.01, keep_s_ = 0;
   double latency_s_ = 0, max_latency_s_ = 0;
   bool trajectory_ = false;
-  uint64_t refused_states_ = 0;
-  std::string last_refusal_;
+  uint64_t refused_states_ = 0, partial_states_ = 0;
+  std::string last_refusal_, last_partial_;
   std::mutex mutex_, load_mutex_;
   ros::Publisher command_pub_, trajectory_pub_;
   ros::Subscriber state_sub_, estop_sub_;

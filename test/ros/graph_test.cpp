@@ -783,6 +783,18 @@ TEST(StandardPolicy, AGuardedPolicyInARosControlLoop) {
   ros::WallDuration(1.2).sleep();
   EXPECT_NE(diag_value("policy"), before);
   EXPECT_NE(diag_value("policy").find(r.checksum), std::string::npos) << diag_value("policy");
+  // A publisher that loses a joint: the joint's old value is not a fresh state, so within
+  // stale_after_s the commands stop, though joint_states keeps arriving.
+  publish(0.5, all, q);
+  const std::vector<std::string> no_elbow = {"target_y", "wrist", "shoulder", "extra_joint", "target_x"};
+  const std::vector<double> q_no_elbow = {0.1, 0.3, -0.2, 5.0, 0.25};
+  publish(0.5, no_elbow, q_no_elbow);
+  const size_t lost = count();
+  publish(0.7, no_elbow, q_no_elbow);
+  EXPECT_EQ(count(), lost) << "still commanding with a joint (elbow) no longer heard";
+  ros::WallDuration(1.2).sleep();
+  EXPECT_NE(diag_value("partial_joint_states"), "0");
+  EXPECT_EQ(diag_value("last_partial_joint_state"), "lacks elbow");
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);

@@ -39,6 +39,11 @@ class JointStateBuffer {
 
   // The stamp of the newest sample (NaN before the first complete one).
   double latest_stamp() const;
+  // How fresh the state is as a whole: the oldest of the joints' last updates (-inf while one
+  // was never heard). A publisher that stops sending one joint leaves its value in the samples
+  // but not its freshness, so a watchdog fed this trips; Stalest() names that joint.
+  double fresh_stamp() const;
+  std::string Stalest() const;
   size_t samples() const { return samples_.size(); }
   const std::vector<std::string>& joints() const { return joints_; }
   void Clear();
@@ -52,6 +57,7 @@ class JointStateBuffer {
   std::unordered_map<std::string, size_t> index_;
   double keep_s_;
   std::vector<double> current_;  // the latest value of each joint (NaN: none yet)
+  std::vector<double> updated_;  // the stamp of each joint's latest value
   size_t missing_;
   double latest_ = -1e300;  // the newest stamp taken, complete or not
   std::deque<Sample> samples_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "copycat/common/check.h"
 
@@ -11,6 +12,7 @@ JointStateBuffer::JointStateBuffer(std::vector<std::string> joints, double keep_
     : joints_(std::move(joints)),
       keep_s_(keep_s),
       current_(joints_.size(), std::nan("")),
+      updated_(joints_.size(), -std::numeric_limits<double>::infinity()),
       missing_(joints_.size()) {
   COPYCAT_CHECK_ARG(!joints_.empty(), "joint state buffer: no joints to observe");
   COPYCAT_CHECK_ARG(keep_s >= 0, "joint state buffer: keep_s is ", keep_s, "; expected >= 0");
@@ -48,6 +50,7 @@ bool JointStateBuffer::Add(double stamp_s, const std::vector<std::string>& names
   for (const auto& [i, x] : updates) {
     if (std::isnan(current_[i])) --missing_;
     current_[i] = x;
+    updated_[i] = stamp_s;
   }
   if (missing_ > 0) return true;
   // Several messages at one stamp (partial publishers): one sample, the merged one.
@@ -66,6 +69,12 @@ std::string JointStateBuffer::Missing() const {
     if (std::isnan(current_[i])) out += (out.empty() ? "" : ", ") + joints_[i];
   }
   return out;
+}
+
+double JointStateBuffer::fresh_stamp() const { return *std::min_element(updated_.begin(), updated_.end()); }
+
+std::string JointStateBuffer::Stalest() const {
+  return joints_[static_cast<size_t>(std::min_element(updated_.begin(), updated_.end()) - updated_.begin())];
 }
 
 bool JointStateBuffer::At(double t_s, double* out) const {

@@ -34,6 +34,25 @@ TEST(JointStateBuffer, MatchesByNameInAnyOrderAndMergesPartialMessages) {
   EXPECT_EQ(b.latest_stamp(), 0.01);
 }
 
+// A joint that stops arriving keeps its value but not its freshness: the state is as fresh as
+// its stalest joint, which is named.
+TEST(JointStateBuffer, TheStateIsAsFreshAsItsStalestJoint) {
+  JointStateBuffer b({"shoulder", "elbow"}, 1.0);
+  std::string why;
+  EXPECT_EQ(b.fresh_stamp(), -INFINITY);
+  ASSERT_TRUE(b.Add(1.0, {"shoulder", "elbow"}, {1, 2}, &why));
+  EXPECT_EQ(b.fresh_stamp(), 1.0);
+  ASSERT_TRUE(b.Add(1.1, {"shoulder"}, {3}, &why));  // elbow lost from here on
+  ASSERT_TRUE(b.Add(1.2, {"shoulder"}, {4}, &why));
+  EXPECT_EQ(b.latest_stamp(), 1.2);
+  EXPECT_EQ(b.fresh_stamp(), 1.0);
+  EXPECT_EQ(b.Stalest(), "elbow");
+  EXPECT_EQ(At(b, 1.2), (std::vector<double>{4, 2}));
+  ASSERT_TRUE(b.Add(1.3, {"elbow"}, {5}, &why));
+  EXPECT_EQ(b.fresh_stamp(), 1.2);
+  EXPECT_EQ(b.Stalest(), "shoulder");
+}
+
 // A NaN, a length mismatch and a late message are refused, named, and change nothing.
 TEST(JointStateBuffer, RefusesNonFiniteValuesAndLateMessagesNamingThem) {
   JointStateBuffer b({"a", "b"}, 1.0);

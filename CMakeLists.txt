@@ -108,6 +108,7 @@ add_library(copycat_core
   src/core/sim/rollout.cpp
   src/core/experiment/claim.cpp
   src/core/experiment/experiment.cpp
+  src/core/experiment/recording_grid.cpp
   src/core/experiment/report.cpp
   src/core/experiment/slurm.cpp
   src/core/experiment/source.cpp
@@ -221,8 +222,10 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(il_tests test/gtest_main.cpp test/core/il/trainer_test.cpp test/core/il/experiment_test.cpp
                    test/core/il/successors_test.cpp
-                   test/core/il/dagger_test.cpp test/core/experiment/claim_test.cpp test/core/experiment/slurm_test.cpp)
+                   test/core/il/dagger_test.cpp test/core/experiment/claim_test.cpp test/core/experiment/slurm_test.cpp
+                   test/core/experiment/recording_grid_test.cpp)
   target_link_libraries(il_tests copycat_core)
+  target_compile_definitions(il_tests PRIVATE COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The fuzz targets' corpus, replayed (no libFuzzer needed; scripts/fuzz.sh fuzzes them).
   catkin_add_gtest(fuzz_replay_tests test/gtest_main.cpp test/fuzz/corpus_replay_test.cpp test/fuzz/fuzz_targets.cpp)
   target_link_libraries(fuzz_replay_tests copycat_core)

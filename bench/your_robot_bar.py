@@ -9,7 +9,9 @@ MJCF given), from `copycat robot init` to a policy driving it over ROS with stan
 2. sim_node ~robot_config runs it in real time; an outside controller (this script, rospy, a PD
    law to a posture) publishes Float64MultiArray on command; a plain `rosbag record` of
    joint_states, command and episode_start;
-3. `copycat import-bag --robot`, `copycat train --method bc_oh`, `copycat evaluate --robot`;
+3. `copycat import-bag --robot`, `copycat train --method bc_oh` (10k iterations: at 3k it had
+   not learnt to hold the posture, 1.34 closed-loop RMSE against 0.62 for a zero command, at
+   10k 0.0068), `copycat evaluate --robot`;
 4. policy_node ~io:=standard drives the sim: its command rate and limits, the arm's distance
    from the controller's posture against a zero command's, NaN and missing-joint JointStates
    injected (refused, counted in /diagnostics, no non-finite command), and the stop when
@@ -121,7 +123,7 @@ def main():
         out = run("import-bag", "--robot", robot, "--in", raw, "--out", demos, "--marker-topic", "episode_start")
         print(out.strip().splitlines()[-1])
         policy = os.path.join(a.workdir, "bc_oh.ckpt")
-        print(run("train", "--method", "bc_oh", "--demos", demos, "--iterations", "3000", "--out", policy).strip())
+        print(run("train", "--method", "bc_oh", "--demos", demos, "--iterations", "10000", "--out", policy).strip())
         ev = json.loads(run("evaluate", "--robot", robot, "--policy", policy, "--demos", demos, "--all-demos",
                             "--json"))
         print("closed loop in the sim from each demonstration's start: policy RMSE %.4f, zero command %.4f, "
@@ -148,7 +150,9 @@ def main():
         ended = time.time()
         with lock:
             sent = [(t, c) for t, c in commands[first:] if began <= t <= ended]
-            window = [(t, q) for t, q in states if began <= t <= ended]
+            # The sim's messages (the injected ones lack a joint or hold a NaN).
+            window = [(t, q) for t, q in states if began <= t <= ended and all(
+                j in q and math.isfinite(q[j]) for j in kept)]
         rate = len(sent) / (ended - began)
         inside = all(all(math.isfinite(x) and -1 <= x <= 1 for x in c) for _, c in sent)
         err = math.sqrt(sum(sum((q[j] - POSTURE[i]) ** 2 for i, j in enumerate(kept[:2])) / 2 for _, q in window[len(window) // 2:]) /

@@ -16,6 +16,7 @@
 #include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/experiment/experiment.h"
+#include "copycat/experiment/recording_grid.h"
 #include "copycat_ros/demo_bag.h"
 #include "demo_source.h"
 #include "slurm_launcher.h"
@@ -52,6 +53,49 @@ void Plot(const std::string& out) {
 
 }  // namespace
 
+namespace {
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream list(text);
+  for (std::string m; std::getline(list, m, ',');) {
+    if (!m.empty()) out.push_back(m);
+  }
+  return out;
+}
+
+// experiment --robot --demos: the grid on a recording of your own robot (recording_grid.h).
+int ExperimentOnRecording(const Args& args) {
+  experiment::RecordingGridOptions o;
+  o.robot_file = args.Get("robot");
+  COPYCAT_CHECK_ARG(args.Has("demos"), "copycat experiment: --robot needs --demos (copycat import-bag --robot makes them)");
+  o.demos = args.Get("demos");
+  if (args.Has("methods")) o.methods = SplitList(args.Get("methods"));
+  if (args.Has("seeds")) {
+    o.seeds.clear();
+    for (const std::string& k : SplitList(args.Get("seeds"))) {
+      char* end = nullptr;
+      const long long v = std::strtoll(k.c_str(), &end, 10);
+      COPYCAT_CHECK_ARG(end != k.c_str() && *end == '\0' && v >= 0, "copycat experiment: --seeds has '", k,
+                        "'; expected comma-separated seeds >= 0");
+      o.seeds.push_back(v);
+    }
+  }
+  if (args.Has("iterations")) o.iterations = args.GetInt("iterations");
+  o.Validate();
+  const data::DemoSet demos = copycat_ros::ReadDemoBag(o.demos);
+  const std::string out = args.Get("out");
+  const auto cells = experiment::RunRecordingGrid(o, demos, out, [](const std::string& line) {
+    std::cerr << "copycat experiment: " << line << "\n";
+  });
+  const std::string md = experiment::RecordingGridMarkdown(o, cells);
+  WriteFileAtomic(out + "/results.md", md, "results");
+  std::cout << md;
+  return 0;
+}
+
+}  // namespace
+
 int RunExperiment(const std::vector<std::string>& argv) {
   Args args(
       "experiment",
@@ -72,6 +116,12 @@ int RunExperiment(const std::vector<std::string>& argv) {
       "Cells are numbered in the grid's canonical order (robots, methods, seeds as listed).\n"
       "On a cluster: --launcher slurm (docs/cluster.md).",
       {{"config", "grid YAML", true, "config/experiments/table1.yaml"},
+       {"robot",
+        "a robot file: the grid on a recording of it instead (--demos; methods x --seeds, each scored by "
+        "closed-loop tracking of its held-out trajectories; docs/your_robot.md)",
+        true, ""},
+       {"demos", "with --robot: the demonstration bag (copycat import-bag --robot)", true, ""},
+       {"seeds", "with --robot: comma-separated seeds", true, "0,1,2,3,4"},
        {"out", "output directory", true, "runs/experiment"},
        {"jobs", "override experiment.jobs (cells at once)", true, ""},
        {"source", "override experiment.source (config/sources/<name>.yaml)", true, ""},
@@ -97,6 +147,9 @@ int RunExperiment(const std::vector<std::string>& argv) {
        {"wait", "slurm: block until the jobs end, then build the report", false, ""},
        {"poll", "slurm --wait: seconds between squeue polls", true, "10"}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
+  if (args.Has("robot")) return ExperimentOnRecording(args);
+  COPYCAT_CHECK_ARG(!args.Has("demos") && !args.Has("seeds"),
+                    "copycat experiment: --demos and --seeds go with --robot (a grid's seeds are its config's)");
   const std::string config = args.Has("config") ? args.Get("config") : FindDataFile(args.Get("config"));
   experiment::ExperimentOptions o = LoadOptionsFile<experiment::ExperimentOptions>(config, "experiment");
   if (args.Has("jobs")) o.jobs = static_cast<int>(args.GetInt("jobs"));

@@ -64,15 +64,15 @@ double Rollout(sim::Env& env, const data::Episode& ep, int max_ticks,
 
 TrackingResult EvaluateTracking(const data::DemoSet& demos, const std::vector<int>& which, il::Policy& policy,
                                 bool record) {
-  COPYCAT_CHECK_ARG(!demos.env.robot_file.empty(), "evaluate: the demonstrations are of '", demos.env.robot,
+  COPYCAT_CHECK_ARG(!demos.env.robot_file.empty(), "tracking: the demonstrations are of '", demos.env.robot,
                     "', not of a robot file (closed-loop tracking needs a recording's initial states)");
-  COPYCAT_CHECK_ARG(!which.empty(), "evaluate: no demonstration to run from");
+  COPYCAT_CHECK_ARG(!which.empty(), "tracking: no demonstration to run from");
   sim::Env env(demos.env);
   const il::PolicyInfo& info = policy.info();
-  COPYCAT_CHECK_ARG(info.robot == env.spec().name, "evaluate: the policy is for '", info.robot,
+  COPYCAT_CHECK_ARG(info.robot == env.spec().name, "tracking: the policy is for '", info.robot,
                     "', the demonstrations for '", env.spec().name, "'");
   COPYCAT_CHECK_ARG(info.obs_dim == env.obs_dim(sim::ObsMode::kPositions) && info.act_dim == env.action_dim(),
-                    "evaluate: the policy observes ", info.obs_dim, " and commands ", info.act_dim, "; '",
+                    "tracking: the policy observes ", info.obs_dim, " and commands ", info.act_dim, "; '",
                     env.spec().name, "' observes ", env.obs_dim(sim::ObsMode::kPositions), " and commands ",
                     env.action_dim());
   const int nf = env.obs_dim(sim::ObsMode::kFull);
@@ -80,10 +80,10 @@ TrackingResult EvaluateTracking(const data::DemoSet& demos, const std::vector<in
   out.max_ticks = env.timing().max_episode_steps;
   std::unique_ptr<sim::Actor> actor = il::MakePolicyActor(policy);
   for (int d : which) {
-    COPYCAT_CHECK_ARG(d >= 0 && d < static_cast<int>(demos.episodes.size()), "evaluate: demonstration ", d,
+    COPYCAT_CHECK_ARG(d >= 0 && d < static_cast<int>(demos.episodes.size()), "tracking: demonstration ", d,
                       " of ", demos.episodes.size());
     const data::Episode& ep = demos.episodes[static_cast<size_t>(d)];
-    COPYCAT_CHECK_ARG(ep.full.rows() == nf && ep.length() >= 1, "evaluate: demonstration ", d, " has ",
+    COPYCAT_CHECK_ARG(ep.full.rows() == nf && ep.length() >= 1, "tracking: demonstration ", d, " has ",
                       ep.full.rows(), " full-state values; '", env.spec().name, "' has ", nf);
     TrackingEpisode t;
     t.demo = d;

@@ -158,6 +158,15 @@ int ImportStandardRecording(const Args& args) {
   }
   std::cout << t.ToMarkdown();
   constexpr size_t kShown = 20;
+  for (size_t i = 0; i < r.gap_records.size() && i < kShown; ++i) {
+    const data::GapRecord& g = r.gap_records[i];
+    std::cerr << Format("copycat import-bag: gap on %s from %.6f s to %.6f s (%.3f s): a new episode\n",
+                        g.topic.c_str(), g.from_s, g.to_s, g.to_s - g.from_s);
+  }
+  if (r.gap_records.size() > kShown) {
+    std::cerr << Format("copycat import-bag: ... and %zu more gaps (all in the output's metadata)\n",
+                        r.gap_records.size() - kShown);
+  }
   for (size_t i = 0; i < r.drops.size() && i < kShown; ++i) {
     std::cerr << Format("copycat import-bag: dropped %s at %.6f s: %s\n", r.drops[i].topic.c_str(),
                         r.drops[i].time_s, r.drops[i].why.c_str());

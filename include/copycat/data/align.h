@@ -98,6 +98,11 @@ struct DropRecord {
   std::string why;
 };
 
+struct GapRecord {  // a gap longer than max_gap_s in a stream: from one sample to the next
+  std::string topic;
+  double from_s = 0, to_s = 0;
+};
+
 struct AlignReport {
   std::vector<EpisodeReport> episodes;  // the kept ones, in time order
   std::vector<DropRecord> drops;        // every bad sample (in arrival order)
@@ -107,6 +112,7 @@ struct AlignReport {
   int64_t restarts = 0;                 // stamps going back by more than max_jitter_s
   std::vector<double> restart_times_s;  // their receive times
   int64_t gaps = 0;                     // gaps longer than max_gap_s inside an epoch
+  std::vector<GapRecord> gap_records;   // each of them, by stream and in time order
   int64_t markers = 0;                  // marker messages read
   // The median of (receive - stamp) of the state stream: how late its messages reached the
   // recorder (NaN without samples).

@@ -83,6 +83,7 @@ std::vector<Run> Runs(const StampedStream& s, const std::vector<size_t>& epoch,
       const auto m = std::upper_bound(markers.begin(), markers.end(), prev);
       if (t - prev > o.max_gap_s) {
         ++r->gaps;
+        r->gap_records.push_back({s.topic(), prev, t});
         close();
       } else if (m != markers.end() && *m <= t) {
         close();
@@ -267,6 +268,14 @@ std::string AlignReport::Yaml(const AlignOptions& o) const {
     n["drops"].push_back(x);
   }
   n["dropped_samples"] = static_cast<int64_t>(drops.size());
+  n["gap_list"] = YAML::Node(YAML::NodeType::Sequence);
+  for (size_t i = 0; i < gap_records.size() && i < kListed; ++i) {
+    YAML::Node x;
+    x["topic"] = gap_records[i].topic;
+    x["from_s"] = gap_records[i].from_s;
+    x["to_s"] = gap_records[i].to_s;
+    n["gap_list"].push_back(x);
+  }
   if (drops.size() > kListed) n["drops_not_listed"] = static_cast<int64_t>(drops.size() - kListed);
   n["short_episodes"] = short_episodes;
   n["short_ticks"] = short_ticks;

@@ -77,6 +77,10 @@ TEST(Align, AGapLongerThanTheLimitStartsANewEpisode) {
   const auto eps = Align(Ramp("js", s), Ramp("cmd", Grid(0.0001, 0.2901, 0.01)), {}, Options(), &r);
   ASSERT_EQ(eps.size(), 2u);
   EXPECT_EQ(r.gaps, 1);
+  ASSERT_EQ(r.gap_records.size(), 1u);
+  EXPECT_EQ(r.gap_records[0].topic, "js");
+  EXPECT_NEAR(r.gap_records[0].from_s, 0.1, 1e-12);
+  EXPECT_NEAR(r.gap_records[0].to_s, 0.2, 1e-12);
   EXPECT_NEAR(r.episodes[0].start_s, 0.0026, 1e-12);
   EXPECT_EQ(r.episodes[0].ticks, 10);  // .0026 .. .0926 (the state ends at .1)
   EXPECT_NEAR(r.episodes[1].start_s, 0.2025, 1e-12);

@@ -91,7 +91,7 @@ int RunTrpoBench(const TrpoBenchOptions& o, std::ostream& out, std::ostream& log
     train_s += NowSeconds() - t0;
     if (s.episodes > 0) last_batch = s.mean_return;
     if (s.iteration % trpo.options().checkpoint_every != 0) continue;
-    const double check = eval::SelectionReturn(trpo.policy(), "hopper");
+    const double check = eval::SelectionReturn(trpo.policy(), trpo.options().env);
     std::string confirm = "-";
     if (check >= kPaperHopperRow) {
       const double c =

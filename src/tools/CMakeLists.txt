@@ -5,6 +5,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_executable(copycat
   bench_command.cpp
   cli_args.cpp
+  env_flags.cpp
   copycat_main.cpp
   data_commands.cpp
   envs_command.cpp

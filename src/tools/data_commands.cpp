@@ -23,6 +23,7 @@
 #include "copycat_ros/demo_bag.h"
 #include "copycat_ros/recording.h"
 #include "demo_source.h"
+#include "env_flags.h"
 
 namespace copycat::cli {
 namespace {
@@ -45,13 +46,19 @@ std::string DefaultExpertPath(const std::string& robot) {
 
 data::DemoSet RecordExpertDemos(const std::string& robot, const std::string& expert_path,
                                 sim::Protocol protocol, int64_t transitions, uint64_t seed) {
-  auto expert = rl::Expert::Load(expert_path);
-  COPYCAT_CHECK_ARG(expert->robot() == robot, "expert '", expert_path, "' is for '", expert->robot(),
-                    "', not '", robot, "'");
   sim::EnvOptions env;
   env.robot = robot;
   env.protocol = protocol;
   env.clip_actions = true;
+  return RecordExpertDemos(env, expert_path, transitions, seed);
+}
+
+data::DemoSet RecordExpertDemos(const sim::EnvOptions& env, const std::string& expert_path, int64_t transitions,
+                                uint64_t seed) {
+  auto expert = rl::Expert::Load(expert_path);
+  const std::string robot = sim::Env(env).options().robot;
+  COPYCAT_CHECK_ARG(expert->robot() == robot, "expert '", expert_path, "' is for '", expert->robot(),
+                    "', not '", robot, "'");
   Progress progress("record " + robot, static_cast<double>(transitions), "transitions");
   data::DemoSet set = data::Record(env, *expert, transitions, seed,
                                    [&](int64_t done) { progress.Set(static_cast<double>(done)); });
@@ -67,21 +74,22 @@ int RunRecord(const std::vector<std::string>& argv) {
             "per step the positions-only observation, the full state, the action and the\n"
             "step outcome, plus metadata (see include/copycat_ros/demo_bag.h). Whole episodes\n"
             "until at least --transitions steps; episode e is seeded MixSeed(seed, e).",
-            {{"env", "robot (must match the expert)", true, ""},
-             {"expert", "expert checkpoint", true, "experts/<robot>/expert.ckpt"},
+            {EnvFlag(), RobotFileFlag(),
+             {"expert", "expert checkpoint (for that robot)", true, "experts/<robot>/expert.ckpt"},
              {"transitions", "minimum number of recorded steps", true, "20000"},
-             {"protocol", "gym or paper", true, "paper"},
+             ProtocolFlag(),
              {"seed", "random seed", true, "0"},
              {"out", "bag to write", true, "demos.bag"}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
-  COPYCAT_CHECK_ARG(args.Has("env"), "copycat record: --env is required");
-  const std::string robot = args.Get("env");
+  const sim::EnvOptions env = EnvFromFlags(args, "record");
+  const std::string robot = env.robot;
+  COPYCAT_CHECK_ARG(args.Has("expert") || env.robot_file.empty(),
+                    "copycat record: --robot needs --expert (copycat train-expert --robot trains one)");
   const std::string expert_path = args.Has("expert") ? args.Get("expert") : DefaultExpertPath(robot);
   MakeParentDirs(args.Get("out"));
   CheckWritableFile(args.Get("out"), "copycat record: --out");  // before the recording, not after
   const data::DemoSet set =
-      RecordExpertDemos(robot, expert_path, EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol"),
-                        args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
+      RecordExpertDemos(env, expert_path, args.GetInt("transitions"), static_cast<uint64_t>(args.GetInt("seed")));
   MakeParentDirs(args.Get("out"));
   copycat_ros::WriteDemoBag(args.Get("out"), set);
   std::cout << Format("recorded %s: %zu episodes, %lld transitions, mean return %.1f -> %s\n", robot.c_str(),
@@ -289,23 +297,14 @@ int RunImportDataset(const std::vector<std::string>& argv) {
             "give the robot's observation).",
             {{"in", "the HDF5 file", true, ""},
              {"format", "robomimic", true, "robomimic"},
-             {"robot", "robot file the demonstrations are of", true, ""},
-             {"env", "or one of the six robots", true, ""},
-             {"protocol", "--env: paper or gym", true, "paper"},
+             RobotFileFlag(), EnvFlag(), ProtocolFlag(),
              {"obs-keys", "comma-separated obs keys", true, "joint_positions[,joint_velocities]"},
              {"out", "demonstration bag to write", true, "demos.bag"}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
-  COPYCAT_CHECK_ARG(args.Has("in") && (args.Has("robot") != args.Has("env")),
-                    "copycat import-dataset: --in and one of --robot or --env are required");
+  COPYCAT_CHECK_ARG(args.Has("in"), "copycat import-dataset: --in is required");
   COPYCAT_CHECK_ARG(args.Get("format") == "robomimic", "copycat import-dataset: --format is '", args.Get("format"),
                     "'; expected robomimic");
-  sim::EnvOptions env;
-  if (args.Has("robot")) {
-    env.robot_file = args.Get("robot");
-  } else {
-    env.robot = args.Get("env");
-    env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
-  }
+  const sim::EnvOptions env = EnvFromFlags(args, "import-dataset");
   std::vector<std::string> keys;
   if (args.Has("obs-keys")) {
     std::stringstream ss(args.Get("obs-keys"));

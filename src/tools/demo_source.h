@@ -14,6 +14,9 @@ namespace copycat::cli {
 std::string DefaultExpertPath(const std::string& robot);
 
 // Throws InvalidArgument if the expert is for another robot.
+data::DemoSet RecordExpertDemos(const sim::EnvOptions& env, const std::string& expert_path, int64_t transitions,
+                                uint64_t seed);
+// One of the six robots under `protocol`, clipped actions.
 data::DemoSet RecordExpertDemos(const std::string& robot, const std::string& expert_path,
                                 sim::Protocol protocol, int64_t transitions, uint64_t seed);
 

@@ -61,7 +61,7 @@ std::string Eta(double seconds) {
 
 namespace {
 
-double PaperReturn(rl::Trpo& trpo) { return eval::SelectionReturn(trpo.policy(), trpo.options().env.robot); }
+double PaperReturn(rl::Trpo& trpo) { return eval::SelectionReturn(trpo.policy(), trpo.options().env); }
 
 double ReadBest(const std::string& path) {
   std::ifstream in(path);
@@ -82,6 +82,10 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
             "<out>/curve.png (matplotlib).\n"
             "--resume continues from <out>/state.ckpt bit for bit.",
             {{"env", "robot name", true, ""},
+             {"robot",
+              "a robot file with a task (its reward terms): TRPO on it, config/experts/robot_file.yaml unless "
+              "--config",
+              true, ""},
              {"config", "YAML file with a `trpo:` section (default: config/experts/<robot>.yaml)", true, ""},
              {"out", "output directory", true, "experts/<robot>"},
              {"resume", "continue from <out>/state.ckpt", false, ""},
@@ -89,13 +93,23 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
              {"total-steps", "override trpo.total_env_steps", true, ""},
              {"seed", "override trpo.seed", true, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
-  COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config"),
-                    "copycat train-expert: --env or --config is required");
+  COPYCAT_CHECK_ARG(args.Has("env") || args.Has("config") || args.Has("robot"),
+                    "copycat train-expert: --env, --robot or --config is required");
+  COPYCAT_CHECK_ARG(!(args.Has("env") && args.Has("robot")), "copycat train-expert: --env or --robot, not both");
   const std::string config =
-      args.Has("config") ? args.Get("config")
-                         : (sim::MakeTask(args.Get("env")),  // an unknown robot is named as such
-                            FindDataFile("config/experts/" + args.Get("env") + ".yaml"));
+      args.Has("config")  ? args.Get("config")
+      : args.Has("robot") ? FindDataFile("config/experts/robot_file.yaml")
+                          : (sim::MakeTask(args.Get("env")),  // an unknown robot is named as such
+                             FindDataFile("config/experts/" + args.Get("env") + ".yaml"));
   rl::TrpoOptions options = LoadOptionsFile<rl::TrpoOptions>(config, "trpo");
+  if (args.Has("robot")) {
+    const sim::RobotFile robot = sim::LoadRobotFile(args.Get("robot"));
+    COPYCAT_CHECK_ARG(robot.has_task(), "copycat train-expert: robot file '", args.Get("robot"),
+                      "' has no task: TRPO needs a reward (add robot.task: forward_velocity, site_distance, "
+                      "control_cost, alive_bonus, terminate_outside; docs/your_robot.md)");
+    options.env.robot_file = args.Get("robot");
+    options.env.robot = robot.name;
+  }
   if (args.Has("env")) {
     COPYCAT_CHECK_ARG(options.env.robot == args.Get("env"), "copycat train-expert: config '", config,
                       "' is for robot '", options.env.robot, "', not '", args.Get("env"), "'");
@@ -168,12 +182,12 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
   trpo->SaveCheckpoint(state);
   trpo->SaveExpert(last);
   // The final choice between the best-checked snapshot and the final policy, on more episodes.
-  const std::string& robot = trpo->options().env.robot;
+  const sim::EnvOptions& trained = trpo->options().env;
   if (!FileExists(expert)) {
     keep_as_expert(PaperReturn(*trpo));
   } else {
-    const double snapshot = eval::FinalSelectionReturn(rl::Expert::Load(expert)->policy(), robot);
-    const double final_policy = eval::FinalSelectionReturn(trpo->policy(), robot);
+    const double snapshot = eval::FinalSelectionReturn(rl::Expert::Load(expert)->policy(), trained);
+    const double final_policy = eval::FinalSelectionReturn(trpo->policy(), trained);
     const bool replace = final_policy > snapshot;
     if (replace) keep_as_expert(PaperReturn(*trpo));
     std::cerr << Format("train-expert: 20-episode check: best snapshot %.1f, final policy %.1f; %s kept\n",
@@ -185,7 +199,7 @@ int RunTrainExpert(const std::vector<std::string>& argv) {
       std::cerr << "train-expert: plotting failed (curve.csv is intact)\n";
     }
   }
-  std::cout << Format("trained %s: %lld iterations, %lld env steps, %.0f s; expert at %s\n", robot.c_str(),
+  std::cout << Format("trained %s: %lld iterations, %lld env steps, %.0f s; expert at %s\n", trained.robot.c_str(),
                       static_cast<long long>(trpo->iteration()), static_cast<long long>(trpo->env_steps()),
                       WallSeconds() - start, expert.c_str());
   return 0;

@@ -548,4 +548,41 @@ TEST(Cli, RobotInitWritesAFileThatCheckReadsBack) {
   std::filesystem::remove_all(dir);
 }
 
+// A robot file with a task, end to end from the command line: TRPO on its reward, demonstrations
+// recorded from that expert, bc_oh trained on them, closed-loop tracking with the task's return.
+TEST(Cli, TrainExpertRecordTrainEvaluateOnARobotFile) {
+  const std::string dir = ::testing::TempDir() + "/cli_robot_expert_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const std::string data = std::string(COPYCAT_SOURCE_DIR) + "/test/data/robots/";
+  const std::string reach = data + "three_link_arm_reach.yaml";
+  CliRun r = Copycat("train-expert --robot " + reach + " --out " + dir + "/expert --total-steps 32000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("trained three_link_arm_reach: 2 iterations, 32000 env steps"), std::string::npos) << r.out;
+  r = Copycat("record --robot " + reach + " --expert " + dir + "/expert/expert.ckpt --transitions 1000 --out " + dir +
+              "/demos.bag");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("recorded three_link_arm_reach: 5 episodes, 1000 transitions"), std::string::npos) << r.out;
+  r = Copycat("train --method bc_oh --demos " + dir + "/demos.bag --iterations 200 --out " + dir + "/bc.ckpt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Copycat("evaluate --robot " + reach + " --policy " + dir + "/bc.ckpt --demos " + dir + "/demos.bag --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* key : {"\"policy_rmse\": ", "\"zero_rmse\": ", "\"replay_rmse\": 0,", "\"policy_return\": "}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;  // a recording of the sim replays exactly
+  }
+  // What cannot work says why: no task, no expert, an expert of another robot.
+  r = Copycat("train-expert --robot " + data + "three_link_arm.yaml");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("has no task: TRPO needs a reward"), std::string::npos) << r.err;
+  r = Copycat("record --robot " + reach);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--robot needs --expert"), std::string::npos) << r.err;
+  r = Copycat("record --robot " + data + "three_link_arm.yaml --expert " + dir + "/expert/expert.ckpt");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is for 'three_link_arm_reach', not 'three_link_arm'"), std::string::npos) << r.err;
+  r = Copycat("record --robot " + reach + " --env hopper --expert x");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("one of --env (a gym robot) or --robot (a robot file) is required"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

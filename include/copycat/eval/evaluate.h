@@ -36,12 +36,19 @@ Evaluation EvaluateCheckpoint(const std::string& path, sim::Protocol protocol, i
 sim::ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& robot, sim::Protocol protocol,
                            int episodes, uint64_t seed);
 
+// The same over any environment (a robot file's, say).
+sim::ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const sim::EnvOptions& env, int episodes,
+                                uint64_t seed);
+
+// The environment expert training checks its snapshots in: the trained one under the paper
+// protocol (a robot file keeps its own timing), clipped actions.
+sim::EnvOptions SelectionEnv(const sim::EnvOptions& trained);
 // The short check expert training keeps its best snapshot by (`copycat train-expert`,
-// `copycat bench trpo`): the deterministic paper-protocol return over 5 episodes, seed 999.
-double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot);
+// `copycat bench trpo`): the deterministic return in SelectionEnv over 5 episodes, seed 999.
+double SelectionReturn(rl::GaussianPolicy& policy, const sim::EnvOptions& trained);
 // The longer check that decides at the end of a run between that snapshot and the final
 // policy (5 episodes can miss a fall in 1 of 50): 20 episodes, seed 998.
-double FinalSelectionReturn(rl::GaussianPolicy& policy, const std::string& robot);
+double FinalSelectionReturn(rl::GaussianPolicy& policy, const sim::EnvOptions& trained);
 
 // The paper's final reward: the mean over the last checkpoints of a training run of each one's
 // mean return (episodes seeded alike for each). `per_checkpoint` keeps every evaluation.

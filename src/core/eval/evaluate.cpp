@@ -60,16 +60,30 @@ sim::ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const std::string& r
   env.robot = robot;
   env.protocol = protocol;
   env.clip_actions = true;
+  return EvaluatePolicy(policy, env, episodes, seed);
+}
+
+sim::ReturnStats EvaluatePolicy(rl::GaussianPolicy& policy, const sim::EnvOptions& env, int episodes,
+                                uint64_t seed) {
   return sim::Summarize(
       sim::RunEpisodes(env, episodes, seed, 1, [&] { return std::make_unique<PolicyRefActor>(policy); }));
 }
 
-double SelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
-  return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 5, 999).mean;
+sim::EnvOptions SelectionEnv(const sim::EnvOptions& trained) {
+  sim::EnvOptions env;
+  env.robot = trained.robot;
+  env.robot_file = trained.robot_file;
+  env.protocol = sim::Protocol::kPaper;
+  env.clip_actions = true;
+  return env;
 }
 
-double FinalSelectionReturn(rl::GaussianPolicy& policy, const std::string& robot) {
-  return EvaluatePolicy(policy, robot, sim::Protocol::kPaper, 20, 998).mean;
+double SelectionReturn(rl::GaussianPolicy& policy, const sim::EnvOptions& trained) {
+  return EvaluatePolicy(policy, SelectionEnv(trained), 5, 999).mean;
+}
+
+double FinalSelectionReturn(rl::GaussianPolicy& policy, const sim::EnvOptions& trained) {
+  return EvaluatePolicy(policy, SelectionEnv(trained), 20, 998).mean;
 }
 
 std::unique_ptr<sim::Actor> MakeActor(const std::string& path) {

@@ -165,10 +165,13 @@ class SimNodeImpl : public SimNode {
     action_nh.setCallbackQueue(&inline_queue_);
     action_sub_ = action_nh.subscribe(topics::kAction, 100, &SimNodeImpl::OnAction, this,
                                       ros::TransportHints().tcpNoDelay());
+    // Commands as ros_control takes them, for every robot: a robot file's in its command order,
+    // one of the six's as its action (every actuator, the model's order), so that
+    // policy_node ~io:=standard drives either (config/robots/<robot>.yaml for the six).
+    command_sub_ = action_nh.subscribe(topics::kCommand, 1, &SimNodeImpl::OnCommand, this,
+                                       ros::TransportHints().tcpNoDelay());
     if (!o.robot_file.empty()) {
       layout_ = MakeTrajectoryLayout(robot_file_, *env_->model());
-      command_sub_ = action_nh.subscribe(topics::kCommand, 1, &SimNodeImpl::OnCommand, this,
-                                         ros::TransportHints().tcpNoDelay());
       trajectory_sub_ = action_nh.subscribe(topics::kJointTrajectory, 1, &SimNodeImpl::OnTrajectory, this,
                                             ros::TransportHints().tcpNoDelay());
     }
@@ -187,11 +190,9 @@ class SimNodeImpl : public SimNode {
     // Start only when the graph is there: the first observation must not go unheard.
     for (int n = 0; Running(); ++n) {
       const int subs = static_cast<int>(obs_pub_.getNumSubscribers() + full_pub_.getNumSubscribers() +
-                                        (command_sub_ ? joints_pub_.getNumSubscribers() : 0));
-      const int actors = static_cast<int>(action_sub_.getNumPublishers() +
-                                          (command_sub_ ? command_sub_.getNumPublishers() +
-                                                              trajectory_sub_.getNumPublishers()
-                                                        : 0));
+                                        (trajectory_sub_ ? joints_pub_.getNumSubscribers() : 0));
+      const int actors = static_cast<int>(action_sub_.getNumPublishers() + command_sub_.getNumPublishers() +
+                                          trajectory_sub_.getNumPublishers());
       if (subs >= wait_for_subscribers_ && (realtime_ || actors > 0)) break;
       if (n % 20 == 19) {
         ROS_WARN(

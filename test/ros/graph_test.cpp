@@ -800,6 +800,72 @@ TEST(StandardPolicy, AGuardedPolicyInARosControlLoop) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
 }
 
+// The same node serves a gym robot in standard mode, on the sim's own joint_states: Hopper
+// through its shipped robot file (config/robots/hopper.yaml), the sim taking `command` as its
+// action. The extra joint (rootx) is ignored; the commands are within limits and applied.
+TEST(StandardPolicy, DrivesAGymRobotOnTheSimsJointStates) {
+  const std::string dir = ::testing::TempDir();
+  const std::string policy = MakePolicy(dir + "/hopper_std_policy.ckpt", 21, "hopper", 5, 3);
+  const std::string robot = std::string(COPYCAT_SOURCE_DIR) + "/config/robots/hopper.yaml";
+  ros::NodeHandle nh;
+  std::mutex m;
+  std::vector<std::vector<double>> commands;
+  copycat_imitation::SimStatus status;
+  ros::Subscriber cmd_sub = nh.subscribe<std_msgs::Float64MultiArray>(
+      "gym/command", 1000, [&](const std_msgs::Float64MultiArray::ConstPtr& c) {
+        std::lock_guard<std::mutex> l(m);
+        commands.push_back(c->data);
+      });
+  ros::Subscriber status_sub = nh.subscribe<copycat_imitation::SimStatus>(
+      "/gym/gym_sim/status", 10, [&](const copycat_imitation::SimStatus::ConstPtr& st) {
+        std::lock_guard<std::mutex> l(m);
+        status = *st;
+      });
+  char self[4096] = {0};
+  ASSERT_GT(readlink("/proc/self/exe", self, sizeof(self) - 1), 0);
+  const std::string bin = std::string(self).substr(0, std::string(self).rfind('/'));
+  const auto spawn = [&](const std::vector<std::string>& argv) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      std::vector<char*> a;
+      for (const auto& x : argv) a.push_back(const_cast<char*>(x.c_str()));
+      a.push_back(nullptr);
+      execv(a[0], a.data());
+      _exit(127);
+    }
+    return pid;
+  };
+  const pid_t sim = spawn({bin + "/sim_node", "__name:=gym_sim", "__ns:=/gym", "_robot:=hopper", "_mode:=realtime",
+                           "_rate_hz:=200", "_publish_tf:=false", "_wait_for_subscribers:=0", "joint_states:=/gym/joint_states",
+                           "command:=/gym/command"});
+  const pid_t pol = spawn({bin + "/policy_node", "__name:=gym_policy", "_io:=standard", "_robot_config:=" + robot,
+                           "_policy:=" + policy, "_rate_hz:=200", "joint_states:=/gym/joint_states",
+                           "command:=/gym/command"});
+  ASSERT_GT(sim, 0);
+  ASSERT_GT(pol, 0);
+  const auto count = [&] {
+    std::lock_guard<std::mutex> l(m);
+    return commands.size();
+  };
+  for (int i = 0; i < 400 && count() < 200; ++i) ros::WallDuration(0.05).sleep();
+  EXPECT_GE(count(), 200u) << "policy_node sent no commands on the sim's joint_states";
+  ros::WallDuration(0.5).sleep();
+  {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& c : commands) {
+      ASSERT_EQ(c.size(), 3u);
+      for (double x : c) EXPECT_TRUE(std::isfinite(x) && x >= -1 && x <= 1) << x;
+    }
+    EXPECT_GT(status.steps_total, 100u);
+    EXPECT_EQ(status.rejected_actions, 0u) << status.last_error;
+  }
+  for (pid_t pid : {pol, sim}) {
+    kill(pid, SIGINT);
+    int st = 0;
+    waitpid(pid, &st, 0);
+  }
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "graph_test");

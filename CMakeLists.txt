@@ -97,6 +97,7 @@ add_library(copycat_core
   src/core/data/align.cpp
   src/core/data/demonstrations.cpp
   src/core/data/recording.cpp
+  src/core/data/step_assembly.cpp
   src/core/data/windows.cpp
   src/core/eval/evaluate.cpp
   src/core/eval/predictability.cpp

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "copycat/data/demonstrations.h"
+#include "copycat/data/step_assembly.h"
 
 namespace copycat_ros {
 
@@ -58,12 +59,9 @@ class DemoBagWriter {
 
 void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set);
 
-struct BagReadReport {
+// What was dropped (data/step_assembly.h), and how many messages were read.
+struct BagReadReport : copycat::data::AssemblyReport {
   int64_t messages = 0;
-  int dropped_unfinished_episodes = 0;  // an episode without its final step (recorder stopped)
-  int dropped_late_episodes = 0;        // raw bags: an episode the recording joined after its step 0
-  int dropped_incomplete_episodes = 0;  // raw bags: an episode with a lost step or message
-  std::vector<std::string> dropped;     // raw bags: each incomplete episode and what it lost
 };
 
 // Opens `path` for reading after checking that it is a bag whose records fit the file (a crafted

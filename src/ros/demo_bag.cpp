@@ -16,6 +16,7 @@
 #include "copycat/common/check.h"
 #include "copycat/common/options.h"
 #include "copycat/common/yaml_text.h"
+#include "copycat/data/step_assembly.h"
 #include "copycat_imitation/Action.h"
 #include "copycat_imitation/FullState.h"
 #include "copycat_imitation/Observation.h"
@@ -154,13 +155,6 @@ void WriteDemoBag(const std::string& path, const copycat::data::DemoSet& set) {
 }
 
 namespace {
-
-struct StepRecord {
-  std::vector<double> positions, full, action;
-  double reward = 0;
-  bool have_obs = false, have_full = false, have_action = false, have_info = false;
-  bool terminated = false, truncated = false;
-};
 
 template <typename M>
 void CheckDefinition(const std::string& path, const rosbag::ConnectionInfo& c) {
@@ -364,7 +358,7 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   rosbag::Bag bag;
   OpenBagForReading(path, &bag);
   copycat::data::DemoSet set;
-  std::map<uint32_t, std::map<uint32_t, StepRecord>> steps;
+  copycat::data::StepAssembler steps;
   BagReadReport local;
   BagReadReport& r = report != nullptr ? *report : local;
   bool have_meta = false;
@@ -403,25 +397,15 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
         set.provenance = meta["provenance"] ? copycat::EmitYaml(meta["provenance"]) : std::string();
         have_meta = true;
       } else if (auto o = m.instantiate<copycat_imitation::Observation>()) {
-        StepRecord& s = steps[o->episode][o->step];
-        s.positions = o->positions;
-        s.have_obs = true;
+        steps.Observation(o->episode, o->step, o->positions);
       } else if (auto f = m.instantiate<copycat_imitation::FullState>()) {
-        StepRecord& s = steps[f->episode][f->step];
-        s.full = f->observation;
-        s.have_full = true;
+        steps.FullState(f->episode, f->step, f->observation);
       } else if (auto a = m.instantiate<copycat_imitation::Action>()) {
-        StepRecord& s = steps[a->episode][a->step];
-        s.action = a->action;
-        s.have_action = true;
+        steps.Action(a->episode, a->step, a->action);
       } else if (auto i = m.instantiate<copycat_imitation::StepInfo>()) {
         COPYCAT_CHECK_ARG(i->step >= 1, "bag '", path, "': step_info of episode ", i->episode,
                           " has step 0; expected >= 1");
-        StepRecord& s = steps[i->episode][i->step - 1];
-        s.reward = i->reward;
-        s.terminated = i->terminated;
-        s.truncated = i->truncated;
-        s.have_info = true;
+        steps.Outcome(i->episode, i->step - 1, i->reward, i->terminated, i->truncated);
       }
     }
   } catch (const rosbag::BagException& e) {
@@ -440,77 +424,7 @@ copycat::data::DemoSet ReadDemoBag(const std::string& path, BagReadReport* repor
   COPYCAT_CHECK_ARG(have_meta, "bag '", path, "': no ", kMetadataTopic,
                     " message; not a copycat demonstration bag (a plain `rosbag record` of the topics: "
                     "copycat import-bag)");
-  const copycat::sim::Env probe(set.env);
-  const int np = probe.obs_dim(copycat::sim::ObsMode::kPositions),
-            nf = probe.obs_dim(copycat::sim::ObsMode::kFull);
-  const int nu = probe.action_dim();
-  for (auto& [episode, records] : steps) {
-    const uint32_t n = static_cast<uint32_t>(records.size());
-    const StepRecord& last = records.rbegin()->second;
-    const bool finished = last.have_info && (last.terminated || last.truncated);
-    if (!finished) {
-      ++r.dropped_unfinished_episodes;
-      continue;
-    }
-    if (raw_env != nullptr && records.begin()->first != 0) {
-      ++r.dropped_late_episodes;
-      continue;
-    }
-    // A step lost (gap) or one of its four messages lost: a demonstration bag is corrupt; a
-    // raw recording lost messages, and loses that episode (named in the report).
-    std::string lost;
-    if (records.rbegin()->first + 1 != n) {
-      uint32_t missing = 0;
-      while (records.count(missing)) ++missing;
-      lost = StrCat("step ", missing, " is missing (", n, " steps, the last is step ", records.rbegin()->first, ")");
-    } else {
-      for (const auto& [t, s] : records) {
-        if (s.have_obs && s.have_full && s.have_action && s.have_info) continue;
-        lost = StrCat("step ", t, " lacks its ",
-                      !s.have_obs      ? "observation"
-                      : !s.have_full   ? "full_state"
-                      : !s.have_action ? "action"
-                                       : "step_info");
-        break;
-      }
-    }
-    if (!lost.empty()) {
-      COPYCAT_CHECK_ARG(raw_env != nullptr, "bag '", path, "': episode ", episode, " has gaps: ", lost,
-                        "; a recording that drops messages needs larger queues (docs/ros.md)");
-      ++r.dropped_incomplete_episodes;
-      r.dropped.push_back(StrCat("episode ", episode, ": ", lost));
-      continue;
-    }
-    copycat::data::Episode ep;
-    ep.positions.resize(np, n);
-    ep.full.resize(nf, n);
-    ep.actions.resize(nu, n);
-    ep.rewards.resize(n);
-    for (const auto& [t, s] : records) {
-      COPYCAT_CHECK_ARG(static_cast<int>(s.positions.size()) == np && static_cast<int>(s.full.size()) == nf &&
-                            static_cast<int>(s.action.size()) == nu,
-                        "bag '", path, "': episode ", episode, " step ", t, " has sizes ", s.positions.size(),
-                        "/", s.full.size(), "/", s.action.size(), "; expected ", np, "/", nf, "/", nu,
-                        " for ", set.env.robot);
-      const uint32_t ep_index = episode, step_index = t;  // (a lambda cannot capture structured bindings)
-      auto finite = [&](const std::vector<double>& v, const char* topic) {
-        for (size_t i = 0; i < v.size(); ++i) {
-          COPYCAT_CHECK_ARG(std::isfinite(v[i]), "bag '", path, "': ", topic, " of episode ", ep_index,
-                            " step ", step_index, " holds a non-finite value (", v[i], ") at element ", i);
-        }
-      };
-      finite(s.positions, "observation");
-      finite(s.full, "full_state");
-      finite(s.action, "action");
-      finite({s.reward}, "step_info reward");
-      ep.positions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.positions.data(), np);
-      ep.full.col(t) = Eigen::Map<const Eigen::VectorXd>(s.full.data(), nf);
-      ep.actions.col(t) = Eigen::Map<const Eigen::VectorXd>(s.action.data(), nu);
-      ep.rewards[t] = s.reward;
-    }
-    ep.terminated = last.terminated;
-    set.episodes.push_back(std::move(ep));
-  }
+  set.episodes = steps.Finish(set.env, raw_env != nullptr, StrCat("bag '", path, "'"), &r);
   return set;
 }
 

@@ -99,19 +99,19 @@ class PolicyNodeImpl : public PolicyNode {
     copycat::nn::Mat window = copycat::nn::Mat::Zero(dim, 1);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (window_ && window_started_ && window_->window().rows() == dim) window = window_->window();
+      if (runner_ && runner_->started() && runner_->window().rows() == dim) window = runner_->window();
     }
     ProbePolicy(path, *candidate->policy, window, res);
   }
 
   void Install(Loaded l) {
-    const auto& info = l.policy->info();
-    if (!window_ || info.history != history_ || info.obs_dim != obs_dim_) {
-      window_ = std::make_unique<copycat::il::HistoryWindow>(info.history, info.obs_dim);
-      history_ = info.history;
-      obs_dim_ = info.obs_dim;
-      window_started_ = false;
+    // The runner switches while the old policy still lives (it compares the two windows).
+    if (runner_) {
+      runner_->Switch(*l.policy);
+    } else {
+      runner_ = std::make_unique<copycat::il::PolicyRunner>(*l.policy);
     }
+    obs_dim_ = l.policy->info().obs_dim;
     current_ = std::move(l);
     ROS_INFO("policy_node: %s policy %s in control", current_.policy->info().method.c_str(),
              current_.checksum.c_str());
@@ -166,15 +166,11 @@ class PolicyNodeImpl : public PolicyNode {
                          msg->positions.size(), obs_dim_);
       return;
     }
-    if (!window_started_ || msg->step == 0 || msg->episode != episode_) {
-      window_->Reset(msg->positions.data());
-      window_started_ = true;
-    } else if (msg->step != step_) {
-      window_->Push(msg->positions.data());
-    }
+    const bool start = msg->step == 0 || msg->episode != episode_;
+    if (start || msg->step != step_ || !runner_->started()) runner_->Observe(msg->positions.data(), start);
     episode_ = msg->episode;
     step_ = msg->step;
-    const copycat::nn::Mat& a = current_.policy->Act(window_->window());
+    const copycat::nn::Mat& a = runner_->Act();
     action_.assign(a.data(), a.data() + a.rows());
     // A shared pointer: delivered inside this call to a simulator in this process (see sim_node.cpp).
     auto out = boost::make_shared<copycat_imitation::Action>(
@@ -196,9 +192,8 @@ class PolicyNodeImpl : public PolicyNode {
   std::condition_variable cv_;
   Loaded current_;
   std::unique_ptr<Loaded> pending_;
-  std::unique_ptr<copycat::il::HistoryWindow> window_;
-  int history_ = 0, obs_dim_ = 0;
-  bool window_started_ = false;
+  std::unique_ptr<copycat::il::PolicyRunner> runner_;  // the window, written once (il/policy.h)
+  int obs_dim_ = 0;
   uint32_t episode_ = 0, step_ = 0;
   std::vector<double> action_;
 };

@@ -89,6 +89,27 @@ class Policy {
   nn::Mat scratch_;
 };
 
+// A policy acting tick by tick on its history window, written once for every loop that runs
+// one (evaluation's and CCIL's rollouts, DAgger's, policy_node's): the window is reset at an
+// episode's first observation (edge padding) and pushed at every later one. Switch() puts
+// another policy in control between two ticks; the window carries over when it has the same
+// history and observation size (bumpless), else it starts again at the next observation.
+class PolicyRunner {
+ public:
+  explicit PolicyRunner(Policy& policy);
+  void Observe(const double* obs, bool episode_start);
+  const nn::Mat& Act();  // the policy's action on the current window (act_dim x 1)
+  void Switch(Policy& policy);
+  Policy& policy() const { return *policy_; }
+  bool started() const { return started_; }
+  const nn::Mat& window() const { return window_.window(); }
+
+ private:
+  Policy* policy_;
+  HistoryWindow window_;
+  bool started_ = false;
+};
+
 // An imitation policy acting on its observation window in an environment, step by step (the
 // window reset at each episode's first observation, pushed at every later step): how every
 // rollout of a policy runs, evaluation's and CCIL's intervention's. Over a policy held

@@ -88,7 +88,7 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
                     "dagger: the policy (", info.obs_dim, " obs, ", info.act_dim, " act) does not fit ",
                     options.robot);
   const int np = info.obs_dim, nf = env.obs_dim(sim::ObsMode::kFull), nu = env.action_dim();
-  HistoryWindow window(info.history, info.obs_dim);
+  PolicyRunner runner(policy);
   Rng rng(MixSeed(seed, 77));
   auto label_of = [&](const Eigen::VectorXd& full) { return LabelOf(expert, full, nu); };
 
@@ -107,11 +107,7 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
       v.positions = Eigen::Map<const Eigen::VectorXd>(obs.data(), np);
       v.full.resize(nf);
       env.Observe(sim::ObsMode::kFull, v.full.data());
-      if (t == 0) {
-        window.Reset(obs.data());
-      } else {
-        window.Push(obs.data());
-      }
+      runner.Observe(obs.data(), t == 0);
       const bool expert_acts = used < queries && (beta >= 1 || (beta > 0 && rng.Uniform01() < beta));
       if (expert_acts) {
         v.label = label_of(v.full);
@@ -119,7 +115,7 @@ data::DemoSet CollectLabelled(const sim::EnvOptions& options, Policy& policy, La
         ++by_expert;
         v.executed = v.label;
       } else {
-        const nn::Mat& a = policy.Act(window.window());
+        const nn::Mat& a = runner.Act();
         v.executed.resize(nu);
         for (int i = 0; i < nu; ++i) v.executed[i] = a(i, 0);
       }

@@ -97,6 +97,30 @@ std::unique_ptr<Policy> Policy::FromCheckpoint(const nn::Checkpoint& c) {
   return policy;
 }
 
+PolicyRunner::PolicyRunner(Policy& policy)
+    : policy_(&policy), window_(policy.info().history, policy.info().obs_dim) {}
+
+void PolicyRunner::Observe(const double* obs, bool episode_start) {
+  if (episode_start || !started_) {
+    window_.Reset(obs);
+    started_ = true;
+  } else {
+    window_.Push(obs);
+  }
+}
+
+const nn::Mat& PolicyRunner::Act() { return policy_->Act(window_.window()); }
+
+void PolicyRunner::Switch(Policy& policy) {
+  const PolicyInfo& a = policy_->info();
+  const PolicyInfo& b = policy.info();
+  if (a.history != b.history || a.obs_dim != b.obs_dim) {
+    window_ = HistoryWindow(b.history, b.obs_dim);
+    started_ = false;
+  }
+  policy_ = &policy;
+}
+
 std::unique_ptr<Policy> Policy::Load(const std::string& path) {
   return FromCheckpoint(nn::Checkpoint::Load(path));
 }
@@ -114,25 +138,25 @@ class HistoryActor : public sim::Actor {
     COPYCAT_CHECK_ARG(env.obs_dim(info.obs_mode) == info.obs_dim, "policy expects ", info.obs_dim,
                       " observation values; ", env.spec().name, " gives ", env.obs_dim(info.obs_mode));
     obs_.resize(info.obs_dim);
-    window_ = std::make_unique<HistoryWindow>(info.history, info.obs_dim);
+    if (!runner_) runner_ = std::make_unique<PolicyRunner>(*policy_);
     env.Observe(info.obs_mode, obs_.data());
-    window_->Reset(obs_.data());
+    runner_->Observe(obs_.data(), /*episode_start=*/true);
     first_ = true;
   }
   void Act(const sim::Env& env, double* action) override {
     if (!first_) {
       env.Observe(policy_->info().obs_mode, obs_.data());
-      window_->Push(obs_.data());
+      runner_->Observe(obs_.data(), false);
     }
     first_ = false;
-    const nn::Mat& a = policy_->Act(window_->window());
+    const nn::Mat& a = runner_->Act();
     for (Eigen::Index i = 0; i < a.rows(); ++i) action[i] = a(i, 0);
   }
 
  private:
   std::unique_ptr<Policy> own_;
   Policy* policy_;
-  std::unique_ptr<HistoryWindow> window_;
+  std::unique_ptr<PolicyRunner> runner_;
   std::vector<double> obs_;
   bool first_ = true;
 };

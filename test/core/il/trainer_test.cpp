@@ -83,6 +83,48 @@ TEST(HistoryWindow, EdgePadsAtTheStartAndShifts) {
   EXPECT_EQ(w.window()(5, 0), 4);
 }
 
+// The runner keeps the window once for every loop: reset at an episode start, pushed after;
+// a switch to a policy of the same window sizes carries it over, to another restarts it.
+TEST(PolicyRunner, ResetsPushesAndSwitchesBumplessly) {
+  PolicyInfo info;
+  info.method = "bc_oh";
+  info.history = 2;
+  info.obs_dim = 2;
+  info.act_dim = 1;
+  FcaOptions o;
+  ApplyMethod("bc_oh", &o);
+  o.width = 8;
+  o.embedding = 4;
+  Policy a(info, o, 1), b(info, o, 2);
+  PolicyInfo longer = info;
+  longer.history = 3;
+  Policy c(longer, o, 3);
+  PolicyRunner r(a);
+  EXPECT_FALSE(r.started());
+  const double x[2] = {1, 2}, y[2] = {3, 4}, z[2] = {5, 6};
+  r.Observe(x, true);
+  r.Observe(y, false);
+  EXPECT_EQ(r.window()(0, 0), 1);  // oldest
+  EXPECT_EQ(r.window()(2, 0), 3);  // newest
+  const nn::Mat by_a = r.Act();
+  EXPECT_EQ(by_a, nn::Mat(a.Act(r.window())));
+  r.Switch(b);  // same sizes: the window carries over, b acts
+  EXPECT_TRUE(r.started());
+  r.Observe(z, false);
+  EXPECT_EQ(r.window()(0, 0), 3);
+  const nn::Mat by_b = r.Act();
+  EXPECT_EQ(by_b, nn::Mat(b.Act(r.window())));
+  EXPECT_NE(by_b, nn::Mat(a.Act(r.window())));
+  r.Switch(c);  // a longer history: it starts again, edge-padded at the next observation
+  EXPECT_FALSE(r.started());
+  r.Observe(x, false);
+  EXPECT_EQ(r.window().rows(), 6);
+  EXPECT_EQ(r.window()(0, 0), 1);
+  EXPECT_EQ(r.window()(4, 0), 1);
+  r.Observe(y, true);  // an episode start resets
+  EXPECT_EQ(r.window()(0, 0), 3);
+}
+
 class EveryMethod : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryMethod, OverfitsATinyDataset) {

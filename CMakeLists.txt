@@ -91,6 +91,7 @@ add_library(copycat_core
   src/core/common/progress.cpp
   src/core/common/table.cpp
   src/core/common/thread_pool.cpp
+  src/core/control/action_matcher.cpp
   src/core/control/command_guard.cpp
   src/core/control/joint_state_buffer.cpp
   src/core/control/reference.cpp
@@ -204,6 +205,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/manifest_test.cpp
     test/core/common/options_test.cpp
     test/core/common/paths_test.cpp
+    test/core/control/action_matcher_test.cpp
     test/core/control/command_guard_test.cpp
     test/core/control/joint_state_buffer_test.cpp
     test/core/control/reference_test.cpp

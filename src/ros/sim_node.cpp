@@ -31,6 +31,7 @@
 #include <thread>
 
 #include "copycat/common/check.h"
+#include "copycat/control/action_matcher.h"
 #include "copycat/common/options.h"
 #include "copycat/common/rng.h"
 #include "copycat/sim/env.h"
@@ -143,7 +144,7 @@ class SimNodeImpl : public SimNode {
 
     env_ = std::make_unique<sim::Env>(o);
     nu_ = env_->action_dim();
-    action_.assign(nu_, 0.0);
+    matcher_ = std::make_unique<copycat::control::ActionMatcher>(nu_, realtime_);
     held_.assign(nu_, 0.0);
     if (o.robot_file.empty()) {
       JointsFromUrdf(o.robot);
@@ -319,57 +320,38 @@ class SimNodeImpl : public SimNode {
   }
 
   void ProcessAction(const Arrival& arrival) {
+    std::string why = arrival.why;
+    copycat::control::ActionVerdict v;
     if (arrival.standard) {  // no step number: it answers the current step (lock-step), or the next tick
-      if (!arrival.why.empty()) {
-        Reject(arrival.why);
+      if (!why.empty()) {
+        Reject(why);
         return;
       }
-      if (have_action_ && !realtime_) {
+      v = matcher_->Unnumbered(arrival.command, &why);
+    } else {
+      const copycat_imitation::Action::ConstPtr& msg = arrival.msg;
+      if (!action_source_.empty() && msg->source != action_source_) {
+        // Two publishers on one action topic (an expert_node beside a client): the other one's
+        // actions get a defined answer, a counted refusal, instead of racing the client's.
+        Reject(StrCat("action for episode ", msg->episode, " step ", msg->step, " comes from '", msg->source,
+                      "'; this sim takes ~action_source '", action_source_, "' only"));
+        return;
+      }
+      v = matcher_->Numbered(msg->episode, msg->step, msg->action, env_->spec().name, &why);
+    }
+    switch (v) {
+      case copycat::control::ActionVerdict::kRefused:
+        Reject(why);
+        break;
+      case copycat::control::ActionVerdict::kDuplicate:
         ++status_.duplicate_actions;
-        return;
-      }
-      action_ = arrival.command;
-      have_action_ = true;
-      latency_.Add(std::chrono::duration<double, std::micro>(arrival.at - observed_at_).count());
-      return;
+        break;
+      case copycat::control::ActionVerdict::kTaken:
+        latency_.Add(std::chrono::duration<double, std::micro>(arrival.at - observed_at_).count());
+        break;
     }
-    const copycat_imitation::Action::ConstPtr& msg = arrival.msg;
-    if (!action_source_.empty() && msg->source != action_source_) {
-      // Two publishers on one action topic (an expert_node beside a client): the other one's
-      // actions get a defined answer, a counted refusal, instead of racing the client's.
-      Reject(StrCat("action for episode ", msg->episode, " step ", msg->step, " comes from '", msg->source,
-                    "'; this sim takes ~action_source '", action_source_, "' only"));
-      return;
-    }
-    if (static_cast<int>(msg->action.size()) != nu_) {
-      Reject(StrCat("action for episode ", msg->episode, " step ", msg->step, " has ", msg->action.size(),
-                    " values; ", env_->spec().name, " expects ", nu_));
-      return;
-    }
-    for (size_t i = 0; i < msg->action.size(); ++i) {
-      if (!std::isfinite(msg->action[i])) {
-        Reject(StrCat("action for episode ", msg->episode, " step ", msg->step,
-                      " has a non-finite value at [", i, "]"));
-        return;
-      }
-    }
-    if (msg->episode != episode_ || msg->step != step_) {
-      if (msg->episode == episode_ && msg->step + 1 == step_) {
-        ++status_.duplicate_actions;  // answered a step already taken
-      } else {
-        Reject(StrCat("action answers episode ", msg->episode, " step ", msg->step,
-                      "; the current one is episode ", episode_, " step ", step_));
-      }
-      return;
-    }
-    if (have_action_) {
-      ++status_.duplicate_actions;
-      return;
-    }
-    action_ = msg->action;
-    have_action_ = true;
-    latency_.Add(std::chrono::duration<double, std::micro>(arrival.at - observed_at_).count());
   }
+
 
   bool OnReset(copycat_imitation::Reset::Request& req, copycat_imitation::Reset::Response& res) {
     auto lock = ServiceLock();
@@ -422,7 +404,8 @@ class SimNodeImpl : public SimNode {
   void StartEpisode(uint64_t seed) {
     env_->Reset(seed);
     step_ = 0;
-    have_action_ = false;
+    matcher_->Await(episode_, step_);
+    matcher_->Clear();
     episode_active_ = started_any_ = true;
     PublishObservation();
   }
@@ -432,7 +415,7 @@ class SimNodeImpl : public SimNode {
     if (paused_ && step_budget_ > 0) --step_budget_;
     const sim::StepResult r = env_->Step(a);
     ++status_.steps_total;
-    have_action_ = false;
+    matcher_->Clear();
     held_ = a;
     const ros::Time stamp = SimTime();
     info_pub_.publish(StepInfoMsg(episode_, step_ + 1, r.reward, r.terminated, r.truncated, stamp));
@@ -446,6 +429,7 @@ class SimNodeImpl : public SimNode {
       }
     } else {
       ++step_;
+      matcher_->Await(episode_, step_);
       PublishObservation();
     }
     if (paused_) PublishStatus();  // single steps: report each one
@@ -554,7 +538,7 @@ class SimNodeImpl : public SimNode {
     };
     while (Running()) {
       TakeInbox();
-      if (have_action_ && episode_active_ && MayStep()) {
+      if (matcher_->has_action() && episode_active_ && MayStep()) {
         // ~max_rate_hz: no faster than that, so a recorder that cannot push back (rosbag
         // record's subscriber queue holds 100 messages per topic) keeps up.
         if (max_rate_hz_ > 0) {
@@ -568,7 +552,7 @@ class SimNodeImpl : public SimNode {
           next_step_at_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(1.0 / max_rate_hz_));
         }
-        const std::vector<double> a = action_;
+        const std::vector<double> a = matcher_->action();
         if (!StepWith(a)) break;
         restart_wait();
         LetServicesIn(lock);
@@ -577,13 +561,13 @@ class SimNodeImpl : public SimNode {
       lock.unlock();
       {
         std::unique_lock<std::mutex> inbox(inbox_mutex_);
-        inbox_cv_.wait_for(inbox, std::chrono::milliseconds(have_action_ ? 5 : 50),
+        inbox_cv_.wait_for(inbox, std::chrono::milliseconds(matcher_->has_action() ? 5 : 50),
                            [&] { return !inbox_.empty() || stop_; });
       }
       lock.lock();
       const double waited =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - waited_since).count();
-      if (!paused_ && episode_active_ && !have_action_ && timeout_s_ > 0 && waited > timeout_s_) {
+      if (!paused_ && episode_active_ && !matcher_->has_action() && timeout_s_ > 0 && waited > timeout_s_) {
         ++status_.action_timeouts;
         const auto refused = status_.rejected_actions - rejected_before;
         status_.last_error =
@@ -618,8 +602,8 @@ class SimNodeImpl : public SimNode {
       }
       TakeInbox();
       if (!MayStep()) continue;
-      if (!have_action_) ++status_.missed_ticks;
-      const std::vector<double> a = have_action_ ? action_ : held_;
+      if (!matcher_->has_action()) ++status_.missed_ticks;
+      const std::vector<double> a = matcher_->has_action() ? matcher_->action() : held_;
       if (!StepWith(a)) break;
     }
   }
@@ -640,14 +624,15 @@ class SimNodeImpl : public SimNode {
   TrajectoryLayout layout_;
 
   std::mutex mutex_;
-  bool paused_ = false, have_action_ = false;
+  bool paused_ = false;
   bool auto_episodes_ = true;    // false: episodes start only on ~reset (a client drives the run)
   bool episode_active_ = false;  // an episode is running (its observation is out)
   bool started_any_ = false;
   std::string action_source_;  // non-empty: only actions whose `source` is this are taken
   int step_budget_ = 0;
   uint32_t episode_ = 0, step_ = 0;
-  std::vector<double> action_, held_;
+  std::unique_ptr<copycat::control::ActionMatcher> matcher_;  // the lock-step matching (control/)
+  std::vector<double> held_;
   copycat_imitation::SimStatus status_;
   std::chrono::steady_clock::time_point last_status_{};
   std::string last_rejection_;

@@ -239,11 +239,7 @@ int RunImportBag(const std::vector<std::string>& argv) {
                     "copycat import-bag: --in and one of --robot (a recording of standard topics) or --env (of the "
                     "package's topics) are required");
   if (args.Has("robot")) return ImportStandardRecording(args);
-  sim::EnvOptions env;
-  env.robot = args.Get("env");
-  env.protocol = EnumFromString<sim::Protocol>(args.Get("protocol"), "--protocol");
-  env.clip_actions = true;
-  sim::Env probe(env);  // an unknown robot is named here
+  const sim::EnvOptions env = EnvFromFlags(args, "import-bag");  // an unknown robot is named here
   copycat_ros::BagReadReport report;
   data::DemoSet set = copycat_ros::ReadDemoBag(args.Get("in"), &report, &env);
   COPYCAT_CHECK_ARG(!set.episodes.empty(), "copycat import-bag: '", args.Get("in"),

@@ -251,9 +251,15 @@ class SimNodeImpl : public SimNode {
     }
   }
 
+  // The observed joints first, in the file's order, then every other hinge and slide joint of
+  // the model (as a robot's driver publishes all of them: robot_state_publisher needs them).
   void JointsFromRobotFile() {
     const mjModel* m = env_->model();
-    for (const std::string& j : robot_file_.observe) {
+    std::vector<std::string> names = robot_file_.observe;
+    for (const std::string& j : sim::ObservableJoints(*m)) {
+      if (std::find(names.begin(), names.end(), j) == names.end()) names.push_back(j);
+    }
+    for (const std::string& j : names) {
       const int id = mj_name2id(m, mjOBJ_JOINT, j.c_str());
       joint_names_.push_back(j);
       joint_qpos_.push_back(m->jnt_qposadr[id]);

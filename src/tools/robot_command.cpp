@@ -1,4 +1,4 @@
-// `copycat robot init|check`: robot files (sim/robot_file.h) for any MuJoCo robot.
+// `copycat robot init|check|urdf`: robot files (sim/robot_file.h) for any MuJoCo robot.
 #include <iostream>
 
 #include "cli_args.h"
@@ -6,7 +6,9 @@
 #include "copycat/common/check.h"
 #include "copycat/common/paths.h"
 #include "copycat/common/table.h"
+#include "copycat/sim/mujoco_handle.h"
 #include "copycat/sim/robot_file.h"
+#include "copycat/sim/urdf_export.h"
 
 namespace copycat::cli {
 namespace {
@@ -74,10 +76,25 @@ int RunCheck(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+int RunUrdf(const std::vector<std::string>& argv) {
+  Args args("robot urdf",
+            "Prints the URDF of a robot file's model (its bodies as links, its joints, the geoms as\n"
+            "visuals): the robot_description that robot_state_publisher and RViz take\n"
+            "(robot.launch reads it so).",
+            {{"robot", "the robot file", true, ""}});
+  if (!args.ParseOrPrintHelp(argv)) return 0;
+  COPYCAT_CHECK_ARG(args.Has("robot"), "--robot is required");
+  const sim::RobotFile r = sim::LoadRobotFile(args.Get("robot"));
+  const sim::UniqueMjModel m = sim::LoadMjModel(r.ModelPath());
+  std::cout << sim::ExportUrdf(*m, r.name);
+  return 0;
+}
+
 int RunRobot(const std::vector<std::string>& argv) {
   const std::string usage =
       "usage: copycat robot init --model X.xml [--out robot.yaml]   a starting robot file\n"
-      "       copycat robot check --robot robot.yaml                 check it against its model\n";
+      "       copycat robot check --robot robot.yaml                 check it against its model\n"
+      "       copycat robot urdf --robot robot.yaml                  print its model's URDF\n";
   if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
     std::cout << usage;
     return argv.empty() ? 2 : 0;
@@ -85,7 +102,8 @@ int RunRobot(const std::vector<std::string>& argv) {
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
   if (argv[0] == "init") return RunInit(rest);
   if (argv[0] == "check") return RunCheck(rest);
-  throw InvalidArgument(StrCat("unknown subcommand '", argv[0], "'; expected init or check\n", usage));
+  if (argv[0] == "urdf") return RunUrdf(rest);
+  throw InvalidArgument(StrCat("unknown subcommand '", argv[0], "'; expected init, check or urdf\n", usage));
 }
 
 }  // namespace copycat::cli

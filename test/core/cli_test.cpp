@@ -529,6 +529,10 @@ TEST(Cli, RobotInitWritesAFileThatCheckReadsBack) {
   r = Copycat("robot check --robot " + dir + "/arm.yaml");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("| target_y"), std::string::npos) << r.out;
+  r = Copycat("robot urdf --robot " + dir + "/arm.yaml");  // robot.launch's robot_description
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("<robot name="), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"shoulder\""), std::string::npos) << r.out;
   r = Copycat("robot init --model " + model + " --out " + dir + "/arm.yaml");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("exists; pass --force to overwrite it"), std::string::npos) << r.err;

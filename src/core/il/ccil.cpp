@@ -8,6 +8,7 @@
 #include "copycat/il/methods.h"
 #include "copycat/il/policy.h"
 #include "copycat/il/trainer.h"
+#include "copycat/sim/robot_file.h"
 #include "copycat/sim/rollout.h"
 
 namespace copycat::il {
@@ -110,7 +111,14 @@ namespace {
 class CcilHooks : public MethodHooks {
  public:
   CcilHooks(const CcilOptions& options, uint64_t seed) : options_(options), seed_(seed) {}
-  void Check(const data::DemoSet& demos) override { CheckCcilRobot(demos.env.robot, options_); }
+  void Check(const data::DemoSet& demos) override {
+    CheckCcilRobot(demos.env.robot, options_);
+    // The intervention scores its masks by the environment's return: a robot file needs a task.
+    COPYCAT_CHECK_ARG(demos.env.robot_file.empty() || sim::LoadRobotFile(demos.env.robot_file).has_task(),
+                      "ccil: its intervention scores masks by the environment's return, and robot file '",
+                      demos.env.robot_file,
+                      "' has no task (reward); add robot.task, or train a method that needs no reward");
+  }
   void Finish(const data::DemoSet& demos, Policy& policy, TrainResult* result) override {
     result->ccil = InterveneOnTrainedPolicy(result->kept, demos.env, options_, seed_);
     result->env_episodes = result->ccil.episodes;

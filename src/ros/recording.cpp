@@ -199,6 +199,12 @@ RecordingImport ImportRecording(const std::string& bag_path, const std::string& 
   p["source"]["ignored_state_messages"] = out.ignored_state_messages;
   p["source"]["command_messages"] = out.command_messages;
   p["source"]["marker_messages"] = out.marker_messages;
+  // The streams' mean rates over the recording (messages per second of receive time).
+  const auto rate = [](const data::StampedStream& x) {
+    return x.size() >= 2 ? static_cast<double>(x.size() - 1) / (x.receive(x.size() - 1) - x.receive(0)) : 0.0;
+  };
+  p["source"]["state_rate_hz"] = rate(state);
+  p["source"]["command_rate_hz"] = rate(command);
   p["options"]["command_delay_s"] = options.command_delay_s;
   p["robot_file"]["path"] = env.robot_file;
   p["robot_file"]["text"] = sim::RobotFileYaml(robot);

@@ -2,6 +2,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -342,6 +343,14 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   const std::string path = args.Get("policy");
   const int episodes = static_cast<int>(args.GetInt("episodes"));
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));
+  {
+    // A robot file's policy has no gym robot to be rolled out in: say what evaluates it.
+    const std::string robot = eval::CheckpointRobot(path);
+    const auto& six = sim::RobotNames();
+    COPYCAT_CHECK_ARG(std::find(six.begin(), six.end(), robot) != six.end(), "'", path, "' is for robot '", robot,
+                      "', not one of the six gym robots: a robot file's policy is evaluated in closed loop "
+                      "against demonstrations, with --robot ROBOT_FILE --demos DEMOS.bag");
+  }
   const std::vector<std::string> paths =
       args.Has("average") ? eval::KeptCheckpoints(path) : std::vector<std::string>{path};
   Progress progress("evaluate " + path, static_cast<double>(episodes) * paths.size(), "episodes");

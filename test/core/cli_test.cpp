@@ -573,7 +573,13 @@ TEST(Cli, TrainExpertRecordTrainEvaluateOnARobotFile) {
   for (const char* key : {"\"policy_rmse\": ", "\"zero_rmse\": ", "\"replay_rmse\": 0,", "\"policy_return\": "}) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;  // a recording of the sim replays exactly
   }
-  // What cannot work says why: no task, no expert, an expert of another robot.
+  // What cannot work says why: returns of a robot file's policy without its file, no task, no
+  // expert, an expert of another robot.
+  r = Copycat("evaluate --policy " + dir + "/bc.ckpt");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not one of the six gym robots: a robot file's policy is evaluated in closed loop"),
+            std::string::npos)
+      << r.err;
   r = Copycat("train-expert --robot " + data + "three_link_arm.yaml");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("has no task: TRPO needs a reward"), std::string::npos) << r.err;

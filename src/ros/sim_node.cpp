@@ -12,6 +12,7 @@
 // inside our own observation publish); the stepping thread checks them under the node's
 // lock. The time from publishing observation k to the arrival of its action is the loop's
 // reaction time, reported on ~status as percentiles.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -139,6 +140,7 @@ class SimNodeImpl : public SimNode {
     action_source_ = p.Get<std::string>("action_source", "");
     max_episodes_ = p.Get("max_episodes", 0);
     status_period_s_ = p.Get("status_period_s", 0.1);
+    p.Get("diagnostic_period", 1.0);  // read by diagnostic_updater itself
     wait_for_subscribers_ = p.Get("wait_for_subscribers", 1);
     p.CheckNoUnknown();
 
@@ -160,6 +162,10 @@ class SimNodeImpl : public SimNode {
     joints_pub_ = nh.advertise<sensor_msgs::JointState>(topics::kJointStates, 10);
     episode_start_pub_ = nh.advertise<std_msgs::Header>(topics::kEpisodeStart, 10);
     status_pub_ = pnh_.advertise<copycat_imitation::SimStatus>("status", 10, /*latch=*/true);
+    // The same health on /diagnostics (diagnostic_updater), at most every ~diagnostic_period.
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh_in, pnh_);
+    updater_->setHardwareID(env_->spec().name);
+    updater_->add("sim", this, &SimNodeImpl::Diagnose);
     if (publish_clock_) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     // Actions are latched where they arrive (see the top of this file).
     ros::NodeHandle action_nh = nh;
@@ -532,6 +538,30 @@ class SimNodeImpl : public SimNode {
     status_.reaction_max_us = latency_.max_us();
     status_pub_.publish(status_);
     last_status_ = std::chrono::steady_clock::now();
+    updater_->update();  // rate-limited by diagnostic_updater; Diagnose runs here, under mutex_
+  }
+
+  void Diagnose(diagnostic_updater::DiagnosticStatusWrapper& s) {
+    const bool refusing = status_.rejected_actions > reported_rejected_ || status_.action_timeouts > reported_timeouts_;
+    reported_rejected_ = status_.rejected_actions;
+    reported_timeouts_ = status_.action_timeouts;
+    if (refusing) {
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "refusing actions or waiting for them: " + status_.last_error);
+    } else {
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, paused_ ? "paused" : "stepping");
+    }
+    s.add("mode", status_.mode);
+    s.add("episode", status_.episode);
+    s.add("step", status_.step);
+    s.add("steps_total", status_.steps_total);
+    s.add("missed_ticks", status_.missed_ticks);
+    s.add("overruns", status_.overruns);
+    s.add("duplicate_actions", status_.duplicate_actions);
+    s.add("rejected_actions", status_.rejected_actions);
+    s.add("action_timeouts", status_.action_timeouts);
+    s.add("reaction_p50_us", status_.reaction_p50_us);
+    s.add("reaction_p99_us", status_.reaction_p99_us);
+    s.add("last_error", status_.last_error);
   }
 
   void RunLockstep() {
@@ -638,6 +668,8 @@ class SimNodeImpl : public SimNode {
   int step_budget_ = 0;
   uint32_t episode_ = 0, step_ = 0;
   std::unique_ptr<copycat::control::ActionMatcher> matcher_;  // the lock-step matching (control/)
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  uint64_t reported_rejected_ = 0, reported_timeouts_ = 0;
   std::vector<double> held_;
   copycat_imitation::SimStatus status_;
   std::chrono::steady_clock::time_point last_status_{};

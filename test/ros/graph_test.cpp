@@ -821,6 +821,12 @@ TEST(StandardPolicy, DrivesAGymRobotOnTheSimsJointStates) {
         std::lock_guard<std::mutex> l(m);
         status = *st;
       });
+  std::set<std::string> diagnosed;  // both nodes report on /diagnostics
+  ros::Subscriber diag_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& a) {
+        std::lock_guard<std::mutex> l(m);
+        for (const auto& st : a->status) diagnosed.insert(st.name.substr(st.name.rfind('/') + 1));
+      });
   char self[4096] = {0};
   ASSERT_GT(readlink("/proc/self/exe", self, sizeof(self) - 1), 0);
   const std::string bin = std::string(self).substr(0, std::string(self).rfind('/'));
@@ -858,6 +864,18 @@ TEST(StandardPolicy, DrivesAGymRobotOnTheSimsJointStates) {
     }
     EXPECT_GT(status.steps_total, 100u);
     EXPECT_EQ(status.rejected_actions, 0u) << status.last_error;
+  }
+  for (int i = 0; i < 60; ++i) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (diagnosed.count("gym_sim: sim") && diagnosed.count("gym_policy: policy")) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  {
+    std::lock_guard<std::mutex> l(m);
+    EXPECT_TRUE(diagnosed.count("gym_sim: sim")) << "no /diagnostics from sim_node";
+    EXPECT_TRUE(diagnosed.count("gym_policy: policy")) << "no /diagnostics from policy_node";
   }
   for (pid_t pid : {pol, sim}) {
     kill(pid, SIGINT);

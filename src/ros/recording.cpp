@@ -76,6 +76,17 @@ std::string Resolve(const std::string& bag_path, const std::map<std::string, std
                                "; expected ", want));
 }
 
+// The message as M, or InvalidArgument naming the topic and what it holds: a connection of
+// another type or another definition (md5) on the topic yields no message at all.
+template <typename M>
+boost::shared_ptr<M> Read(const rosbag::MessageInstance& m, const std::string& bag_path) {
+  boost::shared_ptr<M> msg = m.instantiate<M>();
+  if (msg) return msg;
+  throw InvalidArgument(StrCat("bag '", bag_path, "': a message on '", m.getTopic(), "' holds ", m.getDataType(),
+                               " with definition md5 ", m.getMD5Sum(), "; expected ", TypeOf<M>(), " (md5 ",
+                               ros::message_traits::MD5Sum<M>::value(), ")"));
+}
+
 }  // namespace
 
 RecordingImport ImportRecording(const std::string& bag_path, const std::string& robot_file,
@@ -124,7 +135,7 @@ RecordingImport ImportRecording(const std::string& bag_path, const std::string& 
       MessageBounds bounds(bag_path, m);
       if (topic == options.state_topic) {
         CheckJointStateBounds(bounds);
-        const auto js = m.instantiate<sensor_msgs::JointState>();
+        const auto js = Read<sensor_msgs::JointState>(m, bag_path);
         ++out.state_messages;
         const double stamp = js->header.stamp.isZero() ? receive : js->header.stamp.toSec();
         switch (DecodeJointState(*js, decoder, values.data(), &why)) {
@@ -144,10 +155,10 @@ RecordingImport ImportRecording(const std::string& bag_path, const std::string& 
         double stamp = receive - options.command_delay_s;
         if (out.command_type == TypeOf<std_msgs::Float64MultiArray>()) {
           CheckFloat64ArrayBounds(bounds);
-          ok = CommandFromArray(*m.instantiate<std_msgs::Float64MultiArray>(), nu, &u, &why);
+          ok = CommandFromArray(*Read<std_msgs::Float64MultiArray>(m, bag_path), nu, &u, &why);
         } else {
           CheckJointTrajectoryBounds(bounds);
-          const auto traj = m.instantiate<trajectory_msgs::JointTrajectory>();
+          const auto traj = Read<trajectory_msgs::JointTrajectory>(m, bag_path);
           if (!traj->header.stamp.isZero()) stamp = traj->header.stamp.toSec();
           ok = CommandFromTrajectory(*traj, layout, &u, &why);
         }
@@ -162,7 +173,7 @@ RecordingImport ImportRecording(const std::string& bag_path, const std::string& 
         if (marker_type == TypeOf<std_msgs::Header>()) {
           bounds.Header();
           bounds.End();
-          const auto h = m.instantiate<std_msgs::Header>();
+          const auto h = Read<std_msgs::Header>(m, bag_path);
           if (!h->stamp.isZero()) at = h->stamp.toSec();
         }
         markers.push_back(at);

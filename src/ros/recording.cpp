@@ -56,13 +56,13 @@ std::string WithoutSlash(const std::string& t) { return !t.empty() && t[0] == '/
 // matches either way. `topic` becomes the bag's own spelling.
 std::string Resolve(const std::string& bag_path, const std::map<std::string, std::string>& topics,
                     std::string* topic, const char* role, const std::vector<std::string>& types) {
+  std::string want;
+  for (const auto& t : types) want += (want.empty() ? "" : " or ") + t;
   auto it = topics.begin();
   for (; it != topics.end(); ++it) {
     if (WithoutSlash(it->first) == WithoutSlash(*topic)) break;
   }
   if (it == topics.end()) {
-    std::string want;
-    for (const auto& t : types) want += (want.empty() ? "" : " or ") + t;
     throw InvalidArgument(StrCat("bag '", bag_path, "': no ", role, " topic '", *topic, "' (", want,
                                  "); the bag has: ", TopicList(topics)));
   }
@@ -70,8 +70,6 @@ std::string Resolve(const std::string& bag_path, const std::map<std::string, std
   for (const auto& t : types) {
     if (it->second == t) return t;
   }
-  std::string want;
-  for (const auto& t : types) want += (want.empty() ? "" : " or ") + t;
   throw InvalidArgument(StrCat("bag '", bag_path, "': ", role, " topic '", *topic, "' holds ", it->second,
                                "; expected ", want));
 }

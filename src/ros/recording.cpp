@@ -26,6 +26,7 @@
 namespace copycat_ros {
 
 using copycat::InvalidArgument;
+using copycat::Join;
 using copycat::StrCat;
 
 namespace {
@@ -44,9 +45,9 @@ std::map<std::string, std::string> Topics(rosbag::Bag& bag) {
 }
 
 std::string TopicList(const std::map<std::string, std::string>& topics) {
-  std::string s;
-  for (const auto& [t, type] : topics) s += (s.empty() ? "" : ", ") + t + " (" + type + ")";
-  return s.empty() ? std::string("none") : s;
+  std::vector<std::string> items;
+  for (const auto& [t, type] : topics) items.push_back(t + " (" + type + ")");
+  return items.empty() ? std::string("none") : Join(items);
 }
 
 std::string WithoutSlash(const std::string& t) { return !t.empty() && t[0] == '/' ? t.substr(1) : t; }
@@ -56,8 +57,7 @@ std::string WithoutSlash(const std::string& t) { return !t.empty() && t[0] == '/
 // matches either way. `topic` becomes the bag's own spelling.
 std::string Resolve(const std::string& bag_path, const std::map<std::string, std::string>& topics,
                     std::string* topic, const char* role, const std::vector<std::string>& types) {
-  std::string want;
-  for (const auto& t : types) want += (want.empty() ? "" : " or ") + t;
+  const std::string want = Join(types, " or ");
   auto it = topics.begin();
   for (; it != topics.end(); ++it) {
     if (WithoutSlash(it->first) == WithoutSlash(*topic)) break;
@@ -80,9 +80,9 @@ template <typename M>
 boost::shared_ptr<M> Read(const rosbag::MessageInstance& m, const std::string& bag_path) {
   boost::shared_ptr<M> msg = m.instantiate<M>();
   if (msg) return msg;
-  throw InvalidArgument(StrCat("bag '", bag_path, "': a message on '", m.getTopic(), "' holds ", m.getDataType(),
-                               " with definition md5 ", m.getMD5Sum(), "; expected ", TypeOf<M>(), " (md5 ",
-                               ros::message_traits::MD5Sum<M>::value(), ")"));
+  throw InvalidArgument(StrCat("bag '", bag_path, "': a message on '", m.getTopic(), "' holds ",
+                               m.getDataType(), " with definition md5 ", m.getMD5Sum(), "; expected ",
+                               TypeOf<M>(), " (md5 ", ros::message_traits::MD5Sum<M>::value(), ")"));
 }
 
 }  // namespace
@@ -228,14 +228,8 @@ RecordingImport ImportRecording(const std::string& bag_path, const std::string& 
     if (out.state_messages == 0 || out.command_messages == 0) {
       why = StrCat(out.state_messages, " state and ", out.command_messages, " command messages");
     } else if (state.size() == 0) {
-      why = StrCat(
-          "every one of the ", out.state_messages, " JointState messages names none of the observed joints (",
-          [&] {
-            std::string j;
-            for (const auto& n : robot.observe) j += (j.empty() ? "" : ", ") + n;
-            return j;
-          }(),
-          ")");
+      why = StrCat("every one of the ", out.state_messages,
+                   " JointState messages names none of the observed joints (", Join(robot.observe), ")");
     } else {
       why = StrCat(r.drops.size(), " samples dropped",
                    r.drops.empty() ? ""

@@ -29,11 +29,7 @@ namespace copycat::cli {
 namespace {
 
 // The offline methods, comma-separated, for --help (il::MethodNames is the one list).
-std::string MethodList() {
-  std::string list;
-  for (const auto& m : il::MethodNames()) list += (list.empty() ? "" : ", ") + m;
-  return list;
-}
+std::string MethodList() { return Join(il::MethodNames()); }
 
 }  // namespace
 

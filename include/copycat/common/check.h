@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace copycat {
 
@@ -34,6 +35,13 @@ std::string StrCat(const Args&... args) {
   std::ostringstream os;
   internal::AppendAll(os, args...);
   return os.str();
+}
+
+// The items with `sep` between them: the lists of names that messages give ("a, b, c").
+inline std::string Join(const std::vector<std::string>& items, const std::string& sep = ", ") {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
 }
 
 }  // namespace copycat

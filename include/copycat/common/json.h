@@ -18,6 +18,7 @@ class JsonObject {
   JsonObject& Add(const char* key, double v);
   JsonObject& Add(const char* key, bool v);
   JsonObject& Add(const char* key, const std::vector<double>& v);
+  JsonObject& Add(const char* key, const JsonObject& nested);  // an object inside this one
   // As a field visitor (T::Fields(record, writer)).
   template <typename T>
   void operator()(const char* key, const T& v) {

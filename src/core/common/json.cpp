@@ -29,6 +29,12 @@ JsonObject& JsonObject::Add(const char* key, const std::string& v) {
   return *this;
 }
 
+JsonObject& JsonObject::Add(const char* key, const JsonObject& nested) {
+  Key(key);
+  out_ += nested.Finish();
+  return *this;
+}
+
 JsonObject& JsonObject::Add(const char* key, int64_t v) {
   Key(key);
   out_ += std::to_string(v);

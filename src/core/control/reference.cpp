@@ -49,10 +49,8 @@ ReferenceTracker::ReferenceTracker(const sim::RobotFile& robot, std::vector<std:
   for (size_t r = 0; r < reference_.joints.size(); ++r) {
     const JointReference& j = reference_.joints[r];
     const auto at = std::find(joints_.begin(), joints_.end(), j.joint);
-    std::string driven;
-    for (const auto& k : joints_) driven += (driven.empty() ? "" : ", ") + k;
     COPYCAT_CHECK_ARG(at != joints_.end(), "reference: joint '", j.joint,
-                      "' is driven by none of the robot file's commands; they drive: ", driven);
+                      "' is driven by none of the robot file's commands; they drive: ", Join(joints_));
     const size_t i = static_cast<size_t>(at - joints_.begin());
     ref_[i] = static_cast<int>(r);
     if (j.kp >= 0) kp_[i] = j.kp;

@@ -256,27 +256,29 @@ std::string AlignReport::Yaml(const AlignOptions& o) const {
     x["largest_gap_topic"] = e.largest_gap_topic;
     n["episodes"].push_back(x);
   }
-  // Every drop up to a bound, then their count: a recording with a broken joint for an hour
-  // must not make the metadata as large as the data.
-  constexpr size_t kListed = 1000;
-  n["drops"] = YAML::Node(YAML::NodeType::Sequence);
-  for (size_t i = 0; i < drops.size() && i < kListed; ++i) {
+  // Every drop and gap up to a bound, then how many more: a recording with a broken joint for an
+  // hour must not make the metadata as large as the data.
+  const auto bounded = [&](const char* key, const char* more, size_t count, const auto& item) {
+    constexpr size_t kListed = 1000;
+    n[key] = YAML::Node(YAML::NodeType::Sequence);
+    for (size_t i = 0; i < count && i < kListed; ++i) n[key].push_back(item(i));
+    if (count > kListed) n[more] = static_cast<int64_t>(count - kListed);
+  };
+  bounded("drops", "drops_not_listed", drops.size(), [&](size_t i) {
     YAML::Node x;
     x["topic"] = drops[i].topic;
     x["time_s"] = drops[i].time_s;
     x["why"] = drops[i].why;
-    n["drops"].push_back(x);
-  }
+    return x;
+  });
   n["dropped_samples"] = static_cast<int64_t>(drops.size());
-  n["gap_list"] = YAML::Node(YAML::NodeType::Sequence);
-  for (size_t i = 0; i < gap_records.size() && i < kListed; ++i) {
+  bounded("gap_list", "gaps_not_listed", gap_records.size(), [&](size_t i) {
     YAML::Node x;
     x["topic"] = gap_records[i].topic;
     x["from_s"] = gap_records[i].from_s;
     x["to_s"] = gap_records[i].to_s;
-    n["gap_list"].push_back(x);
-  }
-  if (drops.size() > kListed) n["drops_not_listed"] = static_cast<int64_t>(drops.size() - kListed);
+    return x;
+  });
   n["short_episodes"] = short_episodes;
   n["short_ticks"] = short_ticks;
   n["reordered"] = reordered;

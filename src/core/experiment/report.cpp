@@ -215,12 +215,6 @@ struct CsvRow {
   }
 };
 
-std::string Join(const std::vector<std::string>& v) {
-  std::string out;
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + v[i];
-  return out;
-}
-
 double Mean(const std::vector<double>& v) {
   double sum = 0;
   for (double x : v) sum += x;
@@ -401,8 +395,8 @@ std::string ResultsCsv(const ExperimentSummary& s) {
     row("expert_return", expert_return);
     row("expert_action_predictability_mse", expert_pred);
     row("expert_action_predictability_equal_mse", expert_equal);
-    if (i == 0) out += Join(row.keys) + "\n";
-    out += Join(row.values) + "\n";
+    if (i == 0) out += Join(row.keys, ",") + "\n";
+    out += Join(row.values, ",") + "\n";
   }
   return out;
 }

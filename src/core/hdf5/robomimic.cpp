@@ -10,9 +10,9 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "copycat/common/check.h"
+#include "copycat/common/json.h"
 #include "copycat/common/options.h"
 #include "copycat/common/yaml_text.h"
 #include "copycat/data/recording.h"
@@ -42,21 +42,6 @@ class Handle {
 // HDF5 prints its own error stack to stderr by default; every failure here is reported once,
 // as an exception naming the file and the item.
 void Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 class Writer {
  public:
@@ -165,14 +150,14 @@ void WriteRobomimic(const data::DemoSet& set, const std::string& path) {
   Writer w(path);
   const hid_t root = w.Group(w.file(), "data");
   w.IntAttr(root, "total", set.transitions());
-  std::ostringstream env_args;
-  env_args.precision(17);
-  env_args << "{\"env_name\": " << JsonString(probe.spec().name) << ", \"type\": 2, \"env_kwargs\": {"
-           << "\"protocol\": " << JsonString(EnumToString(set.env.protocol))
-           << ", \"control_period_s\": " << probe.timing().dt_s
-           << ", \"robot_file\": " << JsonString(set.env.robot_file)
-           << ", \"copycat_env\": " << JsonString(EmitYaml(SaveOptions(set.env))) << "}}";
-  w.StringAttr(root, "env_args", env_args.str());
+  JsonObject kwargs;
+  kwargs.Add("protocol", EnumToString(set.env.protocol))
+      .Add("control_period_s", probe.timing().dt_s)
+      .Add("robot_file", set.env.robot_file)
+      .Add("copycat_env", EmitYaml(SaveOptions(set.env)));
+  JsonObject env_args;
+  env_args.Add("env_name", probe.spec().name).Add("type", 2).Add("env_kwargs", kwargs);
+  w.StringAttr(root, "env_args", env_args.Finish());
   w.StringAttr(root, "copycat_metadata", data::Metadata(set));
   for (size_t e = 0; e < set.episodes.size(); ++e) {
     const data::Episode& ep = set.episodes[e];
@@ -341,9 +326,8 @@ data::DemoSet ReadRobomimic(const std::string& path, const sim::EnvOptions& env,
     for (const std::string& k : obs_keys) {
       const std::string what = at + "/obs/" + k;
       if (!r.Exists(obs.get(), k)) {
-        std::string have;
-        for (const auto& x : r.Names(obs.get(), at + "/obs")) have += (have.empty() ? "" : ", ") + x;
-        throw InvalidArgument(StrCat("hdf5 '", path, "': ", what, " is missing; ", at, "/obs has: ", have));
+        throw InvalidArgument(StrCat("hdf5 '", path, "': ", what, " is missing; ", at,
+                                     "/obs has: ", Join(r.Names(obs.get(), at + "/obs"))));
       }
       hsize_t rows = 0, d = 0;
       const std::vector<double> v = r.Floats(obs.get(), k, what, 2, &rows, &d);
@@ -414,11 +398,9 @@ data::DemoSet ReadRobomimic(const std::string& path, const sim::EnvOptions& env,
   const int64_t total = r.IntAttr(root.get(), "total", set.transitions());
   COPYCAT_CHECK_ARG(total == set.transitions(), "hdf5 '", path, "': data says total ", total,
                     " but its demos hold ", set.transitions(), " samples");
-  std::string keys;
-  for (const auto& k : obs_keys) keys += (keys.empty() ? "" : ", ") + k;
   YAML::Node p;
   p["source"]["robomimic"] = path;
-  p["source"]["obs_keys"] = keys;
+  p["source"]["obs_keys"] = Join(obs_keys);
   p["source"]["demos"] = static_cast<int64_t>(demos.size());
   set.provenance = EmitYaml(p);
   return set;

@@ -78,9 +78,7 @@ std::vector<std::string> MethodNames() {
 
 const MethodInfo& FindMethod(const std::string& name) {
   if (const MethodInfo* m = Lookup(name)) return *m;
-  std::string names;
-  for (const auto& n : MethodNames()) names += (names.empty() ? "" : ", ") + n;
-  throw InvalidArgument(StrCat("unknown method '", name, "'; expected one of: ", names));
+  throw InvalidArgument(StrCat("unknown method '", name, "'; expected one of: ", Join(MethodNames())));
 }
 
 bool IsBaseline(const std::string& method) {

@@ -173,11 +173,6 @@ void SetRobotFileNames(const sim::RobotFile& robot, PolicyInfo* info) {
 std::string RobotFileMismatch(const PolicyInfo& p, const sim::RobotFile& robot) {
   PolicyInfo want;
   SetRobotFileNames(robot, &want);
-  const auto list = [](const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-    return s;
-  };
   if (p.robot != robot.name) return StrCat("it was trained for robot '", p.robot, "', not '", robot.name, "'");
   if (p.obs_dim != static_cast<int>(want.joints.size()) || p.act_dim != static_cast<int>(want.commands.size())) {
     return StrCat("it sees ", p.obs_dim, " values and sends ", p.act_dim, " commands; the robot file observes ",
@@ -187,14 +182,14 @@ std::string RobotFileMismatch(const PolicyInfo& p, const sim::RobotFile& robot) 
   for (size_t i = 0; i < p.joints.size() && i < want.joints.size(); ++i) {
     if (p.joints[i] != want.joints[i]) {
       return StrCat("its observed joint ", i, " is '", p.joints[i], "', the robot file's is '", want.joints[i],
-                    "' (it observes ", list(p.joints), "; the robot file: ", list(want.joints), ")");
+                    "' (it observes ", Join(p.joints), "; the robot file: ", Join(want.joints), ")");
     }
   }
   for (size_t i = 0; i < p.commands.size() && i < want.commands.size(); ++i) {
     if (p.commands[i] != want.commands[i]) {
       return StrCat("its command ", i, " is actuator '", p.commands[i], "', the robot file's is '",
-                    want.commands[i], "' (it commands ", list(p.commands), "; the robot file: ",
-                    list(want.commands), ")");
+                    want.commands[i], "' (it commands ", Join(p.commands), "; the robot file: ",
+                    Join(want.commands), ")");
     }
   }
   return "";

@@ -102,16 +102,23 @@ TEST(Align, AGapLongerThanTheLimitStartsANewEpisode) {
   EXPECT_NEAR(r.episodes[0].largest_gap_s, 0.03, 1e-9);
 }
 
-TEST(Align, ABadSampleCutsTheEpisodeAndIsReportedByTopicTimeAndReason) {
-  StampedStream state("js", 1);
-  for (double t : Grid(0, 0.2, 0.002)) {
+// Ramp() with the sample at `bad_at` unusable, for `why`.
+StampedStream RampWithBad(const std::string& topic, const std::vector<double>& stamps, double bad_at,
+                          const std::string& why) {
+  StampedStream s(topic, 1);
+  for (double t : stamps) {
     const double v = 100 * t;
-    if (std::abs(t - 0.1) < 1e-9) {
-      state.AddBad(t, t, "joint 'elbow' position is nan");
+    if (std::abs(t - bad_at) < 1e-9) {
+      s.AddBad(t, t, why);
     } else {
-      state.Add(t, t, &v);
+      s.Add(t, t, &v);
     }
   }
+  return s;
+}
+
+TEST(Align, ABadSampleCutsTheEpisodeAndIsReportedByTopicTimeAndReason) {
+  const StampedStream state = RampWithBad("js", Grid(0, 0.2, 0.002), 0.1, "joint 'elbow' position is nan");
   AlignReport r;
   const auto eps = Align(state, Ramp("cmd", Grid(0.0001, 0.1901, 0.01)), {}, Options(), &r);
   ASSERT_EQ(eps.size(), 2u);
@@ -124,15 +131,8 @@ TEST(Align, ABadSampleCutsTheEpisodeAndIsReportedByTopicTimeAndReason) {
   EXPECT_EQ(r.episodes[1].ticks, 9);                  // .1045 .. .1845 (the command ends at .1901)
   for (const auto& e : eps) EXPECT_TRUE(e.state.allFinite());
   // A bad command sample cuts the same way.
-  StampedStream command("cmd", 1);
-  for (double t : Grid(0.0001, 0.1901, 0.01)) {
-    const double v = 100 * t;
-    if (std::abs(t - 0.1001) < 1e-9) {
-      command.AddBad(t, t, "command has 2 values; expected 1");
-    } else {
-      command.Add(t, t, &v);
-    }
-  }
+  const StampedStream command =
+      RampWithBad("cmd", Grid(0.0001, 0.1901, 0.01), 0.1001, "command has 2 values; expected 1");
   EXPECT_EQ(Align(Ramp("js", Grid(0, 0.2, 0.002)), command, {}, Options(), &r).size(), 2u);
   EXPECT_EQ(r.drops.at(0).topic, "cmd");
 }

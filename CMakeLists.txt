@@ -129,6 +129,7 @@ add_library(copycat_core
   src/core/nn/layers.cpp
   src/core/nn/loss.cpp
   src/core/nn/mlp.cpp
+  src/core/nn/profile.cpp
   src/core/nn/random.cpp
   src/core/rl/gaussian_policy.cpp
   src/core/rl/import_expert.cpp
@@ -264,7 +265,7 @@ if(CATKIN_ENABLE_TESTING)
   # Gradient checks against a float64 build of the nn sources (nothing else linked in).
   add_library(copycat_nn_f64 STATIC EXCLUDE_FROM_ALL
     src/core/common/paths.cpp src/core/il/fca.cpp src/core/nn/adam.cpp src/core/nn/bottleneck.cpp src/core/nn/checkpoint.cpp
-    src/core/nn/gemm.cpp src/core/nn/hscic.cpp src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/random.cpp)
+    src/core/nn/gemm.cpp src/core/nn/hscic.cpp src/core/nn/layers.cpp src/core/nn/loss.cpp src/core/nn/mlp.cpp src/core/nn/profile.cpp src/core/nn/random.cpp)
   target_include_directories(copycat_nn_f64 PUBLIC include)
   target_link_libraries(copycat_nn_f64 PUBLIC Eigen3::Eigen yaml-cpp ZLIB::ZLIB mvec)
   target_compile_definitions(copycat_nn_f64 PUBLIC COPYCAT_NN_DOUBLE)

@@ -14,6 +14,7 @@
 #include "copycat/il/fca.h"
 #include "copycat/nn/gemm.h"
 #include "copycat/nn/hscic.h"
+#include "copycat/nn/profile.h"
 
 namespace copycat::bench {
 namespace {
@@ -69,6 +70,7 @@ struct Data {
     bp.resize(kAct, kBatch);
   }
   void Sample() {
+    const nn::profile::Scope scope("batch gather");
     for (int j = 0; j < kBatch; ++j) {
       const auto i = static_cast<Eigen::Index>(rng.Below(kData));
       bx.col(j) = x.col(i);
@@ -128,42 +130,72 @@ double GemmRate() {
   return best;
 }
 
-// The core's arithmetic peak: independent FMA chains held in registers (no memory).
-double FmaPeak() {
-#if defined(__AVX512F__)
-  using V = __m512;
-  constexpr int kLanes = 16;
-  auto fma = [](V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); };
-  const V one = _mm512_set1_ps(1.0f), b = _mm512_set1_ps(0.9999999f), c = _mm512_set1_ps(1e-8f);
-#elif defined(__FMA__)
-  using V = __m256;
-  constexpr int kLanes = 8;
-  auto fma = [](V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); };
-  const V one = _mm256_set1_ps(1.0f), b = _mm256_set1_ps(0.9999999f), c = _mm256_set1_ps(1e-8f);
-#else
-  return 0;
-#endif
-#if defined(__AVX512F__) || defined(__FMA__)
-  V a0 = one, a1 = one, a2 = one, a3 = one, a4 = one, a5 = one, a6 = one, a7 = one, a8 = one, a9 = one,
-    a10 = one, a11 = one;
-  constexpr long kIters = 50000000;
+// The core's arithmetic peak: 16 independent multiply-add chains held in registers (no
+// memory), enough to fill both pipes (bf16's vdpbf16ps needs more than 12). Each chain starts
+// from its own value and all of them pass through an empty asm statement every step, so the compiler can
+// neither merge equal chains nor drop lanes nobody reads. (Until 2026-12-22 the chains started equal and only
+// six were pinned: GCC merged the other six into one, ran 7 of the 12 counted FMAs and reported 1.36x the
+// real peak; docs/performance.md.) `step(acc, b, c)` is one instruction doing `flops_per_instruction`.
+template <class V, class Step>
+double ChainPeak(V (*make)(float), Step step, double flops_per_instruction, float b_value = 0.9999999f) {
+  // (Named variables, not an array: an array pinned by asm lives in memory.)
+  V a0 = make(1.00f), a1 = make(1.01f), a2 = make(1.02f), a3 = make(1.03f), a4 = make(1.04f),
+    a5 = make(1.05f), a6 = make(1.06f), a7 = make(1.07f), a8 = make(1.08f), a9 = make(1.09f),
+    a10 = make(1.10f), a11 = make(1.11f), a12 = make(1.12f), a13 = make(1.13f), a14 = make(1.14f),
+    a15 = make(1.15f);
+  const V b = make(b_value), c = make(1e-8f);
+  constexpr long kIters = 20000000;
   const double t0 = NowSeconds();
   for (long k = 0; k < kIters; ++k) {
-    a0 = fma(a0, b, c), a1 = fma(a1, b, c), a2 = fma(a2, b, c), a3 = fma(a3, b, c);
-    a4 = fma(a4, b, c), a5 = fma(a5, b, c), a6 = fma(a6, b, c), a7 = fma(a7, b, c);
-    a8 = fma(a8, b, c), a9 = fma(a9, b, c), a10 = fma(a10, b, c), a11 = fma(a11, b, c);
-    __asm__ volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5));
+    a0 = step(a0, b, c), a1 = step(a1, b, c), a2 = step(a2, b, c), a3 = step(a3, b, c);
+    a4 = step(a4, b, c), a5 = step(a5, b, c), a6 = step(a6, b, c), a7 = step(a7, b, c);
+    a8 = step(a8, b, c), a9 = step(a9, b, c), a10 = step(a10, b, c), a11 = step(a11, b, c);
+    a12 = step(a12, b, c), a13 = step(a13, b, c), a14 = step(a14, b, c), a15 = step(a15, b, c);
+    __asm__ volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5), "+v"(a6), "+v"(a7));
+    __asm__ volatile(""
+                     : "+v"(a8), "+v"(a9), "+v"(a10), "+v"(a11), "+v"(a12), "+v"(a13), "+v"(a14), "+v"(a15));
   }
   const double s = NowSeconds() - t0;
   volatile float sink = 0;
-  float lanes[kLanes];
-  std::memcpy(lanes, &a0, sizeof(lanes));
-  sink = sink + lanes[0];
-  for (V v : {a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11}) {
-    std::memcpy(lanes, &v, sizeof(lanes));
-    sink = sink + lanes[0];
+  for (const V& v : {a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15}) {
+    float lane;
+    std::memcpy(&lane, &v, sizeof(lane));
+    sink = sink + lane;
   }
-  return 12.0 * 2 * kLanes * kIters / s / 1e9;
+  return 16 * flops_per_instruction * kIters / s / 1e9;
+}
+
+// The AVX2 kernel's peak: ymm FMAs.
+double Avx2FmaPeak() {
+#if defined(__FMA__)
+  return ChainPeak<__m256>([](float x) { return _mm256_set1_ps(x); },
+                           [](__m256 a, __m256 b, __m256 c) { return _mm256_fmadd_ps(a, b, c); }, 2.0 * 8);
+#else
+  return 0;
+#endif
+}
+
+// fp32 FMA peak of the widest vectors the own kernel uses (zmm with AVX-512, else ymm).
+double FmaPeak() {
+#if defined(__AVX512F__)
+  return ChainPeak<__m512>([](float x) { return _mm512_set1_ps(x); },
+                           [](__m512 a, __m512 b, __m512 c) { return _mm512_fmadd_ps(a, b, c); }, 2.0 * 16);
+#elif defined(__FMA__)
+  return Avx2FmaPeak();
+#else
+  return 0;
+#endif
+}
+
+// bf16 peak: vdpbf16ps, 16 lanes of two bf16 products each added into fp32 (4 FLOPs a lane).
+double Bf16Peak() {
+#if defined(__AVX512BF16__)
+  return ChainPeak<__m512>(
+      [](float x) { return _mm512_set1_ps(x); },
+      [](__m512 a, __m512 b, __m512 c) { return _mm512_dpbf16_ps(a, (__m512bh)b, (__m512bh)c); }, 4.0 * 16,
+      /*b_value=*/1.0f);  // as two bf16: 1 and 0
+#else
+  return 0;
 #endif
 }
 
@@ -178,6 +210,36 @@ double LayerGemmRate() {
     n += 50;
   }
   return 2.0 * 300 * 300 * kBatch * n / (NowSeconds() - t0) / 1e9;
+}
+
+// Where the FCA iteration's time goes: nn/profile.h's tally over `seconds` of iterations,
+// one row a part (each product by its shape), the most expensive first. `peak` in GFLOP/s.
+Table Breakdown(const il::FcaOptions& options, double seconds, double peak, double* profiled_rate) {
+  nn::profile::SetEnabled(true);
+  nn::profile::Reset();
+  *profiled_rate = OursItersPerSecond(options, seconds);
+  nn::profile::SetEnabled(false);
+  std::vector<nn::profile::Part> parts = nn::profile::Parts();
+  double iters = 0, total = 0, gemm_s = 0, gemm_flops = 0;
+  for (const auto& p : parts) {
+    if (p.name == "fca step: copies and the rest") iters = static_cast<double>(p.calls);
+  }
+  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.seconds > b.seconds; });
+  Table t({"part", "us / iteration", "share", "calls / iteration", "GFLOP/s", "of FMA peak"});
+  for (const auto& p : parts) total += p.seconds;
+  for (const auto& p : parts) {
+    if (p.calls == 0) continue;
+    if (p.gemm) gemm_s += p.seconds, gemm_flops += p.flops;
+    const double gf = p.gemm ? p.flops / p.seconds / 1e9 : 0;
+    t.AddRow({p.name, Format("%.1f", 1e6 * p.seconds / iters), Format("%.3f", p.seconds / total),
+              Format("%.0f", static_cast<double>(p.calls) / iters), p.gemm ? Format("%.1f", gf) : "-",
+              p.gemm ? Format("%.2f", gf / peak) : "-"});
+  }
+  t.AddRow({"all products", Format("%.1f", 1e6 * gemm_s / iters), Format("%.3f", gemm_s / total), "-",
+            Format("%.1f", gemm_flops / gemm_s / 1e9), Format("%.2f", gemm_flops / gemm_s / 1e9 / peak)});
+  t.AddRow({"outside the products", Format("%.1f", 1e6 * (total - gemm_s) / iters),
+            Format("%.3f", (total - gemm_s) / total), "-", "-", "-"});
+  return t;
 }
 
 // The FCA iteration and the layer product under each GEMM kernel built into this binary,
@@ -321,7 +383,8 @@ Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
 int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   log << "bench nn: GEMM rate ..." << std::endl;
   const double gemm = GemmRate();
-  const double peak = FmaPeak(), layer_gemm = LayerGemmRate();
+  const double peak = FmaPeak(), avx2_peak = Avx2FmaPeak(), bf16_peak = Bf16Peak();
+  const double layer_gemm = LayerGemmRate();
   const double fca_flops = IterationFlops(FcaConfig(), kObs * kHistory, kAct, kBatch);
   const double bc_flops = IterationFlops(BcConfig(), kObs * kHistory, kAct, kBatch);
 
@@ -362,8 +425,10 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   OursInference(o.seconds, &p50, &p99);
   double kernel_speedup = 1;
   const Table kernels = KernelTable(o, log, &kernel_speedup);
+  double profiled_rate = 0;
+  const Table breakdown = Breakdown(FcaConfig(), o.seconds, peak, &profiled_rate);
   double hscic_speedup = 0;
-  const Table hscic = HscicTable(o, log, &hscic_speedup);
+  const Table hscic = o.hscic ? HscicTable(o, log, &hscic_speedup) : Table({"HSCIC"});
 
   const double fca = Median(ours_fca), bc = Median(ours_bc);
   const double tf = o.torch ? Median(peer_fca) : 0, tb = o.torch ? Median(peer_bc) : 0;
@@ -390,15 +455,21 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   out << t.ToMarkdown() << "\n";
   out << Format(
       "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The layer product nn::MatMul on "
-      "300x300 x 300x64: %.1f GFLOP/s. FMA peak (register-only chains): %.1f GFLOP/s.\n\n",
-      gemm, layer_gemm, peak);
+      "300x300 x 300x64: %.1f GFLOP/s (%.2f of peak). Peaks (register-only chains, one core): fp32 FMA "
+      "%.1f GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps %s.\n\n",
+      gemm, layer_gemm, layer_gemm / peak, peak, avx2_peak,
+      bf16_peak > 0 ? Format("%.1f", bf16_peak).c_str() : "- (no AVX512_BF16)");
+  out << Format("Where the FCA iteration's time goes (nn/profile.h, %.0f it/s while tallied):\n\n",
+                profiled_rate)
+      << breakdown.ToMarkdown() << "\n";
   out << "The GEMM kernels built in (nn/gemm.h), same FCA iteration, alternated:\n\n"
       << kernels.ToMarkdown() << "\n";
-  out << Format(
-             "PALR's penalty HSCIC(x, y | z) with its gradient at PALR's batch of %d (x 100-d, y and z "
-             "3-d; nn/hscic.h against torch_peer.py --mode hscic), alternated:\n\n",
-             kHscicBatch)
-      << hscic.ToMarkdown() << "\n";
+  if (o.hscic)
+    out << Format(
+               "PALR's penalty HSCIC(x, y | z) with its gradient at PALR's batch of %d (x 100-d, y and z "
+               "3-d; nn/hscic.h against torch_peer.py --mode hscic), alternated:\n\n",
+               kHscicBatch)
+        << hscic.ToMarkdown() << "\n";
   out << Format("Policy inference at batch 1 (E eval + F): ours p50 %.1f us, p99 %.1f us", p50, p99);
   if (o.torch)
     out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99,

@@ -11,6 +11,7 @@ struct NnBenchOptions {
   double seconds = 2.0;  // per measured run
   int repeats = 3;       // alternating ours / PyTorch runs (medians reported)
   bool torch = true;     // run the PyTorch peer
+  bool hscic = true;     // time PALR's penalty
 };
 
 // Ends with `RESULT fca_speedup_vs_torch=<x> bc_speedup_vs_torch=<y> gemm_fraction=<z>

@@ -23,6 +23,7 @@ int RunBench(const std::vector<std::string>& argv) {
       "Progress goes to stderr; tables and the final RESULT line to stdout.",
       {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
        {"no-torch", "nn: skip the PyTorch peer", false, ""},
+       {"no-hscic", "nn: skip PALR's penalty", false, ""},
        {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
        {"robots", "comma-separated robots (default: all)", true, ""},
        {"seed", "random seed", true, "0"},
@@ -49,6 +50,7 @@ int RunBench(const std::vector<std::string>& argv) {
     if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
     if (args.Has("repeats")) o.repeats = static_cast<int>(args.GetInt("repeats"));
     o.torch = !args.Has("no-torch");
+    o.hscic = !args.Has("no-hscic");
     return bench::RunNnBench(o, std::cout, std::cerr);
   }
   if (name == "trpo") {

@@ -3,6 +3,7 @@
 #include "copycat/common/check.h"
 #include "copycat/nn/hscic.h"
 #include "copycat/nn/loss.h"
+#include "copycat/nn/profile.h"
 
 namespace copycat::il {
 
@@ -212,6 +213,7 @@ const Mat& FcaModel::Masked(const Mat& obs) {
 }
 
 void FcaModel::FillAdversaryInput(const Mat& mu, const Mat& act, bool noisy) {
+  const nn::profile::Scope scope("adversary input");
   const Eigen::Index b = mu.cols();
   nn::EnsureShape(d_in_, d_.in_dim(), b);
   d_in_.topRows(options_.embedding) = mu;
@@ -225,6 +227,7 @@ void FcaModel::FillAdversaryInput(const Mat& mu, const Mat& act, bool noisy) {
 
 FcaLosses FcaModel::Run(const Mat& obs, const Mat& act, const Mat& prev_act, const Mat* weights,
                         bool backward, bool apply) {
+  const nn::profile::Scope scope("fca step: copies and the rest");
   COPYCAT_CHECK_ARG(obs.rows() == in_dim_, "fca: observation window has ", obs.rows(), " rows; expected ",
                     in_dim_);
   COPYCAT_CHECK_ARG(act.rows() == act_dim_ && prev_act.rows() == act_dim_ && act.cols() == obs.cols() &&

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "copycat/common/check.h"
+#include "copycat/nn/profile.h"
 
 namespace copycat::nn {
 
@@ -23,6 +24,7 @@ Adam::Adam(std::vector<Param> params, const AdamOptions& options)
 }
 
 void Adam::Step() {
+  const profile::Scope scope("adam");
   ++t_;
   const double b1 = options_.beta1, b2 = options_.beta2;
   const Scalar step = static_cast<Scalar>(lr_ / (1.0 - std::pow(b1, static_cast<double>(t_))));

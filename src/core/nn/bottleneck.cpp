@@ -3,10 +3,12 @@
 #include <cmath>
 
 #include "copycat/common/check.h"
+#include "copycat/nn/profile.h"
 
 namespace copycat::nn {
 
 const Mat& GaussianBottleneck::Forward(const Mat& h, Mode mode, Rng& rng) {
+  const profile::Scope scope("bottleneck");
   COPYCAT_CHECK_ARG(h.rows() == 2 * dim_, "bottleneck: input has ", h.rows(), " rows; expected ", 2 * dim_,
                     " (mu and log variance)");
   mode_ = mode;
@@ -29,12 +31,14 @@ const Mat& GaussianBottleneck::Forward(const Mat& h, Mode mode, Rng& rng) {
 }
 
 double GaussianBottleneck::Kl() const {
+  const profile::Scope scope("bottleneck");
   const double b = static_cast<double>(mu_.cols());
   const double sum = (Scalar(1) + log_var_.array() - mu_.array().square() - log_var_.array().exp()).sum();
   return -0.5 * sum / b;
 }
 
 const Mat& GaussianBottleneck::Backward(const Mat& dz, const Mat* dmu_extra, double kl_weight) {
+  const profile::Scope scope("bottleneck");
   const Eigen::Index b = mu_.cols();
   EnsureShape(dh_, 2 * dim_, b);
   const Scalar w = static_cast<Scalar>(kl_weight / static_cast<double>(b));

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "copycat/common/check.h"
+#include "copycat/nn/profile.h"
 
 #if !defined(COPYCAT_NN_DOUBLE) && (defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__)))
 #include <immintrin.h>
@@ -313,6 +314,7 @@ bool UsesOwnKernel(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
 
 void MatMul(const Mat& a, const Mat& b, Mat* c) {
   EnsureShape(*c, a.rows(), b.cols());
+  const profile::Scope scope("product A B", a.rows(), b.cols(), a.cols());
   if (const GemmFn gemm = KernelFor(a.rows(), b.cols(), a.cols())) {
     gemm(a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), 1, c->rows());
     return;
@@ -322,6 +324,7 @@ void MatMul(const Mat& a, const Mat& b, Mat* c) {
 
 void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
   EnsureShape(*c, a.rows(), b.rows());
+  const profile::Scope scope("product A B^T", a.rows(), b.rows(), a.cols());
   if (const GemmFn gemm = KernelFor(a.rows(), b.rows(), a.cols())) {
     gemm(a.rows(), b.rows(), a.cols(), a.data(), a.rows(), b.data(), b.rows(), 1, c->data(), 1, c->rows());
     return;
@@ -331,6 +334,7 @@ void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
 
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
   EnsureShape(*c, a.cols(), b.cols());
+  const profile::Scope scope("product A^T B", a.cols(), b.cols(), a.rows());
   // C^T = B^T A: B^T's rows (the batch) are contiguous once B is transposed. The blocks of C^T
   // are written into C transposed (csi = ldc, csj = 1).
   const GemmFn gemm = KernelFor(b.cols(), a.cols(), a.rows());
@@ -338,8 +342,11 @@ void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
     c->noalias() = a.transpose() * b;
     return;
   }
-  EnsureShape(scratch->bt, b.cols(), b.rows());
-  scratch->bt = b.transpose();
+  {
+    const profile::Scope transpose("transpose for A^T B");
+    EnsureShape(scratch->bt, b.cols(), b.rows());
+    scratch->bt = b.transpose();
+  }
   gemm(b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(), c->data(),
        c->rows(), 1);
 }

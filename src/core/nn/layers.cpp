@@ -4,6 +4,7 @@
 
 #include "copycat/common/check.h"
 #include "copycat/nn/gemm.h"
+#include "copycat/nn/profile.h"
 
 namespace copycat::nn {
 
@@ -47,14 +48,20 @@ Linear::Linear(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim
 const Mat& Linear::Forward(const Mat& x, Mode) {
   x_ = &x;
   MatMul(w_, x, &y_);
-  if (spec_.bias) y_.colwise() += b_.col(0);
+  if (spec_.bias) {
+    const profile::Scope scope("bias");
+    y_.colwise() += b_.col(0);
+  }
   return y_;
 }
 
 const Mat& Linear::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
   if (need_param_grads) {
     MatMulTransB(dy, *x_, &dw_);
-    if (spec_.bias) db_.noalias() = dy.rowwise().sum();
+    if (spec_.bias) {
+      const profile::Scope scope("bias gradient");
+      db_.noalias() = dy.rowwise().sum();
+    }
   }
   if (need_input_grad) MatMulTransA(w_, dy, &dx_, &scratch_);
   return dx_;
@@ -97,6 +104,7 @@ void Gate(const Mat& x, const Mat& d, Scalar slope, Mat* out) {
 }  // namespace
 
 const Mat& Activation::Forward(const Mat& x, Mode) {
+  const profile::Scope scope("activation forward");
   x_ = &x;
   EnsureShape(y_, x.rows(), x.cols());
   switch (spec_.type) {
@@ -115,6 +123,7 @@ const Mat& Activation::Forward(const Mat& x, Mode) {
 
 const Mat& Activation::Backward(const Mat& dy, bool need_input_grad, bool) {
   if (!need_input_grad) return dx_;
+  const profile::Scope scope("activation backward");
   EnsureShape(dx_, dy.rows(), dy.cols());
   switch (spec_.type) {
     case LayerType::kReLU:
@@ -158,6 +167,7 @@ BatchNorm::BatchNorm(const LayerSpec& spec, int in_dim) : Layer(spec, in_dim) {
 }
 
 const Mat& BatchNorm::Forward(const Mat& x, Mode mode) {
+  const profile::Scope scope("batch norm forward");
   x_ = &x;
   last_mode_ = mode;
   const Eigen::Index n = x.cols();
@@ -188,6 +198,7 @@ const Mat& BatchNorm::Forward(const Mat& x, Mode mode) {
 }
 
 const Mat& BatchNorm::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
+  const profile::Scope scope("batch norm backward");
   const Eigen::Index n = dy.cols();
   // dgamma/dbeta are needed for dx in training mode anyway.
   dbeta_.noalias() = dy.rowwise().sum();

@@ -3,10 +3,12 @@
 #include <cmath>
 
 #include "copycat/common/check.h"
+#include "copycat/nn/profile.h"
 
 namespace copycat::nn {
 
 double SquaredErrorLoss(const Mat& pred, const Mat& target, Mat* grad, double scale) {
+  const profile::Scope scope("loss");
   COPYCAT_CHECK_ARG(pred.rows() == target.rows() && pred.cols() == target.cols(),
                     "squared error: prediction is ", pred.rows(), "x", pred.cols(), ", target is ",
                     target.rows(), "x", target.cols());

@@ -1,4 +1,5 @@
 #include "copycat/nn/random.h"
+#include "copycat/nn/profile.h"
 
 #include <math.h>
 
@@ -7,6 +8,7 @@
 namespace copycat::nn {
 
 void FillNormal(Rng& rng, Mat* m) {
+  const profile::Scope scope("sampling (normal)");
   Scalar* out = m->data();
   const Eigen::Index n = m->size();
   constexpr float kTwoPi = 6.28318530718f;

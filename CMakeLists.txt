@@ -125,6 +125,8 @@ add_library(copycat_core
   src/core/nn/bottleneck.cpp
   src/core/nn/checkpoint.cpp
   src/core/nn/gemm.cpp
+  src/core/nn/gemm_avx2.cpp
+  src/core/nn/gemm_avx512.cpp
   src/core/nn/hscic.cpp
   src/core/nn/layers.cpp
   src/core/nn/loss.cpp
@@ -154,6 +156,8 @@ set_source_files_properties(src/core/nn/adam.cpp PROPERTIES COMPILE_OPTIONS "-fn
 # -ffast-math; compile-only, so the flush-to-zero start-up code is not linked in.
 set_source_files_properties(src/core/nn/random.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
 target_link_libraries(copycat_core PRIVATE mvec)
+# The AVX2 kernel is an AVX2 machine's kernel even when built on an AVX-512 one: 16 registers.
+set_source_files_properties(src/core/nn/gemm_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mno-avx512f")
 target_compile_definitions(copycat_core PRIVATE
   COPYCAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COPYCAT_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}"

@@ -1,8 +1,11 @@
 // `copycat record`: expert demonstrations into a bag (the same bag the recorder node writes).
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "cli_args.h"
 #include "commands.h"
@@ -12,6 +15,7 @@
 #include "copycat/common/progress.h"
 #include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
+#include "copycat/common/thread_pool.h"
 #include "copycat/experiment/experiment.h"
 #include "copycat/experiment/source.h"
 #include "copycat/hdf5/robomimic.h"
@@ -415,7 +419,8 @@ int RunPipeline(const std::vector<std::string>& argv) {
              {"transitions", "training size (windows or transitions; default: the paper's, 20000 for hopper)",
               true, ""},
              {"methods", "comma-separated methods", true, "bc_oh,fca"},
-             {"iterations", "training iterations per method (the paper: 300000)", true, "20000"},
+             {"iterations", "training iterations per method (the paper's 300000)", true, "300000"},
+             {"jobs", "methods trained at once, one thread each (default: one per core)", true, ""},
              {"episodes", "evaluation episodes", true, "10"},
              {"seed", "random seed", true, "0"},
              {"out", "output directory", true, "runs/pipeline"}});
@@ -443,22 +448,49 @@ int RunPipeline(const std::vector<std::string>& argv) {
   const uint64_t eval_seed = seed + 1000;
   experiment::ExpertComparison table(expert_path, episodes, eval_seed, /*predictability_seed=*/seed,
                                      {"test loss a_t", "train it/s"});
-  std::stringstream methods(args.Get("methods"));
-  for (std::string m; std::getline(methods, m, ',');) {
+  std::vector<std::string> methods;
+  std::stringstream list(args.Get("methods"));
+  for (std::string m; std::getline(list, m, ',');) methods.push_back(m);
+  std::vector<il::TrainOptions> options;
+  for (const auto& m : methods) {  // every method's options checked before any training starts
     il::TrainOptions o = il::ResolveTrainOptions(m, "", robot, iterations);
     source.Apply(train_size, &o);
     o.seed = seed;
-    const std::string ckpt = out + "/" + m + ".ckpt";
-    std::cerr << "pipeline: training " << m << " (" << o.iterations << " iterations) ..." << std::endl;
-    const il::TrainResult r = il::Train(demos, o, ckpt);
-    table.AddPolicy(m, r.kept, {Format("%.4f", r.final_test_bc), Format("%.0f", r.iterations_per_s)});
+    options.push_back(o);
+  }
+  // The methods train at once, one thread each (a run's result does not depend on it).
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::min<int>(static_cast<int>(methods.size()),
+                                 args.Has("jobs") ? static_cast<int>(args.GetInt("jobs")) : cores);
+  std::vector<il::TrainResult> results(methods.size());
+  const auto train_start = std::chrono::steady_clock::now();
+  {
+    ThreadPool pool(std::max(1, jobs));
+    pool.ParallelFor(static_cast<int>(methods.size()), [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        std::cerr << "pipeline: training " + methods[i] + " (" + std::to_string(options[i].iterations) +
+                         " iterations) ...\n";
+        results[i] = il::Train(demos, options[i], out + "/" + methods[i] + ".ckpt");
+        std::cerr << Format("pipeline: %s trained in %.0f s (%.0f it/s)\n", methods[i].c_str(), results[i].seconds,
+                            results[i].iterations_per_s);
+      }
+    });
+  }
+  const double train_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - train_start).count();
+  for (size_t i = 0; i < methods.size(); ++i) {
+    const il::TrainResult& r = results[i];
+    table.AddPolicy(methods[i], r.kept, {Format("%.4f", r.final_test_bc), Format("%.0f", r.iterations_per_s)});
   }
   std::cout << Format(
                    "## %s, source '%s': %lld recorded transitions, training size %lld, %lld iterations per "
-                   "method, %d evaluation episodes, seed %llu\n\n",
+                   "method%s, %d evaluation episodes, seed %llu\n\n"
+                   "Schedule: %lld iterations per method, %d at once on %d core%s: training took %.0f s.\n\n",
                    robot.c_str(), source.name.c_str(), static_cast<long long>(demos.transitions()),
-                   static_cast<long long>(train_size), static_cast<long long>(iterations), episodes,
-                   static_cast<unsigned long long>(seed))
+                   static_cast<long long>(train_size), static_cast<long long>(iterations),
+                   iterations == 300000 ? " (the paper's schedule)" : " (the paper: 300000)", episodes,
+                   static_cast<unsigned long long>(seed), static_cast<long long>(iterations), jobs, cores,
+                   cores == 1 ? "" : "s", train_seconds)
             << table.ToMarkdown() << "\n"
             << table.ClaimsMarkdown();
   return 0;

@@ -20,16 +20,20 @@
 
 namespace copycat::nn {
 
-// *c = a * b; *c is resized to (a.rows(), b.cols()).
-void MatMul(const Mat& a, const Mat& b, Mat* c);
+// *c = a * b [+ bias, a column of a.rows(), added to every column]; *c is resized to
+// (a.rows(), b.cols()). The own kernels start their accumulators from the bias.
+void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias = nullptr);
 // *c = a * b^T; *c is resized to (a.rows(), b.rows()).
 void MatMulTransB(const Mat& a, const Mat& b, Mat* c);
-// *c = a^T * b. *c is resized to (a.cols(), b.cols()); `scratch` holds b transposed (sized
-// on first use: no allocation once shapes are steady).
+// *c = a^T * b. *c is resized to (a.cols(), b.cols()); `scratch` holds the transposed copies
+// (b and c, or a when it has few rows; sized on first use: no allocation once shapes are steady).
 struct TransAScratch {
-  Mat bt;
+  Mat at, bt, ct;
 };
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch);
+
+// *out = in^T (resized), in 8 x 8 register tiles where AVX is built in.
+void Transpose(const Mat& in, Mat* out);
 
 // The implementations of the products: the best one built in is active. The others are for
 // tests and benchmarks (every kernel built in is tested on the build machine; `copycat bench

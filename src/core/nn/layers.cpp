@@ -1,5 +1,6 @@
 #include "copycat/nn/layers.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "copycat/common/check.h"
@@ -47,11 +48,7 @@ Linear::Linear(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim
 
 const Mat& Linear::Forward(const Mat& x, Mode) {
   x_ = &x;
-  MatMul(w_, x, &y_);
-  if (spec_.bias) {
-    const profile::Scope scope("bias");
-    y_.colwise() += b_.col(0);
-  }
+  MatMul(w_, x, &y_, spec_.bias ? &b_ : nullptr);
   return y_;
 }
 
@@ -166,58 +163,98 @@ BatchNorm::BatchNorm(const LayerSpec& spec, int in_dim) : Layer(spec, in_dim) {
   inv_std_.setOnes(in_dim);
 }
 
+// The batch statistics and the normalisation run as plain loops over the features x batch
+// matrix, one column (a sample) at a time, each a contiguous run of features that GCC
+// vectorises: three passes forward (mean, variance, output), two backward, where Eigen's
+// expressions made seven and six (docs/performance.md).
 const Mat& BatchNorm::Forward(const Mat& x, Mode mode) {
   const profile::Scope scope("batch norm forward");
   x_ = &x;
   last_mode_ = mode;
-  const Eigen::Index n = x.cols();
-  EnsureShape(y_, x.rows(), n);
-  EnsureShape(xhat_, x.rows(), n);
+  const Eigen::Index n = x.cols(), f = x.rows();
+  EnsureShape(y_, f, n);
+  EnsureShape(xhat_, f, n);
   const Scalar eps = static_cast<Scalar>(spec_.eps);
+  if (scale_.size() != f) scale_.resize(f);
+  Scalar* __restrict mean = mean_.data();
+  Scalar* __restrict inv_std = inv_std_.data();
   if (mode == Mode::kTrain) {
     COPYCAT_CHECK_ARG(n >= 2, "batch_norm: training needs a batch of at least 2, got ", n);
-    mean_.noalias() = x.rowwise().mean();
-    xhat_ = x.colwise() - mean_;
-    Vec& var = inv_std_;  // reuse: holds the variance first
-    var.noalias() = xhat_.array().square().matrix().rowwise().mean();
+    Scalar* __restrict var = scale_.data();
+    std::fill(mean, mean + f, Scalar(0));
+    std::fill(var, var + f, Scalar(0));
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Scalar* __restrict xj = x.data() + j * f;
+      for (Eigen::Index i = 0; i < f; ++i) mean[i] += xj[i];
+    }
+    const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
+    for (Eigen::Index i = 0; i < f; ++i) mean[i] *= inv_n;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Scalar* __restrict xj = x.data() + j * f;
+      for (Eigen::Index i = 0; i < f; ++i) {
+        const Scalar d = xj[i] - mean[i];
+        var[i] += d * d;
+      }
+    }
     const Scalar m = static_cast<Scalar>(spec_.momentum);
-    running_mean_.col(0) = (Scalar(1) - m) * running_mean_.col(0) + m * mean_;
-    running_var_.col(0) = (Scalar(1) - m) * running_var_.col(0) +
-                          (m * static_cast<Scalar>(n) / static_cast<Scalar>(n - 1)) * var;
-    inv_std_ = (var.array() + eps).rsqrt().matrix();
+    const Scalar unbiased = m * static_cast<Scalar>(n) / static_cast<Scalar>(n - 1);
+    Scalar* __restrict rm = running_mean_.data();
+    Scalar* __restrict rv = running_var_.data();
+    for (Eigen::Index i = 0; i < f; ++i) {
+      const Scalar v = var[i] * inv_n;
+      rm[i] = (Scalar(1) - m) * rm[i] + m * mean[i];
+      rv[i] = (Scalar(1) - m) * rv[i] + unbiased * v;
+      inv_std[i] = Scalar(1) / std::sqrt(v + eps);
+    }
   } else {
-    mean_ = running_mean_.col(0);
-    inv_std_ = (running_var_.col(0).array() + eps).rsqrt().matrix();
-    xhat_ = x.colwise() - mean_;
+    for (Eigen::Index i = 0; i < f; ++i) {
+      mean[i] = running_mean_(i, 0);
+      inv_std[i] = Scalar(1) / std::sqrt(running_var_(i, 0) + eps);
+    }
   }
-  xhat_.array().colwise() *= inv_std_.array();
-  y_ = xhat_;
-  y_.array().colwise() *= gamma_.col(0).array();
-  y_.colwise() += beta_.col(0);
+  const auto mean_a = mean_.array(), inv_std_a = inv_std_.array();
+  const auto gamma_a = gamma_.col(0).array(), beta_a = beta_.col(0).array();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    xhat_.col(j).array() = (x.col(j).array() - mean_a) * inv_std_a;
+    y_.col(j).array() = xhat_.col(j).array() * gamma_a + beta_a;
+  }
   return y_;
 }
 
 const Mat& BatchNorm::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
   const profile::Scope scope("batch norm backward");
-  const Eigen::Index n = dy.cols();
+  const Eigen::Index n = dy.cols(), f = dy.rows();
   // dgamma/dbeta are needed for dx in training mode anyway.
-  dbeta_.noalias() = dy.rowwise().sum();
-  dgamma_.noalias() = (dy.array() * xhat_.array()).matrix().rowwise().sum();
+  Scalar* __restrict dbeta = dbeta_.data();
+  Scalar* __restrict dgamma = dgamma_.data();
+  for (Eigen::Index i = 0; i < f; ++i) dbeta[i] = 0, dgamma[i] = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Scalar* __restrict dj = dy.data() + j * f;
+    const Scalar* __restrict hj = xhat_.data() + j * f;
+    for (Eigen::Index i = 0; i < f; ++i) {
+      dbeta[i] += dj[i];
+      dgamma[i] += dj[i] * hj[i];
+    }
+  }
   if (need_input_grad) {
-    EnsureShape(dx_, dy.rows(), n);
-    if (last_mode_ == Mode::kTrain) {
-      // dx = gamma * inv_std / n * (n dy - sum(dy) - xhat * sum(dy xhat))
-      dx_ = static_cast<Scalar>(n) * dy;
-      dx_.colwise() -= dbeta_.col(0);
-      dx_.array() -= xhat_.array().colwise() * dgamma_.col(0).array();
-      // The per-row factor into a vector of its own: as an expression, Eigen would evaluate it
-      // into a temporary on the heap at every call.
-      scale_ = (gamma_.col(0).array() * inv_std_.array()) / static_cast<Scalar>(n);
-      dx_.array().colwise() *= scale_.array();
-    } else {
-      dx_ = dy;
-      scale_ = gamma_.col(0).array() * inv_std_.array();
-      dx_.array().colwise() *= scale_.array();
+    EnsureShape(dx_, f, n);
+    if (scale_.size() != f) scale_.resize(f);
+    const bool train = last_mode_ == Mode::kTrain;
+    Scalar* __restrict scale = scale_.data();
+    for (Eigen::Index i = 0; i < f; ++i) {
+      scale[i] = gamma_(i, 0) * inv_std_[i] / (train ? static_cast<Scalar>(n) : Scalar(1));
+    }
+    const Scalar nn = static_cast<Scalar>(n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Scalar* __restrict dj = dy.data() + j * f;
+      const Scalar* __restrict hj = xhat_.data() + j * f;
+      Scalar* __restrict oj = dx_.data() + j * f;
+      if (train) {
+        // dx = gamma * inv_std / n * (n dy - sum(dy) - xhat * sum(dy xhat))
+        for (Eigen::Index i = 0; i < f; ++i) oj[i] = scale[i] * (nn * dj[i] - dbeta[i] - hj[i] * dgamma[i]);
+      } else {
+        for (Eigen::Index i = 0; i < f; ++i) oj[i] = scale[i] * dj[i];
+      }
     }
   }
   (void)need_param_grads;

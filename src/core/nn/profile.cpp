@@ -59,7 +59,8 @@ void Scope::Enter(const char* name, Eigen::Index m, Eigen::Index n, Eigen::Index
   const int64_t now = NowNs();
   parent_ = t.current;
   if (parent_ != nullptr) {  // the outer scope's clock stops while this one runs
-    t.parts[static_cast<size_t>(parent_->slot_)].seconds += 1e-9 * static_cast<double>(now - parent_->since_ns_);
+    t.parts[static_cast<size_t>(parent_->slot_)].seconds +=
+        1e-9 * static_cast<double>(now - parent_->since_ns_);
   }
   t.current = this;
   since_ns_ = now;

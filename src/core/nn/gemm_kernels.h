@@ -1,0 +1,37 @@
+// Inside nn/gemm: the own kernels' common entry, one per instruction set, each in its own
+// translation unit built for that instruction set (gemm_avx512.cpp, gemm_avx2.cpp without
+// AVX-512 so that it uses AVX2's 16 registers as on an AVX2 machine, gemm_bf16.cpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace copycat::nn::detail {
+
+// C (M x N) = A (M x K) B (K x N) [+ bias, one entry a row of C], where A(i, k) = a[i + k lda],
+// B(k, j) = b[k bsk + j bsj] (bsk = 1, bsj = ldb: B as stored; bsk = ldb, bsj = 1: B
+// transposed) and C(i, j) = c[i csi + j csj] (csi = 1, csj = ldc: C as stored; csi = ldc,
+// csj = 1: C^T is written, lane by lane; no bias then).
+struct GemmArgs {
+  Eigen::Index M, N, K;
+  const float* a;
+  Eigen::Index lda;
+  const float* b;
+  Eigen::Index bsk, bsj;
+  float* c;
+  Eigen::Index csi, csj;
+  const float* bias = nullptr;
+};
+using GemmFn = void (*)(const GemmArgs&);
+
+// Each is built only where its instruction set is: nullptr otherwise (see gemm.cpp).
+extern const GemmFn kGemmAvx512;
+extern const GemmFn kGemmAvx2;
+
+// bf16: A and B rounded to bf16 (round to nearest even) on the way in, products summed in
+// fp32 by vdpbf16ps, two inner terms an instruction. Same arguments and layout as above;
+// nullptr where the compiler cannot build AVX512_BF16. Check CpuHasBf16() before calling.
+extern const GemmFn kGemmBf16;
+bool CpuHasBf16();
+
+}  // namespace copycat::nn::detail

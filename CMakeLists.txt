@@ -127,6 +127,7 @@ add_library(copycat_core
   src/core/nn/gemm.cpp
   src/core/nn/gemm_avx2.cpp
   src/core/nn/gemm_avx512.cpp
+  src/core/nn/gemm_bf16.cpp
   src/core/nn/hscic.cpp
   src/core/nn/layers.cpp
   src/core/nn/loss.cpp

@@ -199,22 +199,38 @@ double Bf16Peak() {
 #endif
 }
 
-// The Linear layer's forward product on E's 300-wide shape (nn::MatMul: the own kernel).
-double LayerGemmRate() {
-  Mat w = Mat::Random(300, 300), x = Mat::Random(300, kBatch), y;
-  nn::MatMul(w, x, &y);
-  int n = 0;
-  const double t0 = NowSeconds();
-  while (NowSeconds() - t0 < 0.5) {
-    for (int i = 0; i < 50; ++i) nn::MatMul(w, x, &y);
-    n += 50;
+// The three products of E's 300-wide Linear layer at batch 64 (forward W X, weight gradient
+// dY X^T, input gradient W^T dY), each repeated for `seconds` / 3: their combined GFLOP/s
+// (total FLOPs over total time) on the active kernel and the calling thread's precision.
+double LayerGemmRate(double seconds = 0.6) {
+  Mat w = Mat::Random(300, 300), x = Mat::Random(300, kBatch), dy = Mat::Random(300, kBatch), y, dw, dx;
+  nn::TransAScratch scratch;
+  const double flops = 2.0 * 300 * 300 * kBatch;
+  double total_s = 0, total_flops = 0;
+  for (int product = 0; product < 3; ++product) {
+    auto run = [&] {
+      if (product == 0) nn::MatMul(w, x, &y);
+      if (product == 1) nn::MatMulTransB(dy, x, &dw);
+      if (product == 2) nn::MatMulTransA(w, dy, &dx, &scratch);
+    };
+    run();
+    int n = 0;
+    const double t0 = NowSeconds();
+    while (NowSeconds() - t0 < seconds / 3) {
+      for (int i = 0; i < 20; ++i) run();
+      n += 20;
+    }
+    total_s += NowSeconds() - t0;
+    total_flops += flops * n;
   }
-  return 2.0 * 300 * 300 * kBatch * n / (NowSeconds() - t0) / 1e9;
+  return total_flops / total_s / 1e9;
 }
 
 // Where the FCA iteration's time goes: nn/profile.h's tally over `seconds` of iterations,
 // one row a part (each product by its shape), the most expensive first. `peak` in GFLOP/s.
-Table Breakdown(const il::FcaOptions& options, double seconds, double peak, double* profiled_rate) {
+Table Breakdown(const il::FcaOptions& options, double seconds, double peak, double* profiled_rate,
+                nn::Precision precision = nn::Precision::kFp32) {
+  const nn::ScopedPrecision scope(precision);
   nn::profile::SetEnabled(true);
   nn::profile::Reset();
   *profiled_rate = OursItersPerSecond(options, seconds);
@@ -242,10 +258,13 @@ Table Breakdown(const il::FcaOptions& options, double seconds, double peak, doub
   return t;
 }
 
-// The FCA iteration and the layer product under each GEMM kernel built into this binary,
-// alternated `repeats` times (medians). Sets *speedup to the active kernel's FCA rate over
-// Eigen's. Leaves the active kernel as it found it.
-Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
+// The FCA iteration and the layer's three products under each GEMM kernel built into this
+// binary, alternated `repeats` times (medians), the products against the peak of the
+// kernel's vectors (ymm for AVX2). Sets *speedup to the active kernel's FCA rate over Eigen's
+// and *avx2_fraction to the AVX2 kernel's layer products over the AVX2 peak (0 without it).
+// Leaves the active kernel as it found it.
+Table KernelTable(const NnBenchOptions& o, double peak, double avx2_peak, std::ostream& log, double* speedup,
+                  double* avx2_fraction) {
   const auto kernels = nn::AvailableGemmKernels();
   const nn::GemmKernel active = nn::ActiveGemmKernel();
   std::vector<std::vector<double>> fca(kernels.size()), layer(kernels.size());
@@ -259,17 +278,35 @@ Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
     }
   }
   nn::SetGemmKernel(active);
-  Table t({"GEMM kernel", "FCA it/s", "FCA vs eigen", "layer product GFLOP/s", "layer vs eigen"});
+  Table t({"GEMM kernel", "FCA it/s", "FCA vs eigen", "layer's products GFLOP/s", "layer vs eigen",
+           "of the kernel's FMA peak"});
   *speedup = 1;
+  *avx2_fraction = 0;
   for (size_t k = 0; k < kernels.size(); ++k) {
     const double f = Median(fca[k]), l = Median(layer[k]);
     const double f0 = Median(fca[0]), l0 = Median(layer[0]);
+    const double kernel_peak = kernels[k] == nn::GemmKernel::kAvx2 ? avx2_peak : peak;
     if (kernels[k] == active) *speedup = f / f0;
+    if (kernels[k] == nn::GemmKernel::kAvx2) *avx2_fraction = l / avx2_peak;
     t.AddRow({std::string(nn::Name(kernels[k])) + (kernels[k] == active ? " (active)" : ""),
               Format("%.0f [%.0f..%.0f]", f, Min(fca[k]), Max(fca[k])), Format("%.2f", f / f0),
-              Format("%.1f", l), Format("%.2f", l / l0)});
+              Format("%.1f", l), Format("%.2f", l / l0), Format("%.2f", l / kernel_peak)});
   }
   return t;
+}
+
+// The FCA iteration in fp32 and in bf16 (where the CPU has it), alternated `repeats` times:
+// medians into *fp32 and *bf16 (0 without bf16).
+void PrecisionRates(const NnBenchOptions& o, std::ostream& log, std::vector<double>* fp32,
+                    std::vector<double>* bf16) {
+  for (int r = 0; r < o.repeats; ++r) {
+    log << "bench nn: fp32 / bf16, repeat " << r + 1 << "/" << o.repeats << " ..." << std::endl;
+    fp32->push_back(OursItersPerSecond(FcaConfig(), o.seconds));
+    if (nn::Bf16Available()) {
+      const nn::ScopedPrecision scope(nn::Precision::kBf16);
+      bf16->push_back(OursItersPerSecond(FcaConfig(), o.seconds));
+    }
+  }
 }
 
 // PALR's penalty at its batch: HSCIC(x, y | z) with the gradient in x, x 100 x 1024 (E's
@@ -423,10 +460,17 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   }
   double p50 = 0, p99 = 0;
   OursInference(o.seconds, &p50, &p99);
-  double kernel_speedup = 1;
-  const Table kernels = KernelTable(o, log, &kernel_speedup);
-  double profiled_rate = 0;
+  double kernel_speedup = 1, avx2_fraction = 0;
+  const Table kernels = KernelTable(o, peak, avx2_peak, log, &kernel_speedup, &avx2_fraction);
+  std::vector<double> fp32_rates, bf16_rates;
+  PrecisionRates(o, log, &fp32_rates, &bf16_rates);
+  const bool has_bf16 = !bf16_rates.empty();
+  const double bf16_speedup = has_bf16 ? Median(bf16_rates) / Median(fp32_rates) : 0;
+  double profiled_rate = 0, profiled_bf16 = 0;
   const Table breakdown = Breakdown(FcaConfig(), o.seconds, peak, &profiled_rate);
+  const Table breakdown_bf16 = has_bf16 ? Breakdown(FcaConfig(), o.seconds, bf16_peak, &profiled_bf16,
+                                                    nn::Precision::kBf16)
+                                        : Table({"bf16"});
   double hscic_speedup = 0;
   const Table hscic = o.hscic ? HscicTable(o, log, &hscic_speedup) : Table({"HSCIC"});
 
@@ -454,14 +498,26 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
        Format("%.2f", bc_gflops / peak), Format("%.1f", bc_flops / 1e6)});
   out << t.ToMarkdown() << "\n";
   out << Format(
-      "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The layer product nn::MatMul on "
-      "300x300 x 300x64: %.1f GFLOP/s (%.2f of peak). Peaks (register-only chains, one core): fp32 FMA "
-      "%.1f GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps %s.\n\n",
+      "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The 300-wide layer's three products "
+      "(forward, weight and input gradients, batch 64): %.1f GFLOP/s (%.2f of peak). Peaks "
+      "(register-only chains, one core): fp32 FMA %.1f GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps "
+      "%s.\n\n",
       gemm, layer_gemm, layer_gemm / peak, peak, avx2_peak,
       bf16_peak > 0 ? Format("%.1f", bf16_peak).c_str() : "- (no AVX512_BF16)");
   out << Format("Where the FCA iteration's time goes (nn/profile.h, %.0f it/s while tallied):\n\n",
                 profiled_rate)
       << breakdown.ToMarkdown() << "\n";
+  if (has_bf16) {
+    out << Format(
+               "The FCA iteration in bf16 (train.precision: bf16), alternated with fp32: %.0f [%.0f..%.0f] "
+               "against %.0f [%.0f..%.0f] it/s, %.2fx. Where its time goes (%.0f it/s while tallied; the "
+               "products against the bf16 peak, their FLOPs the fp32 count):\n\n",
+               Median(bf16_rates), Min(bf16_rates), Max(bf16_rates), Median(fp32_rates), Min(fp32_rates),
+               Max(fp32_rates), bf16_speedup, profiled_bf16)
+        << breakdown_bf16.ToMarkdown() << "\n";
+  } else {
+    out << "bf16: not on this machine (no AVX512_BF16).\n\n";
+  }
   out << "The GEMM kernels built in (nn/gemm.h), same FCA iteration, alternated:\n\n"
       << kernels.ToMarkdown() << "\n";
   if (o.hscic)
@@ -475,10 +531,13 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
     out << Format("; PyTorch p50 %.0f us, p99 %.0f us (%s)", torch_p50, torch_p99,
                   best_infer.Describe().c_str());
   out << "\n\n";
+  const double bf16_fca = has_bf16 ? Median(bf16_rates) / Median(fp32_rates) * fca : 0;
   out << Format(
-      "RESULT fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f peak_fraction=%.2f "
-      "infer_p99_us=%.1f kernel=%s kernel_speedup_vs_eigen=%.2f hscic_f32_speedup_vs_torch=%.2f\n",
-      o.torch ? fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, fca_gflops / peak, p99,
+      "RESULT fca_peak_fraction=%.2f bf16_speedup=%.2f avx2_peak_fraction=%.2f fca_speedup_vs_torch=%.2f "
+      "bf16_fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f kernel=%s "
+      "kernel_speedup_vs_eigen=%.2f hscic_f32_speedup_vs_torch=%.2f\n",
+      fca_gflops / peak, bf16_speedup, avx2_fraction, o.torch ? fca / tf : 0.0,
+      o.torch && has_bf16 ? bf16_fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99,
       nn::Name(nn::ActiveGemmKernel()), kernel_speedup, hscic_speedup);
   return 0;
 }

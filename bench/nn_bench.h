@@ -14,8 +14,8 @@ struct NnBenchOptions {
   bool hscic = true;     // time PALR's penalty
 };
 
-// Ends with `RESULT fca_speedup_vs_torch=<x> bc_speedup_vs_torch=<y> gemm_fraction=<z>
-// infer_p99_us=<w> ... hscic_f32_speedup_vs_torch=<v>` on `out`.
+// Ends with `RESULT fca_peak_fraction=<x> bf16_speedup=<y> avx2_peak_fraction=<z>
+// fca_speedup_vs_torch=<s> ... hscic_f32_speedup_vs_torch=<v>` on `out`.
 int RunNnBench(const NnBenchOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace copycat::bench

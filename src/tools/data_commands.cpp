@@ -331,6 +331,7 @@ int RunTrain(const std::vector<std::string>& argv) {
        {"iterations", "override train.iterations (keep_from and decays scale with it); dagger: round 0's",
         true, ""},
        {"seed", "override train.seed", true, ""},
+       {"precision", "override train.precision: fp32 or bf16 (bf16 needs AVX512_BF16)", true, ""},
        {"queries", "dagger: expert queries (labelled states), exactly", true, "config/online/dagger.yaml"},
        {"learner", "dagger: the offline method it trains", true, "bc_oh"},
        {"expert", "dagger: expert checkpoint", true, "experts/<robot>/expert.ckpt"},
@@ -353,6 +354,11 @@ int RunTrain(const std::vector<std::string>& argv) {
   il::TrainOptions o = il::ResolveTrainOptions(method, args.Get("config"), demos.env.robot,
                                                args.Has("iterations") ? args.GetInt("iterations") : 0);
   if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
+  if (args.Has("precision")) o.precision = EnumFromString<nn::Precision>(args.Get("precision"), "--precision");
+  if (o.precision == nn::Precision::kBf16 && !nn::Bf16Available() && o.allow_precision_fallback) {
+    std::cerr << "copycat train: warning: bf16 is not available here (no AVX512_BF16); training in fp32 "
+                 "(train.allow_precision_fallback)\n";
+  }
   {
     data::Windows train, test;
     il::MakeTrainTestWindows(demos, o, &train, &test);

@@ -127,6 +127,7 @@ int RunExperiment(const std::vector<std::string>& argv) {
        {"source", "override experiment.source (config/sources/<name>.yaml)", true, ""},
        {"methods", "override experiment.methods (comma-separated)", true, ""},
        {"iterations", "override experiment.iterations", true, ""},
+       {"precision", "override experiment.precision: fp32 or bf16 (bf16 needs AVX512_BF16)", true, ""},
        {"report", "run nothing: rebuild the results and plots from the finished cells in --out", false, ""},
        {"no-plot", "skip scripts/plot_results.py", false, ""},
        {"shard", "K/N: run only the cells whose index is K mod N", true, ""},
@@ -154,6 +155,7 @@ int RunExperiment(const std::vector<std::string>& argv) {
   experiment::ExperimentOptions o = LoadOptionsFile<experiment::ExperimentOptions>(config, "experiment");
   if (args.Has("jobs")) o.jobs = static_cast<int>(args.GetInt("jobs"));
   if (args.Has("iterations")) o.iterations = args.GetInt("iterations");
+  if (args.Has("precision")) o.precision = EnumFromString<nn::Precision>(args.Get("precision"), "--precision");
   if (args.Has("source")) o.source = args.Get("source");
   if (args.Has("methods")) {
     o.methods.clear();

@@ -26,6 +26,7 @@
 
 #include "copycat/common/options.h"
 #include "copycat/data/demonstrations.h"
+#include "copycat/nn/gemm.h"
 
 namespace copycat::experiment {
 
@@ -73,6 +74,10 @@ struct ExperimentOptions {
   std::string dagger_config;   // for dagger_<queries> cells ("": config/online/dagger.yaml)
   DaggerStart dagger_start = DaggerStart::kWindows;  // their round 0's data
   double claim_timeout = 900;  // s without a heartbeat after which another host's claim is stale
+  // Every cell's train.precision (il/trainer.h): fp32 for the reproduction; bf16 only where
+  // the CPU has AVX512_BF16 (refused before anything runs otherwise). docs/performance.md
+  // holds the study that says which grids may use it.
+  nn::Precision precision = nn::Precision::kFp32;
 
   template <typename Self, typename V>
   static void Fields(Self& self, V& v) {
@@ -94,6 +99,7 @@ struct ExperimentOptions {
     v("dagger_config", self.dagger_config);
     v("dagger_start", self.dagger_start);
     v("claim_timeout", self.claim_timeout);
+    v("precision", self.precision);
   }
   void Validate() const;
   int64_t TransitionsFor(const std::string& robot) const;
@@ -188,6 +194,9 @@ struct CellResult {
   // The GEMM kernel of the process that finished the cell (nn/gemm.h): the same seed gives the
   // same bits only on the same kernel. Empty in records from before it was kept.
   std::string gemm_kernel;
+  // The precision the cell trained in ("fp32" or "bf16"); empty in records from before it was
+  // kept (they trained in fp32).
+  std::string precision;
   // dagger_<queries> cells: their round 0's data ("windows" or "episodes", DaggerStart); empty
   // for the other methods. A DAgger record from before it was kept reads as "episodes".
   std::string dagger_start;
@@ -220,6 +229,7 @@ struct CellResult {
     v("predictability_episodes", self.predictability_episodes);
     v("env_episodes", self.env_episodes);
     v("gemm_kernel", self.gemm_kernel);
+    v("precision", self.precision);
     v("dagger_start", self.dagger_start);
     v("dagger_schedule", self.dagger_schedule);
   }

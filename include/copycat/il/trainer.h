@@ -15,6 +15,7 @@
 #include "copycat/il/ccil.h"
 #include "copycat/il/keyframe.h"
 #include "copycat/il/method_hooks.h"
+#include "copycat/nn/gemm.h"
 #include "copycat/il/methods.h"
 #include "copycat/il/policy.h"
 
@@ -49,6 +50,12 @@ struct TrainOptions {
   int64_t report_every = 5000;  // test loss and progress
   int64_t keep_from = 280000;   // save a checkpoint every report_every from here on
   uint64_t seed = 0;
+  // The training products' arithmetic (nn/gemm.h): fp32, the reproduction's, or bf16 (mixed
+  // precision: bf16 operands, fp32 sums; the weights, Adam and the losses stay fp32). bf16
+  // needs AVX512_BF16: elsewhere the run is refused, or with allow_precision_fallback it trains
+  // in fp32 and says so (TrainResult::precision). Evaluation is fp32 either way.
+  nn::Precision precision = nn::Precision::kFp32;
+  bool allow_precision_fallback = false;
   KeyframeOptions keyframe;  // method keyframe: the sample weights
   CcilOptions ccil;          // method ccil: the intervention after training (il/ccil.h)
 
@@ -71,6 +78,8 @@ struct TrainOptions {
     v("report_every", self.report_every);
     v("keep_from", self.keep_from);
     v("seed", self.seed);
+    v("precision", self.precision);
+    v("allow_precision_fallback", self.allow_precision_fallback);
     v("keyframe", self.keyframe);
     v("ccil", self.ccil);
   }
@@ -94,6 +103,7 @@ struct TrainResult {
   double final_test_bc = 0;
   int train_windows = 0, test_windows = 0;
   double iterations_per_s = 0;  // of this call's iterations
+  nn::Precision precision = nn::Precision::kFp32;  // what the products ran in (after any fallback)
   int64_t first_iteration = 1;  // where this call started (a resumed run: after its state)
   // Wall seconds of the whole training, the earlier runs of a resumed one included, and of
   // those the seconds before this call (NaN for a state written before they were kept).

@@ -16,9 +16,45 @@
 #include <string>
 #include <vector>
 
+#include "copycat/common/options.h"
 #include "copycat/nn/types.h"
 
 namespace copycat::nn {
+
+// The arithmetic of the products on the calling thread. kFp32 (the default): the kernels
+// above. kBf16: mixed precision (Kalamkar et al. 2019) for the own kernel's shapes: both
+// operands rounded to bf16 (round to nearest even) on the way in, the products summed in fp32
+// by vdpbf16ps; C, the bias and everything outside the products stay fp32. Only where the CPU
+// has AVX512_BF16 (Bf16Available). Products the own kernel does not take stay fp32.
+enum class Precision { kFp32, kBf16 };
+
+}  // namespace copycat::nn
+
+namespace copycat {
+template <>
+struct EnumNames<nn::Precision> {
+  static constexpr std::pair<nn::Precision, const char*> kValues[] = {{nn::Precision::kFp32, "fp32"},
+                                                                      {nn::Precision::kBf16, "bf16"}};
+};
+}  // namespace copycat
+
+namespace copycat::nn {
+
+// True if the bf16 kernel is built in and this CPU has AVX512_BF16.
+bool Bf16Available();
+Precision ThreadPrecision();
+// Sets the calling thread's precision until the end of the scope. Throws
+// copycat::FailedPrecondition for kBf16 where !Bf16Available(), naming what is missing.
+class ScopedPrecision {
+ public:
+  explicit ScopedPrecision(Precision precision);
+  ~ScopedPrecision();
+  ScopedPrecision(const ScopedPrecision&) = delete;
+  ScopedPrecision& operator=(const ScopedPrecision&) = delete;
+
+ private:
+  Precision saved_;
+};
 
 // *c = a * b [+ bias, a column of a.rows(), added to every column]; *c is resized to
 // (a.rows(), b.cols()). The own kernels start their accumulators from the bias.

@@ -64,11 +64,12 @@ class JsonReader {
   void operator()(const char* key, T& v) {
     const YAML::Node n = node_[key];
     // Keys added after cells were recorded: an older record keeps the default (env_episodes:
-    // no environment episodes, which holds for every method before ccil; gemm_kernel: unknown;
+    // no environment episodes, which holds for every method before ccil; gemm_kernel and
+    // precision: unknown (such cells trained in fp32);
     // an expert reference's action_predictability_equal_repeats: one measurement; dagger_start:
     // see CellFromJson).
     if (!n.IsDefined() &&
-        (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" ||
+        (std::string(key) == "env_episodes" || std::string(key) == "gemm_kernel" || std::string(key) == "precision" ||
          std::string(key) == "action_predictability_equal_repeats" || std::string(key) == "dagger_start" ||
          std::string(key) == "dagger_schedule")) {
       return;
@@ -182,11 +183,13 @@ CellConfig ResolveCellConfig(const ExperimentOptions& o, const std::string& meth
   CellConfig c;
   if (!IsDagger(method, nullptr)) {
     c.train = il::ResolveTrainOptions(method, "", robot, o.iterations);
+    c.train.precision = o.precision;
     return c;
   }
   c.dagger = LoadOptionsFile<il::DaggerOptions>(
       o.dagger_config.empty() ? FindDataFile("config/online/dagger.yaml") : o.dagger_config, "dagger");
   c.train = il::ResolveTrainOptions(c.dagger.learner, "", robot, o.iterations);
+  c.train.precision = o.precision;
   return c;
 }
 
@@ -200,6 +203,13 @@ void CheckCellConfig(const ExperimentOptions& o, const DemoSource& source, const
   if (const auto& check = il::FindMethod(t.method).check_robot) check(robot, t);
   if (t.split == data::DataSplit::kWindow)
     t.CheckBatchFits(t.train_windows, StrCat("experiment: ", method, " on ", robot));
+  if (t.precision == nn::Precision::kBf16 && !nn::Bf16Available()) {
+    try {
+      const nn::ScopedPrecision probe(nn::Precision::kBf16);
+    } catch (const FailedPrecondition& e) {
+      throw FailedPrecondition(StrCat("experiment.precision: ", e.what()));
+    }
+  }
 }
 
 using LogFn = std::function<void(const std::string&)>;
@@ -301,6 +311,7 @@ CellResult RunCell(const ExperimentOptions& o, const DemoSource& source, const C
   r.test_bc = tr.final_test_bc;
   r.env_episodes = tr.env_episodes;
   r.gemm_kernel = nn::Name(nn::ActiveGemmKernel());
+  r.precision = EnumToString(tr.precision);
   if (dagger) {
     r.dagger_start = EnumToString(o.dagger_start);
     r.dagger_schedule = "per_round";

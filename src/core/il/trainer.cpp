@@ -252,6 +252,7 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
                   const std::function<void(const TrainProgress&)>& progress, Policy* warm_start,
                   bool resume) {
   options.Validate();
+  TrainResult result;
   COPYCAT_CHECK_ARG(!(resume && warm_start != nullptr), "train: a resumed run cannot also be warm-started");
   FcaOptions model_options = options.model;
   ApplyMethod(options.method, &model_options);
@@ -260,6 +261,19 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   data::Windows train, test;
   MakeTrainTestWindows(demos, options, &train, &test);
   options.CheckBatchFits(train.size(), "train");
+  // The products' precision, settled before anything is written (a refusal names the fallback).
+  result.precision = options.precision;
+  if (options.precision == nn::Precision::kBf16 && !nn::Bf16Available()) {
+    try {
+      const nn::ScopedPrecision probe(nn::Precision::kBf16);  // throws, saying what is missing
+    } catch (const FailedPrecondition& e) {
+      if (!options.allow_precision_fallback) {
+        throw FailedPrecondition(StrCat("train: ", e.what(),
+                                        " (or set train.allow_precision_fallback: true to train in fp32)"));
+      }
+      result.precision = nn::Precision::kFp32;  // the caller sees it in the result
+    }
+  }
   PolicyInfo info;
   info.method = options.method;
   info.robot = demos.env.robot;
@@ -276,7 +290,6 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
   extra["demos_hash"] = demos.ContentHash();
 
   std::unique_ptr<Policy> own;
-  TrainResult result;
   Rng rng(MixSeed(options.seed, 17));
   int64_t first = 1;
   bool resumed_staged = false;
@@ -423,7 +436,11 @@ TrainResult Train(const data::DemoSet& demos, const TrainOptions& options, const
       picked[static_cast<size_t>(j)] = k;
     }
     const bool weighted = hooks->BatchWeights(picked, &bw);
-    const FcaLosses losses = model.TrainStep(bx, ba, bp, weighted ? &bw : nullptr);
+    FcaLosses losses;
+    {
+      const nn::ScopedPrecision precision(result.precision);  // the step's products; the test loss is fp32
+      losses = model.TrainStep(bx, ba, bp, weighted ? &bw : nullptr);
+    }
     if (!std::isfinite(losses.total) || !std::isfinite(losses.d)) {
       throw FailedPrecondition(StrCat("train: the loss is not finite at iteration ", it, " (bc ", losses.bc,
                                       ", kl ", losses.kl, ", adversary ", losses.adversary, ", D ", losses.d,

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "copycat/common/check.h"
@@ -88,13 +90,43 @@ GemmKernel BestKernel() {
 }
 
 std::atomic<GemmKernel> g_kernel{BestKernel()};
+thread_local Precision t_precision = Precision::kFp32;
 
-// The own kernel for products of this shape (rows x cols of C, inner size), or nullptr.
+// The own kernel for products of this shape (rows x cols of C, inner size), or nullptr: the
+// bf16 kernel when the thread asks for it, else the active fp32 kernel.
 constexpr Eigen::Index kMinRows = 16, kMinCols = 8, kMinInner = 8;
 detail::GemmFn KernelFor(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
   if (rows < kMinRows || cols < kMinCols || inner < kMinInner) return nullptr;
+#if !defined(COPYCAT_NN_DOUBLE)
+  if (t_precision == Precision::kBf16) return detail::kGemmBf16;  // checked by ScopedPrecision
+#endif
   return KernelFn(g_kernel.load(std::memory_order_relaxed));
 }
+
+// Under kBf16 the products the own kernel does not take (Eigen's) get bf16-rounded operands
+// too, so that every product of the thread has the same contract. *out = m rounded to bf16
+// (round to nearest even; NaN stays NaN), held in `scratch`; m itself under kFp32.
+const Mat& Operand(const Mat& m, Mat* scratch) {
+#if !defined(COPYCAT_NN_DOUBLE)
+  if (t_precision == Precision::kBf16) {
+    EnsureShape(*scratch, m.rows(), m.cols());
+    const float* __restrict in = m.data();
+    float* __restrict out = scratch->data();
+    for (Eigen::Index i = 0; i < m.size(); ++i) {
+      uint32_t u;
+      std::memcpy(&u, in + i, sizeof(u));
+      const bool nan = (u & 0x7FFFFFFFu) > 0x7F800000u;
+      u = nan ? (u | 0x00400000u) : u + 0x7FFFu + ((u >> 16) & 1u);
+      u &= 0xFFFF0000u;
+      std::memcpy(out + i, &u, sizeof(u));
+    }
+    return *scratch;
+  }
+#endif
+  (void)scratch;
+  return m;
+}
+thread_local Mat t_round_a, t_round_b;
 
 }  // namespace
 
@@ -135,6 +167,33 @@ void SetGemmKernel(GemmKernel kernel) {
   g_kernel.store(kernel, std::memory_order_relaxed);
 }
 
+bool Bf16Available() {
+#if defined(COPYCAT_NN_DOUBLE)
+  return false;
+#else
+  return detail::kGemmBf16 != nullptr && detail::CpuHasBf16();
+#endif
+}
+
+Precision ThreadPrecision() { return t_precision; }
+
+ScopedPrecision::ScopedPrecision(Precision precision) : saved_(t_precision) {
+  if (precision == Precision::kBf16 && !Bf16Available()) {
+#if defined(COPYCAT_NN_DOUBLE)
+    throw FailedPrecondition("precision bf16: not in the float64 build");
+#else
+    throw FailedPrecondition(detail::kGemmBf16 == nullptr
+                                 ? "precision bf16: this binary was built without AVX-512 (the bf16 kernel "
+                                   "needs AVX-512 at build time and AVX512_BF16 on the CPU); use fp32"
+                                 : "precision bf16: this CPU has no AVX512_BF16 (see the avx512_bf16 flag in "
+                                   "/proc/cpuinfo); use fp32");
+#endif
+  }
+  t_precision = precision;
+}
+
+ScopedPrecision::~ScopedPrecision() { t_precision = saved_; }
+
 bool UsesOwnKernel(Eigen::Index rows, Eigen::Index cols, Eigen::Index inner) {
   return KernelFor(rows, cols, inner) != nullptr;
 }
@@ -157,7 +216,18 @@ void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias) {
           bias != nullptr ? bias->data() : nullptr});
     return;
   }
-  c->noalias() = a * b;
+  // A with few rows (an output layer, 3 x 300 by 300 x 64): C^T = B^T A^T on the own kernel,
+  // B transposed first, the blocks written into C transposed; the bias after.
+  const detail::GemmFn flipped =
+      a.rows() < kMinRows && a.rows() > 1 ? KernelFor(b.cols(), kMinCols, a.cols()) : nullptr;
+  if (flipped != nullptr) {
+    thread_local Mat bt;
+    Transpose(b, &bt);
+    flipped({b.cols(), a.rows(), a.cols(), bt.data(), bt.rows(), a.data(), a.rows(), 1, c->data(), c->rows(), 1});
+    if (bias != nullptr) c->colwise() += bias->col(0);
+    return;
+  }
+  c->noalias() = Operand(a, &t_round_a) * Operand(b, &t_round_b);
   if (bias != nullptr) c->colwise() += bias->col(0);
 }
 
@@ -176,7 +246,7 @@ void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
     flipped({b.rows(), a.rows(), a.cols(), b.data(), b.rows(), a.data(), a.rows(), 1, c->data(), c->rows(), 1});
     return;
   }
-  c->noalias() = a * b.transpose();
+  c->noalias() = Operand(a, &t_round_a) * Operand(b, &t_round_b).transpose();
 }
 
 void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
@@ -198,7 +268,7 @@ void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
   // by lane (docs/performance.md).
   const detail::GemmFn gemm = KernelFor(b.cols(), a.cols(), a.rows());
   if (gemm == nullptr) {
-    c->noalias() = a.transpose() * b;
+    c->noalias() = Operand(a, &t_round_a).transpose() * Operand(b, &t_round_b);
     return;
   }
   Transpose(b, &scratch->bt);

@@ -43,10 +43,12 @@ void GaussianKernel(const MatT<T>& u, T sigma2, VecT<T>* sq, MatT<T>* k) {
 }
 
 // c = a b, on the own kernel (nn/gemm.h) in the build's Scalar, else Eigen's product: at
-// n = 1024 in float32 the own kernel runs 1.4x Eigen's rate (docs/performance.md).
+// n = 1024 in float32 the own kernel runs 1.4x Eigen's rate (docs/performance.md). Always
+// fp32: the penalty's kernel matrices are not rounded to bf16 whatever the trainer's precision.
 template <typename T>
 void Product(const MatT<T>& a, const MatT<T>& b, MatT<T>* c) {
   if constexpr (std::is_same_v<MatT<T>, Mat>) {
+    const ScopedPrecision fp32(Precision::kFp32);
     MatMul(a, b, c);
   } else {
     c->noalias() = a * b;

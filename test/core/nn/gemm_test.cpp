@@ -223,3 +223,101 @@ TEST(FillNormal, IsAStandardNormal) {
 
 }  // namespace
 }  // namespace copycat::nn
+
+namespace copycat::nn {
+namespace {
+
+// x rounded to bf16, round to nearest even (finite x), as a float.
+float RoundBf16(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, sizeof(u));
+  u += 0x7FFFu + ((u >> 16) & 1u);
+  u &= 0xFFFF0000u;
+  float r;
+  std::memcpy(&r, &u, sizeof(r));
+  return r;
+}
+
+MatD RoundedD(const Mat& m) { return m.unaryExpr(&RoundBf16).cast<double>(); }
+
+// The bf16 contract (nn/gemm.h): C is the product of the bf16-rounded operands to fp32
+// rounding (the same bound as the fp32 kernels' test), and so within bf16's rounding of the
+// exact product: |C - A B| <= 2^-7 sum_k |A_ik| |B_kj| plus that.
+void ExpectBf16Product(const Mat& got, const MatD& rounded, const MatD& exact, const MatD& magnitude,
+                       Eigen::Index inner, const std::string& what) {
+  ExpectNear(got, rounded, inner, what + " (vs the rounded operands)");
+  for (Eigen::Index j = 0; j < exact.cols(); ++j) {
+    for (Eigen::Index i = 0; i < exact.rows(); ++i) {
+      ASSERT_NEAR(got(i, j), exact(i, j), 0x1p-7 * magnitude(i, j) + 1e-5 * (1 + std::abs(exact(i, j))))
+          << what << " (vs the exact product) at (" << i << ", " << j << ")";
+    }
+  }
+}
+
+TEST(Bf16, EveryShapeIsTheProductOfTheRoundedOperands) {
+  if (!Bf16Available()) GTEST_SKIP() << "this CPU has no AVX512_BF16 (or the build no AVX-512)";
+  const ScopedPrecision bf16(Precision::kBf16);
+  EXPECT_EQ(Precision::kBf16, ThreadPrecision());
+  for (int m : {3, 16, 17, 47, 48, 64, 100, 300}) {
+    for (int n : {1, 5, 8, 9, 64, 65}) {
+      for (int k : {1, 7, 8, 9, 64, 103, 300}) {
+        const std::string shape = std::to_string(m) + "x" + std::to_string(n) + " (inner " + std::to_string(k) + ")";
+        const Mat a = RandomMat(m, k, 1), b = RandomMat(k, n, 2), bt = RandomMat(n, k, 3), at = RandomMat(k, m, 5);
+        const Mat bias = RandomMat(m, 1, 6);
+        const MatD ad = a.cast<double>(), bd = b.cast<double>(), btd = bt.cast<double>(), atd = at.cast<double>();
+        const MatD mag = ad.cwiseAbs() * bd.cwiseAbs();
+        Mat c, again;
+        MatMul(a, b, &c);
+        ExpectBf16Product(c, RoundedD(a) * RoundedD(b), ad * bd, mag, k, "A B " + shape);
+        MatMul(a, b, &again);
+        EXPECT_EQ(0, std::memcmp(c.data(), again.data(), sizeof(Scalar) * c.size())) << "A B twice " << shape;
+        MatMul(a, b, &c, &bias);
+        MatD with_bias = RoundedD(a) * RoundedD(b);
+        with_bias.colwise() += bias.cast<double>().col(0);
+        ExpectNear(c, with_bias, k, "A B + bias " + shape);
+        MatMulTransB(a, bt, &c);
+        ExpectBf16Product(c, RoundedD(a) * RoundedD(bt).transpose(), ad * btd.transpose(),
+                          ad.cwiseAbs() * btd.cwiseAbs().transpose(), k, "A B^T " + shape);
+        TransAScratch scratch;
+        MatMulTransA(at, b, &c, &scratch);
+        ExpectBf16Product(c, RoundedD(at).transpose() * RoundedD(b), atd.transpose() * bd,
+                          atd.cwiseAbs().transpose() * bd.cwiseAbs(), k, "A^T B " + shape);
+        if (HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
+TEST(Bf16, TheScopeRestoresFp32AndAMachineWithoutItIsTold) {
+  EXPECT_EQ(Precision::kFp32, ThreadPrecision());
+  if (Bf16Available()) {
+    {
+      const ScopedPrecision bf16(Precision::kBf16);
+      EXPECT_EQ(Precision::kBf16, ThreadPrecision());
+    }
+    EXPECT_EQ(Precision::kFp32, ThreadPrecision());
+    // Outside the scope the same product is fp32 again: the bits of the fp32 kernel.
+    const Mat a = RandomMat(300, 300, 1), b = RandomMat(300, 64, 2);
+    Mat fp32, bf16, back;
+    MatMul(a, b, &fp32);
+    {
+      const ScopedPrecision scope(Precision::kBf16);
+      MatMul(a, b, &bf16);
+    }
+    MatMul(a, b, &back);
+    EXPECT_EQ(0, std::memcmp(fp32.data(), back.data(), sizeof(Scalar) * fp32.size()));
+    EXPECT_GT((fp32 - bf16).norm(), 0);
+    EXPECT_LT((fp32 - bf16).norm(), 1e-2 * fp32.norm());
+  } else {
+    try {
+      const ScopedPrecision bf16(Precision::kBf16);
+      ADD_FAILURE() << "bf16 accepted without AVX512_BF16";
+    } catch (const FailedPrecondition& e) {
+      EXPECT_NE(std::string(e.what()).find("use fp32"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(Precision::kFp32, ThreadPrecision());
+  }
+}
+
+}  // namespace
+}  // namespace copycat::nn

@@ -1,0 +1,249 @@
+// The bf16 kernel (nn/gemm.h, Precision::kBf16): A and B rounded to bf16 (round to nearest
+// even, vcvtne2ps2bf16) into packed copies, then vdpbf16ps blocks: each instruction adds two
+// inner terms' products of 16 rows into 16 fp32 accumulators, twice the work of an fp32 FMA
+// at the same issue rate. C, the bias and every accumulation stay fp32.
+//
+// Packing (per call, on the calling thread's buffers):
+// - A (M x K) into panels of R = MV x 16 rows, pair of columns (2kk, 2kk + 1) by pair: for
+//   each pair the R rows' (A(i, 2kk), A(i, 2kk + 1)) as one 32-bit lane each, rows beyond M
+//   and a column beyond K zero. The blocks read a panel in order.
+// - B (K x N): pairs (B(2kk, j), B(2kk + 1, j)) as 32-bit words, broadcast by the blocks. With
+//   B's columns contiguous (B as stored) each column is converted in place order ([j][kk]);
+//   with its rows contiguous (B^T stored) two rows are interleaved ([kk][j]).
+//
+// Built for AVX512_BF16 by a target pragma where the build has AVX-512 at all, and used only
+// where the CPU reports AVX512_BF16 (CpuHasBf16). Every header is included before the pragma,
+// so the inline functions and templates they define keep the build's own target wherever
+// their out-of-line copies land; only this file's functions carry bf16 instructions.
+#include <cstdint>
+
+#include "copycat/nn/profile.h"
+#include "gemm_kernels.h"
+
+#if defined(__AVX512F__) && defined(__AVX512BW__) && !defined(COPYCAT_NN_DOUBLE)
+#include <immintrin.h>
+
+#pragma GCC push_options
+#pragma GCC target("avx512bf16")
+
+namespace copycat::nn::detail {
+namespace {
+
+using Index = Eigen::Index;
+
+// A buffer of 32-bit words, grown on demand, kept by the thread from one product to the next.
+struct Words {
+  uint32_t* data = nullptr;
+  Index capacity = 0;
+  Words() = default;
+  Words(const Words&) = delete;
+  Words& operator=(const Words&) = delete;
+  ~Words() { delete[] data; }
+  uint32_t* Get(Index n) {
+    if (n > capacity) {
+      delete[] data;
+      data = new uint32_t[static_cast<size_t>(n)];
+      capacity = n;
+    }
+    return data;
+  }
+};
+thread_local Words t_a, t_b;
+
+__mmask16 FirstLanes(Index n) {
+  return n >= 16 ? static_cast<__mmask16>(0xFFFF) : n <= 0 ? 0 : static_cast<__mmask16>((1u << n) - 1);
+}
+
+// Word t of the result holds (bf16(lo[t]), bf16(hi[t])): the pair of inner terms for lane t.
+__m512i Pairs(__m512 lo, __m512 hi) {
+  alignas(64) static const uint16_t kInterleave[32] = {0,  16, 1,  17, 2,  18, 3,  19, 4,  20, 5,
+                                                       21, 6,  22, 7,  23, 8,  24, 9,  25, 10, 26,
+                                                       11, 27, 12, 28, 13, 29, 14, 30, 15, 31};
+  const __m512i converted = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);  // words 0-15: lo, 16-31: hi
+  return _mm512_permutexvar_epi16(_mm512_load_si512(kInterleave), converted);
+}
+
+// The R-row panels of A; returns the packed copy (panel p at p * KK * R words).
+const uint32_t* PackA(const GemmArgs& g, int R, Index KK) {
+  const profile::Scope scope("bf16 packing");
+  const Index panels = (g.M + R - 1) / R;
+  uint32_t* out = t_a.Get(panels * KK * R);
+  uint32_t* o = out;
+  for (Index p = 0; p < panels; ++p) {
+    for (Index kk = 0; kk < KK; ++kk) {
+      const Index k0 = 2 * kk, k1 = 2 * kk + 1;
+      for (int r = 0; r < R; r += 16, o += 16) {
+        const Index i = p * R + r;
+        const __mmask16 m = FirstLanes(g.M - i);
+        const __m512 lo = _mm512_maskz_loadu_ps(m, g.a + i + k0 * g.lda);
+        const __m512 hi = k1 < g.K ? _mm512_maskz_loadu_ps(m, g.a + i + k1 * g.lda) : _mm512_setzero_ps();
+        _mm512_storeu_si512(o, Pairs(lo, hi));
+      }
+    }
+  }
+  return out;
+}
+
+// B's pairs; sets the strides at which the blocks read them (in words).
+const uint32_t* PackB(const GemmArgs& g, Index KK, Index* bsk, Index* bsj) {
+  const profile::Scope scope("bf16 packing");
+  if (g.bsk == 1) {  // columns contiguous: [j][kk], 32 inner terms (16 pairs) at a time
+    uint32_t* out = t_b.Get(g.N * KK);
+    for (Index j = 0; j < g.N; ++j) {
+      const float* col = g.b + j * g.bsj;
+      uint32_t* o = out + j * KK;
+      for (Index k = 0; k < 2 * KK; k += 32) {
+        const __m512 lo = _mm512_maskz_loadu_ps(FirstLanes(g.K - k), col + k);
+        const __m512 hi = _mm512_maskz_loadu_ps(FirstLanes(g.K - k - 16), col + k + 16);
+        const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);  // inner terms in order
+        _mm512_mask_storeu_epi32(o + k / 2, FirstLanes(KK - k / 2), words);
+      }
+    }
+    *bsk = 1, *bsj = KK;
+    return out;
+  }
+  // rows contiguous (bsj == 1; any other stride one entry at a time): [kk][j], 16 columns at a time
+  const Index ldp = (g.N + 15) / 16 * 16;
+  uint32_t* out = t_b.Get(KK * ldp);
+  for (Index kk = 0; kk < KK; ++kk) {
+    const Index k0 = 2 * kk, k1 = 2 * kk + 1;
+    for (Index j = 0; j < g.N; j += 16) {
+      const __mmask16 m = FirstLanes(g.N - j);
+      __m512 lo, hi = _mm512_setzero_ps();
+      if (g.bsj == 1) {
+        lo = _mm512_maskz_loadu_ps(m, g.b + k0 * g.bsk + j);
+        if (k1 < g.K) hi = _mm512_maskz_loadu_ps(m, g.b + k1 * g.bsk + j);
+      } else {
+        alignas(64) float l[16] = {}, h[16] = {};
+        for (Index q = 0; q < 16 && j + q < g.N; ++q) {
+          l[q] = g.b[k0 * g.bsk + (j + q) * g.bsj];
+          if (k1 < g.K) h[q] = g.b[k1 * g.bsk + (j + q) * g.bsj];
+        }
+        lo = _mm512_load_ps(l), hi = _mm512_load_ps(h);
+      }
+      _mm512_storeu_si512(out + kk * ldp + j, Pairs(lo, hi));
+    }
+  }
+  *bsk = ldp, *bsj = 1;
+  return out;
+}
+
+// C(0:16 MV, 0:NR) (+ bias) from a packed panel of A (16 MV words a pair) and B's pairs at
+// b[kk bsk + j bsj]; the store as in the fp32 blocks (gemm_block.h).
+template <int MV, int NR, bool kTail, bool kTransC>
+__attribute__((noinline)) void BlockBf16(Index KK, const uint32_t* a, Index lda, const uint32_t* b, Index bsk,
+                                         Index bsj, float* c, Index csi, Index csj, const float* bias,
+                                         __mmask16 last, int last_rows) {
+  __m512 acc[MV][NR];
+#pragma GCC unroll 4
+  for (int v = 0; v < MV; ++v) {
+    const __m512 start = bias == nullptr        ? _mm512_setzero_ps()
+                         : kTail && v == MV - 1 ? _mm512_maskz_loadu_ps(last, bias + 16 * v)
+                                                : _mm512_loadu_ps(bias + 16 * v);
+#pragma GCC unroll 8
+    for (int j = 0; j < NR; ++j) acc[v][j] = start;
+  }
+  for (Index kk = 0; kk < KK; ++kk) {
+    __m512bh av[MV];
+#pragma GCC unroll 4
+    for (int v = 0; v < MV; ++v) av[v] = (__m512bh)_mm512_loadu_si512(a + 16 * v);
+    const uint32_t* bk = b + kk * bsk;
+#pragma GCC unroll 8
+    for (int j = 0; j < NR; ++j) {
+      const __m512bh bj = (__m512bh)_mm512_set1_epi32(static_cast<int>(bk[j * bsj]));
+#pragma GCC unroll 4
+      for (int v = 0; v < MV; ++v) acc[v][j] = _mm512_dpbf16_ps(acc[v][j], av[v], bj);
+    }
+    a += lda;  // the panel's rows a pair: 16 MV of the widest block, whatever this one's MV
+  }
+  if constexpr (kTransC) {
+#pragma GCC unroll 8
+    for (int j = 0; j < NR; ++j) {
+#pragma GCC unroll 4
+      for (int v = 0; v < MV; ++v) {
+        alignas(64) float lanes[16];
+        _mm512_store_ps(lanes, acc[v][j]);
+        const int n = kTail && v == MV - 1 ? last_rows : 16;
+        for (int l = 0; l < n; ++l) c[(16 * v + l) * csi + j * csj] = lanes[l];
+      }
+    }
+    return;
+  }
+#pragma GCC unroll 8
+  for (int j = 0; j < NR; ++j) {
+    float* cj = c + j * csj;
+#pragma GCC unroll 4
+    for (int v = 0; v < MV; ++v) {
+      if (kTail && v == MV - 1) {
+        _mm512_mask_storeu_ps(cj + 16 * v, last, acc[v][j]);
+      } else {
+        _mm512_storeu_ps(cj + 16 * v, acc[v][j]);
+      }
+    }
+  }
+}
+
+template <int MV, int NR>
+void RunBlockBf16(int mv, int nr, int last_rows, Index KK, const uint32_t* a, Index lda, const uint32_t* b,
+                  Index bsk, Index bsj, float* c, Index csi, Index csj, const float* bias) {
+  if constexpr (MV > 1) {
+    if (mv < MV)
+      return RunBlockBf16<MV - 1, NR>(mv, nr, last_rows, KK, a, lda, b, bsk, bsj, c, csi, csj, bias);
+  }
+  if constexpr (NR > 1) {
+    if (nr < NR)
+      return RunBlockBf16<MV, NR - 1>(mv, nr, last_rows, KK, a, lda, b, bsk, bsj, c, csi, csj, bias);
+  }
+  const __mmask16 last = FirstLanes(last_rows);
+  const bool tail = last_rows < 16;
+  if (csi != 1) {
+    (tail ? &BlockBf16<MV, NR, true, true> : &BlockBf16<MV, NR, false, true>)(KK, a, lda, b, bsk, bsj, c, csi,
+                                                                              csj, bias, last, last_rows);
+  } else {
+    (tail ? &BlockBf16<MV, NR, true, false>
+          : &BlockBf16<MV, NR, false, false>)(KK, a, lda, b, bsk, bsj, c, csi, csj, bias, last, last_rows);
+  }
+}
+
+template <int MV, int NR>
+void TiledBf16(const GemmArgs& g) {
+  constexpr int R = 16 * MV;
+  const Index KK = (g.K + 1) / 2;
+  const uint32_t* ap = PackA(g, R, KK);
+  Index bsk = 0, bsj = 0;
+  const uint32_t* bp = PackB(g, KK, &bsk, &bsj);
+  for (Index j0 = 0; j0 < g.N; j0 += NR) {
+    const int nr = static_cast<int>(g.N - j0 < NR ? g.N - j0 : NR);
+    for (Index i0 = 0; i0 < g.M; i0 += R) {
+      const int rows = static_cast<int>(g.M - i0 < R ? g.M - i0 : R);
+      const int mv = (rows + 15) / 16;
+      RunBlockBf16<MV, NR>(mv, nr, rows - 16 * (mv - 1), KK, ap + (i0 / R) * KK * R, R, bp + j0 * bsj, bsk,
+                           bsj, g.c + i0 * g.csi + j0 * g.csj, g.csi, g.csj,
+                           g.bias != nullptr ? g.bias + i0 : nullptr);
+    }
+  }
+}
+
+void GemmBf16(const GemmArgs& g) {
+  if (g.M % 64 == 0) return TiledBf16<4, 6>(g);
+  TiledBf16<3, 8>(g);
+}
+
+}  // namespace
+
+const GemmFn kGemmBf16 = &GemmBf16;
+
+}  // namespace copycat::nn::detail
+
+#pragma GCC pop_options
+
+namespace copycat::nn::detail {
+bool CpuHasBf16() { return __builtin_cpu_supports("avx512bf16"); }
+}  // namespace copycat::nn::detail
+
+#else
+namespace copycat::nn::detail {
+const GemmFn kGemmBf16 = nullptr;
+bool CpuHasBf16() { return false; }
+}  // namespace copycat::nn::detail
+#endif

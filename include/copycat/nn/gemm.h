@@ -40,8 +40,11 @@ struct EnumNames<nn::Precision> {
 
 namespace copycat::nn {
 
-// True if the bf16 kernel is built in and this CPU has AVX512_BF16.
+// True if the bf16 kernel is built in, this CPU has AVX512_BF16 and it is not switched off.
 bool Bf16Available();
+// Process-wide: off makes Bf16Available() false, as on a CPU without AVX512_BF16 (for tests
+// of the refusal and the fallback on any machine).
+void SetBf16Enabled(bool enabled);
 Precision ThreadPrecision();
 // Sets the calling thread's precision until the end of the scope. Throws
 // copycat::FailedPrecondition for kBf16 where !Bf16Available(), naming what is missing.

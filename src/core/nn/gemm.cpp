@@ -167,13 +167,17 @@ void SetGemmKernel(GemmKernel kernel) {
   g_kernel.store(kernel, std::memory_order_relaxed);
 }
 
+std::atomic<bool> g_bf16_enabled{true};
+
 bool Bf16Available() {
 #if defined(COPYCAT_NN_DOUBLE)
   return false;
 #else
-  return detail::kGemmBf16 != nullptr && detail::CpuHasBf16();
+  return g_bf16_enabled.load(std::memory_order_relaxed) && detail::kGemmBf16 != nullptr && detail::CpuHasBf16();
 #endif
 }
+
+void SetBf16Enabled(bool enabled) { g_bf16_enabled.store(enabled, std::memory_order_relaxed); }
 
 Precision ThreadPrecision() { return t_precision; }
 
@@ -182,11 +186,13 @@ ScopedPrecision::ScopedPrecision(Precision precision) : saved_(t_precision) {
 #if defined(COPYCAT_NN_DOUBLE)
     throw FailedPrecondition("precision bf16: not in the float64 build");
 #else
-    throw FailedPrecondition(detail::kGemmBf16 == nullptr
-                                 ? "precision bf16: this binary was built without AVX-512 (the bf16 kernel "
-                                   "needs AVX-512 at build time and AVX512_BF16 on the CPU); use fp32"
-                                 : "precision bf16: this CPU has no AVX512_BF16 (see the avx512_bf16 flag in "
-                                   "/proc/cpuinfo); use fp32");
+    throw FailedPrecondition(
+        detail::kGemmBf16 == nullptr
+            ? "precision bf16: this binary was built without AVX-512 (the bf16 kernel needs AVX-512 at build "
+              "time and AVX512_BF16 on the CPU); use fp32"
+        : !g_bf16_enabled.load(std::memory_order_relaxed)
+            ? "precision bf16: switched off in this process (nn::SetBf16Enabled); use fp32"
+            : "precision bf16: this CPU has no AVX512_BF16 (see the avx512_bf16 flag in /proc/cpuinfo); use fp32");
 #endif
   }
   t_precision = precision;

@@ -755,3 +755,62 @@ TEST(Train, EachPhaseStartsItsOwnScheduleAndAResumeContinuesIt) {
 
 }  // namespace
 }  // namespace copycat::il
+
+namespace copycat::il {
+namespace {
+
+// train.precision: bf16 (nn/gemm.h). Where the CPU has AVX512_BF16 it trains in bf16, the same
+// seed twice gives the same bits, and the weights differ from fp32's by rounding only. Without
+// it (switched off here, as on a CPU without AVX512_BF16) the run is refused naming the
+// fallback option, and with that option it trains in fp32 and says so in its result.
+TEST(Train, Bf16TrainsReproduciblyWhereTheCpuHasItAndIsRefusedOrFallsBackElsewhere) {
+  const data::DemoSet s = Synthetic(4, 40);
+  TrainOptions o = SmallOptions("fca", 200, 100, 200);
+  o.batch = 16;
+  o.model.width = 32;
+  o.model.embedding = 16;
+  const std::string dir = ::testing::TempDir() + "/bf16_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  auto weights = [](const std::string& path) {
+    const nn::Checkpoint c = nn::Checkpoint::Load(path);
+    std::vector<float> all;
+    for (const auto& t : c.tensors) all.insert(all.end(), t.value.data(), t.value.data() + t.value.size());
+    return all;
+  };
+  const TrainResult fp32 = Train(s, o, dir + "/fp32.ckpt");
+  EXPECT_EQ(nn::Precision::kFp32, fp32.precision);
+  o.precision = nn::Precision::kBf16;
+  if (nn::Bf16Available()) {
+    const TrainResult a = Train(s, o, dir + "/a.ckpt");
+    const TrainResult b = Train(s, o, dir + "/b.ckpt");
+    EXPECT_EQ(nn::Precision::kBf16, a.precision);
+    const std::vector<float> wa = weights(dir + "/a.ckpt"), wb = weights(dir + "/b.ckpt"),
+                             w32 = weights(dir + "/fp32.ckpt");
+    ASSERT_EQ(wa.size(), w32.size());
+    EXPECT_EQ(wa, wb) << "the same seed in bf16 gave other weights";
+    double diff = 0, norm = 0;
+    for (size_t i = 0; i < wa.size(); ++i) diff += std::pow(wa[i] - w32[i], 2), norm += std::pow(w32[i], 2);
+    EXPECT_GT(diff, 0) << "bf16 trained bit-identically to fp32: the products did not change";
+    EXPECT_LT(std::sqrt(diff), 0.1 * std::sqrt(norm));
+    EXPECT_LT(a.final_test_bc, 2 * fp32.final_test_bc + 0.05);
+    EXPECT_EQ("bf16", YAML::Load(nn::Checkpoint::Load(dir + "/a.ckpt").metadata)["extra"]["train"]["precision"]
+                          .as<std::string>());
+  }
+  nn::SetBf16Enabled(false);
+  try {
+    Train(s, o, dir + "/refused.ckpt");
+    ADD_FAILURE() << "bf16 trained without AVX512_BF16";
+  } catch (const FailedPrecondition& e) {
+    EXPECT_NE(std::string(e.what()).find("allow_precision_fallback"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/refused.ckpt"));
+  o.allow_precision_fallback = true;
+  const TrainResult r = Train(s, o, dir + "/fallback.ckpt");
+  nn::SetBf16Enabled(true);
+  EXPECT_EQ(nn::Precision::kFp32, r.precision);
+  EXPECT_EQ(weights(dir + "/fallback.ckpt"), weights(dir + "/fp32.ckpt"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace copycat::il

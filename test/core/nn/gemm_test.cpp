@@ -317,6 +317,11 @@ TEST(Bf16, TheScopeRestoresFp32AndAMachineWithoutItIsTold) {
     }
     EXPECT_EQ(Precision::kFp32, ThreadPrecision());
   }
+  SetBf16Enabled(false);  // as on a CPU without it
+  EXPECT_FALSE(Bf16Available());
+  EXPECT_THROW(ScopedPrecision(Precision::kBf16), FailedPrecondition);
+  SetBf16Enabled(true);
+  EXPECT_EQ(Precision::kFp32, ThreadPrecision());
 }
 
 }  // namespace

@@ -2,9 +2,10 @@
 # The main job on a fresh Debian 12 machine: installs what is missing, builds, checks the
 # robots, then runs the default Hopper pipeline in-process on the `paper` demonstration
 # source (record 50k transitions with the authors' CS294 expert, draw 20k training windows
-# -> train BC-OH and FCA for 20k iterations each -> evaluate) and prints its result table and
-# the paper's two claims. Pass options through to `copycat pipeline`, e.g.
-#   bash scripts/run.sh --iterations 300000 --episodes 50
+# -> train BC-OH and FCA at once for the paper's 300k iterations each -> evaluate) and prints
+# its schedule, result table and the paper's claims. Pass options through to `copycat
+# pipeline`, e.g.
+#   bash scripts/run.sh --iterations 20000 --episodes 50
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # shellcheck source=env.sh

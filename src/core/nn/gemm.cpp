@@ -9,10 +9,10 @@
 #include "copycat/common/check.h"
 #include "copycat/nn/profile.h"
 
+#include "gemm_kernels.h"
+
 #if !defined(COPYCAT_NN_DOUBLE)
 #include <immintrin.h>
-
-#include "gemm_kernels.h"
 #endif
 
 namespace copycat::nn {

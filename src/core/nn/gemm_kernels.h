@@ -8,19 +8,27 @@
 
 namespace copycat::nn::detail {
 
+// float: the kernels are float32 only. (The float64 build of nn/, for gradient checks, builds
+// none of them; its GemmArgs holds doubles only so that gemm.cpp's unreachable calls compile.)
+#if defined(COPYCAT_NN_DOUBLE)
+using KernelScalar = double;
+#else
+using KernelScalar = float;
+#endif
+
 // C (M x N) = A (M x K) B (K x N) [+ bias, one entry a row of C], where A(i, k) = a[i + k lda],
 // B(k, j) = b[k bsk + j bsj] (bsk = 1, bsj = ldb: B as stored; bsk = ldb, bsj = 1: B
 // transposed) and C(i, j) = c[i csi + j csj] (csi = 1, csj = ldc: C as stored; csi = ldc,
 // csj = 1: C^T is written, lane by lane; no bias then).
 struct GemmArgs {
   Eigen::Index M, N, K;
-  const float* a;
+  const KernelScalar* a;
   Eigen::Index lda;
-  const float* b;
+  const KernelScalar* b;
   Eigen::Index bsk, bsj;
-  float* c;
+  KernelScalar* c;
   Eigen::Index csi, csj;
-  const float* bias = nullptr;
+  const KernelScalar* bias = nullptr;
 };
 using GemmFn = void (*)(const GemmArgs&);
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "copycat/il/fca.h"
+#include "copycat/nn/gemm.h"
 
 // Under AddressSanitizer (-DCOPYCAT_SANITIZE=ON) the sanitizer owns malloc: nothing is counted
 // and the tests skip.
@@ -127,6 +128,13 @@ TEST_F(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
 }
 
 TEST_F(NoAllocation, FcaTrainingStep) { ExpectNoAllocationAfterWarmUp(FcaOptions{}); }
+
+// bf16 (train.precision): the packed operands live in per-thread buffers sized once.
+TEST_F(NoAllocation, FcaTrainingStepInBf16) {
+  if (!nn::Bf16Available()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  const nn::ScopedPrecision bf16(nn::Precision::kBf16);
+  ExpectNoAllocationAfterWarmUp(FcaOptions{});
+}
 
 TEST_F(NoAllocation, FcaWithEmbeddingNoise) {
   FcaOptions o;

@@ -24,10 +24,12 @@ struct Avx512 {
   static Mask FirstLanes(int n) { return static_cast<Mask>((1u << n) - 1); }
 };
 
-// 64 x 6 blocks (24 accumulators) when M is a multiple of 64 (e.g. a batch of 64 as rows),
-// else 48 x 8 (24 accumulators).
+// 24 accumulators either way: 64 x 6 blocks when M is a multiple of 64 (e.g. a batch of 64 as
+// rows) or N a multiple of 6 but not of 8 (E's weight gradients, 300 columns: 4% faster than
+// 48 x 8 in a standalone harness, 2026-12-22; the forward product's 64 columns run 6% slower
+// on it), else 48 x 8.
 void GemmAvx512(const GemmArgs& g) {
-  if (g.M % 64 == 0) return Tiled<Avx512, 4, 6>(g);
+  if (g.M % 64 == 0 || (g.N % 6 == 0 && g.N % 8 != 0)) return Tiled<Avx512, 4, 6>(g);
   Tiled<Avx512, 3, 8>(g);
 }
 

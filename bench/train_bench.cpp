@@ -38,12 +38,13 @@ data::DemoSet HopperSized() {
 
 // `iterations` at the protocol's batch of 64; a method with a larger batch (palr: 1024) is
 // measured on as many samples, so its few slow iterations do not take the bench's hour.
-il::TrainOptions Options(const std::string& method, int64_t iterations) {
+il::TrainOptions Options(const std::string& method, int64_t iterations, nn::Precision precision) {
   const int batch = il::ResolveTrainOptions(method, "", "hopper", 0).batch;
   const int64_t its = std::max<int64_t>(50, iterations * 64 / std::max(batch, 64));
   il::TrainOptions o = il::ResolveTrainOptions(method, "", "hopper", its);
   o.keep_from = its + 1;
   o.report_every = its;
+  o.precision = precision;
   return o;
 }
 
@@ -66,13 +67,13 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
   experiment::TrainRates rates_table;
   for (const auto& m : il::MethodNames()) {
     log << "bench train: " << m << " ..." << std::endl;
-    const il::TrainResult alone = il::Train(demos, Options(m, b.iterations), dir + "/" + m + ".ckpt");
+    const il::TrainResult alone = il::Train(demos, Options(m, b.iterations, b.precision), dir + "/" + m + ".ckpt");
     std::vector<double> rates(b.jobs);
     std::vector<std::thread> threads;
     for (int j = 0; j < b.jobs; ++j) {
       threads.emplace_back([&, j] {
         rates[j] =
-            il::Train(demos, Options(m, b.iterations), dir + "/" + m + "_" + std::to_string(j) + ".ckpt")
+            il::Train(demos, Options(m, b.iterations, b.precision), dir + "/" + m + "_" + std::to_string(j) + ".ckpt")
                 .iterations_per_s;
       });
     }
@@ -101,9 +102,9 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
   const double overhead = NowSeconds() - e0;
   row_seconds = (row_seconds + 8 * 5 * overhead) / b.jobs;
   out << Format(
-             "Training on Hopper-sized data, %lld iterations per measurement; a cell's evaluation overhead "
-             "%.1f s (5 checkpoints x 10 episodes, predictability, probe).\n\n",
-             static_cast<long long>(b.iterations), overhead)
+             "Training on Hopper-sized data in %s, %lld iterations per measurement; a cell's evaluation "
+             "overhead %.1f s (5 checkpoints x 10 episodes, predictability, probe).\n\n",
+             EnumToString(b.precision).c_str(), static_cast<long long>(b.iterations), overhead)
       << t.ToMarkdown()
       << Format("\nOne full Table-1 row (8 methods x 5 seeds x 300k iterations, %d at once): %.2f hours\n",
                 b.jobs, row_seconds / 3600);
@@ -118,8 +119,8 @@ int RunTrainBench(const TrainBenchOptions& b, std::ostream& out, std::ostream& l
         "train rates");
     log << "bench train: rates written to " << b.rates_out << std::endl;
   }
-  out << Format("RESULT table1_row_hours=%.2f fca_its_per_s=%.0f bc_oh_its_per_s=%.0f\n", row_seconds / 3600,
-                fca, bc);
+  out << Format("RESULT table1_row_hours=%.2f fca_its_per_s=%.0f bc_oh_its_per_s=%.0f precision=%s\n",
+                row_seconds / 3600, fca, bc, EnumToString(b.precision).c_str());
   return 0;
 }
 

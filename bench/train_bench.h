@@ -9,15 +9,19 @@
 #include <ostream>
 #include <string>
 
+#include "copycat/nn/gemm.h"
+
 namespace copycat::bench {
 
 struct TrainBenchOptions {
   int64_t iterations = 3000;  // measured per method
   int jobs = 2;               // the grid's concurrency
   std::string rates_out;      // non-empty: write the "at once" rates there (experiment/slurm.h TrainRates)
+  nn::Precision precision = nn::Precision::kFp32;  // every training's train.precision
 };
 
-// Ends with `RESULT table1_row_hours=<x> fca_its_per_s=<y> bc_oh_its_per_s=<z>` on `out`.
+// Ends with `RESULT table1_row_hours=<x> fca_its_per_s=<y> bc_oh_its_per_s=<z> precision=<p>` on
+// `out`.
 int RunTrainBench(const TrainBenchOptions& options, std::ostream& out, std::ostream& log);
 
 }  // namespace copycat::bench

@@ -30,7 +30,8 @@ int RunBench(const std::vector<std::string>& argv) {
        {"gym-steps", "trpo: env steps of each gym-protocol curve (0: skip them)", true, "1000000"},
        {"minutes", "trpo: wall-time budget for the Hopper recipe", true, "15"},
        {"realtime-priority", "ros: SCHED_FIFO priority of the sims and policies (0: normal)", true, "0"},
-       {"rates-out", "train: also write the rates for experiment --launcher slurm --rates to this file", true, ""}});
+       {"rates-out", "train: also write the rates for experiment --launcher slurm --rates to this file", true, ""},
+       {"precision", "train: every training's train.precision (fp32 or bf16)", true, ""}});
   args.Parse(argv);
   if (args.help() || args.positional().empty()) {
     std::cout << args.Usage();
@@ -63,6 +64,8 @@ int RunBench(const std::vector<std::string>& argv) {
     bench::TrainBenchOptions o;
     if (args.Has("iterations")) o.iterations = args.GetInt("iterations");
     o.rates_out = args.Get("rates-out");
+    if (args.Has("precision"))
+      o.precision = EnumFromString<nn::Precision>(args.Get("precision"), "copycat bench train --precision");
     return bench::RunTrainBench(o, std::cout, std::cerr);
   }
   if (name == "ros") {

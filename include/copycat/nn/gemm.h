@@ -1,16 +1,20 @@
 // The three matrix products of a Linear layer, on the layer's column-major matrices:
-//   Y  = W X      (forward)          MatMul
-//   dW = dY X^T   (weight gradient)  MatMulTransB
-//   dX = W^T dY   (input gradient)   MatMulTransA
+//   Y  = W X (+ b)  (forward)          MatMul
+//   dW = dY X^T     (weight gradient)  MatMulTransB
+//   dX = W^T dY     (input gradient)   MatMulTransA
 // float32 with AVX-512 or AVX2+FMA: the project's own register-blocked kernel (accumulators
-// for a block of C held in registers, A read in place, B broadcast: 48 x 8 or 64 x 6 with
-// AVX-512, 16 x 6 with AVX2), faster than Eigen's general product on the paper's shapes
-// (docs/performance.md). An A whose columns are 1024 floats or more apart (or B^T's rows, in
-// A B^T) is first copied into contiguous panels, so that large products (PALR's 1024 x 1024)
-// do not step across a page per term; the result is the same to the bit. The float64 build, machines without either instruction set and
-// small products (fewer than 16 rows, 8 columns or 8 inner terms, e.g. batch-1 inference or
-// a 3-action output) use Eigen. Deterministic: the same inputs and kernel give the same
-// bits; kernels differ from each other and from Eigen only by rounding.
+// for a block of C held in registers, starting from the bias; A read in place, B broadcast:
+// 48 x 8 or 64 x 6 with AVX-512, 16 x 6 with AVX2; src/core/nn/gemm_*.cpp), faster than
+// Eigen's general product on the paper's shapes (docs/performance.md). A^T B runs as B^T A
+// between two transposes of the batch-sized matrices; an operand with fewer than 16 rows (a
+// 3-action output layer) is turned the other way round so that the kernel still takes the
+// product. An A whose columns are 1024 floats or more apart (or B^T's rows, in A B^T) is
+// first copied into contiguous panels, so that large products (PALR's 1024 x 1024) do not
+// step across a page per term; the result is the same to the bit. The float64 build,
+// machines without either instruction set and the remaining small products (e.g. batch-1
+// inference) use Eigen. Deterministic: the same inputs, kernel and precision give the same
+// bits; kernels differ from each other and from Eigen only by rounding. Under Precision::kBf16
+// (below) every product of the thread is that of the bf16-rounded operands, to fp32 rounding.
 #pragma once
 
 #include <string>

@@ -254,6 +254,22 @@ void ExpectBf16Product(const Mat& got, const MatD& rounded, const MatD& exact, c
   }
 }
 
+// The 8 x 8-tile transpose, tiles in pairs: every edge (rows and columns below, at and past
+// multiples of 8 and 16) is Eigen's transpose exactly.
+TEST(Transpose, EveryShapeIsExact) {
+  for (int r : {1, 7, 8, 9, 16, 17, 24, 64, 300}) {
+    for (int c : {1, 7, 8, 15, 16, 17, 24, 33, 64, 300}) {
+      const Mat a = RandomMat(r, c, 9);
+      Mat t(2, 2);
+      Transpose(a, &t);
+      ASSERT_EQ(t.rows(), c);
+      ASSERT_EQ(t.cols(), r);
+      const Mat want = a.transpose();
+      EXPECT_EQ(0, std::memcmp(t.data(), want.data(), sizeof(Scalar) * want.size())) << r << " x " << c;
+    }
+  }
+}
+
 TEST(Bf16, EveryShapeIsTheProductOfTheRoundedOperands) {
   if (!Bf16Available()) GTEST_SKIP() << "this CPU has no AVX512_BF16 (or the build no AVX-512)";
   const ScopedPrecision bf16(Precision::kBf16);

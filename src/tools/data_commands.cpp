@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -341,6 +342,8 @@ int RunTrain(const std::vector<std::string>& argv) {
   if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.Has("demos"), "copycat train: --demos is required");
   const std::string method = args.Get("method");
+  std::optional<nn::Precision> precision;  // checked before the bag is read
+  if (args.Has("precision")) precision = EnumFromString<nn::Precision>(args.Get("precision"), "--precision");
   if (method != "dagger") {  // the method and --out before the bag is read
     il::FcaOptions probe;
     il::ApplyMethod(method, &probe);
@@ -354,7 +357,7 @@ int RunTrain(const std::vector<std::string>& argv) {
   il::TrainOptions o = il::ResolveTrainOptions(method, args.Get("config"), demos.env.robot,
                                                args.Has("iterations") ? args.GetInt("iterations") : 0);
   if (args.Has("seed")) o.seed = static_cast<uint64_t>(args.GetInt("seed"));
-  if (args.Has("precision")) o.precision = EnumFromString<nn::Precision>(args.Get("precision"), "--precision");
+  if (precision) o.precision = *precision;
   if (o.precision == nn::Precision::kBf16 && !nn::Bf16Available() && o.allow_precision_fallback) {
     std::cerr << "copycat train: warning: bf16 is not available here (no AVX512_BF16); training in fp32 "
                  "(train.allow_precision_fallback)\n";

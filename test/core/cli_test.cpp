@@ -209,11 +209,27 @@ std::vector<std::string> MarkdownRow(const std::string& text, const std::string&
 // The main job's in-process pipeline on a tiny schedule: the comparison table has the expert,
 // BC-OH and FCA, and each of the paper's claims reads the table's own numbers and says yes
 // exactly when they point the paper's way.
+// --precision takes fp32 or bf16 and says so; bf16 where this CPU lacks it is refused naming the
+// fallback option (the training itself is Train.Bf16TrainsReproducibly...).
+TEST(Cli, APrecisionIsNamedAndAnUnknownOneListsTheKnown) {
+  const CliRun r = Copycat("train --method bc_oh --demos /nonexistent.bag --precision fp16");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--precision: unknown value 'fp16'; expected one of: fp32, bf16"), std::string::npos)
+      << r.err;
+  const CliRun e = Copycat("experiment --config config/experiments/bf16_study.yaml --precision fp16 --list");
+  EXPECT_NE(e.code, 0);
+  EXPECT_NE(e.err.find("--precision: unknown value 'fp16'; expected one of: fp32, bf16"), std::string::npos)
+      << e.err;
+}
+
 TEST(Cli, PipelinePrintsTheComparisonAndClaimsFromItsOwnNumbers) {
   const std::string dir = ::testing::TempDir() + "/cli_pipeline_" + std::to_string(::getpid());
   const CliRun r = Copycat("pipeline --env hopper --transitions 2000 --iterations 200 --episodes 2 --out " +
                            ShellQuote(dir));
   ASSERT_EQ(r.code, 0) << r.err;
+  // The schedule next to the claims: the methods trained at once, one per core (two here).
+  EXPECT_NE(r.out.find("200 iterations per method (the paper: 300000)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Schedule: 200 iterations per method, "), std::string::npos) << r.out;
   const auto expert = MarkdownRow(r.out, "expert"), bc = MarkdownRow(r.out, "bc_oh"),
              fca = MarkdownRow(r.out, "fca");
   ASSERT_GE(expert.size(), 5u) << r.out;

@@ -51,9 +51,10 @@ struct TrainOptions {
   int64_t keep_from = 280000;   // save a checkpoint every report_every from here on
   uint64_t seed = 0;
   // The training products' arithmetic (nn/gemm.h): fp32, the reproduction's, or bf16 (mixed
-  // precision: bf16 operands, fp32 sums; the weights, Adam and the losses stay fp32). bf16
-  // needs AVX512_BF16: elsewhere the run is refused, or with allow_precision_fallback it trains
-  // in fp32 and says so (TrainResult::precision). Evaluation is fp32 either way.
+  // precision: bf16 operands, fp32 sums; the weights, Adam, the losses and the encoder's
+  // observation layer stay fp32). bf16 needs AVX512_BF16: elsewhere the run is refused, or
+  // with allow_precision_fallback it trains in fp32 and says so (TrainResult::precision).
+  // Evaluation is fp32 either way. docs/performance.md has the study of what bf16 changes.
   nn::Precision precision = nn::Precision::kFp32;
   bool allow_precision_fallback = false;
   KeyframeOptions keyframe;  // method keyframe: the sample weights

@@ -108,8 +108,12 @@ class Linear : public Layer {
   void CollectParams(const std::string& prefix, std::vector<Param>* out) override;
   Mat& weight() { return w_; }
   Mat& bias() { return b_; }
+  // This layer's products stay fp32 whatever the thread's precision (nn/gemm.h): set on the
+  // layer that reads the observation window (Mlp::KeepInputProductsFp32).
+  void set_fp32_products(bool on) { fp32_products_ = on; }
 
  private:
+  bool fp32_products_ = false;
   Mat w_, b_, dw_, db_;
   TransAScratch scratch_;
 };

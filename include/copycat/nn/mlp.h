@@ -28,6 +28,12 @@ class Mlp {
   Layer& layer(size_t i) { return *layers_[i]; }
   const std::vector<LayerSpec>& specs() const { return specs_; }
 
+  // The first Linear layer (the one that reads the input, after any elementwise layer such as
+  // Dropout) keeps its products in fp32 under Precision::kBf16. For networks that read the
+  // observation window: the differences between its frames, where a history policy finds
+  // velocities, are below bf16's 8-bit resolution (docs/performance.md, the bf16 study).
+  void KeepInputProductsFp32();
+
   // Names are prefix + "<layer index>." + "weight"/"bias"/...
   std::vector<Param> Params(const std::string& prefix = "");
   std::vector<Param> Buffers(const std::string& prefix = "");

@@ -102,6 +102,7 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
       adam_ib_({}, options.adam_ef),
       adam_r_({}, options.adam_ef),
       adam_p_({}, options.adam_ef) {
+  e_.KeepInputProductsFp32();  // it reads the observation window
   deploy_mask_.setOnes(in_dim, 1);
   act_mean_.setZero(act_dim, 1);
   act_std_.setOnes(act_dim, 1);
@@ -109,6 +110,7 @@ FcaModel::FcaModel(int in_dim, int act_dim, const FcaOptions& options, uint64_t 
     r_ = nn::Mlp(nn::HeadSpecs(options_.width, act_dim), options_.embedding, rng_);
     p_ = nn::Mlp(nn::EncoderSpecs(options_.width, options_.encoder_depth, options_.embedding),
                  in_dim / history, rng_);
+    p_.KeepInputProductsFp32();
     adam_r_ = nn::Adam(r_.Params("R."), options_.adam_ef);
     adam_p_ = nn::Adam(p_.Params("P."), options_.adam_ef);
   }

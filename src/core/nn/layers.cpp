@@ -47,12 +47,14 @@ Linear::Linear(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim
 }
 
 const Mat& Linear::Forward(const Mat& x, Mode) {
+  const ScopedPrecision precision(fp32_products_ ? Precision::kFp32 : ThreadPrecision());
   x_ = &x;
   MatMul(w_, x, &y_, spec_.bias ? &b_ : nullptr);
   return y_;
 }
 
 const Mat& Linear::Backward(const Mat& dy, bool need_input_grad, bool need_param_grads) {
+  const ScopedPrecision precision(fp32_products_ ? Precision::kFp32 : ThreadPrecision());
   if (need_param_grads) {
     MatMulTransB(dy, *x_, &dw_);
     if (spec_.bias) {

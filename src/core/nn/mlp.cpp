@@ -14,6 +14,15 @@ Mlp::Mlp(const std::vector<LayerSpec>& specs, int in_dim, Rng& rng) : specs_(spe
   }
 }
 
+void Mlp::KeepInputProductsFp32() {
+  for (auto& layer : layers_) {
+    if (auto* linear = dynamic_cast<Linear*>(layer.get())) {
+      linear->set_fp32_products(true);
+      return;
+    }
+  }
+}
+
 int Mlp::out_dim() const { return layers_.empty() ? in_dim_ : layers_.back()->out_dim(); }
 
 const Mat& Mlp::Forward(const Mat& x, Mode mode) {

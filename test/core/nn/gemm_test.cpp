@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "copycat/nn/layers.h"
+#include "copycat/nn/mlp.h"
 #include "copycat/nn/random.h"
 
 namespace copycat::nn {
@@ -338,6 +339,34 @@ TEST(Bf16, TheScopeRestoresFp32AndAMachineWithoutItIsTold) {
   EXPECT_THROW(ScopedPrecision(Precision::kBf16), FailedPrecondition);
   SetBf16Enabled(true);
   EXPECT_EQ(Precision::kFp32, ThreadPrecision());
+}
+
+}  // namespace
+}  // namespace copycat::nn
+
+namespace copycat::nn {
+namespace {
+
+// Mlp::KeepInputProductsFp32: under bf16 the layer that reads the input (after a Dropout) keeps
+// the fp32 bits, and the layers after it do not.
+TEST(Bf16, TheInputLayerOfANetworkCanKeepFp32) {
+  if (!Bf16Available()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  LayerSpec drop;
+  drop.type = LayerType::kDropout;
+  drop.p = 0;
+  const std::vector<LayerSpec> specs = {drop, LayerSpec{LayerType::kLinear, 64}, LayerSpec{LayerType::kLinear, 48}};
+  Rng r1(2), r2(2);
+  Mlp fp32(specs, 40, r1), mixed(specs, 40, r2);
+  mixed.KeepInputProductsFp32();
+  const Mat x = RandomMat(40, 32, 8);
+  const Mat first32 = (fp32.Forward(x, Mode::kTrain), fp32.layer(1).Forward(x, Mode::kTrain));
+  const Mat out32 = fp32.Forward(x, Mode::kTrain);
+  const ScopedPrecision bf16(Precision::kBf16);
+  const Mat out = mixed.Forward(x, Mode::kTrain);
+  const Mat first = mixed.layer(1).Forward(x, Mode::kTrain);
+  EXPECT_EQ(0, std::memcmp(first.data(), first32.data(), sizeof(Scalar) * first.size()));
+  EXPECT_GT((out - out32).norm(), 0);
+  EXPECT_LT((out - out32).norm(), 1e-2 * out32.norm());
 }
 
 }  // namespace

@@ -216,7 +216,8 @@ TEST(Cli, APrecisionIsNamedAndAnUnknownOneListsTheKnown) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("--precision: unknown value 'fp16'; expected one of: fp32, bf16"), std::string::npos)
       << r.err;
-  const CliRun e = Copycat("experiment --config config/experiments/bf16_study.yaml --precision fp16 --list");
+  const CliRun e = Copycat("experiment --config " + std::string(COPYCAT_SOURCE_DIR) +
+                           "/config/experiments/bf16_study.yaml --precision fp16 --list");
   EXPECT_NE(e.code, 0);
   EXPECT_NE(e.err.find("--precision: unknown value 'fp16'; expected one of: fp32, bf16"), std::string::npos)
       << e.err;

@@ -260,14 +260,14 @@ Table Breakdown(const il::FcaOptions& options, double seconds, double peak, doub
 
 // The FCA iteration and the layer's three products under each GEMM kernel built into this
 // binary, alternated `repeats` times (medians), the products against the peak of the
-// kernel's vectors (ymm for AVX2). Sets *speedup to the active kernel's FCA rate over Eigen's
-// and *avx2_fraction to the AVX2 kernel's layer products over the AVX2 peak (0 without it).
+// kernel's vectors (ymm for AVX2), measured right after them in each repeat (the median of
+// the repeats' ratios). Sets *speedup to the active kernel's FCA rate over Eigen's and
+// *avx2_fraction to the AVX2 kernel's layer products over the AVX2 peak (0 without it).
 // Leaves the active kernel as it found it.
-Table KernelTable(const NnBenchOptions& o, double peak, double avx2_peak, std::ostream& log, double* speedup,
-                  double* avx2_fraction) {
+Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup, double* avx2_fraction) {
   const auto kernels = nn::AvailableGemmKernels();
   const nn::GemmKernel active = nn::ActiveGemmKernel();
-  std::vector<std::vector<double>> fca(kernels.size()), layer(kernels.size());
+  std::vector<std::vector<double>> fca(kernels.size()), layer(kernels.size()), of_peak(kernels.size());
   for (int r = 0; r < o.repeats; ++r) {
     for (size_t k = 0; k < kernels.size(); ++k) {
       log << "bench nn: GEMM kernel " << nn::Name(kernels[k]) << ", repeat " << r + 1 << "/" << o.repeats
@@ -275,6 +275,7 @@ Table KernelTable(const NnBenchOptions& o, double peak, double avx2_peak, std::o
       nn::SetGemmKernel(kernels[k]);
       fca[k].push_back(OursItersPerSecond(FcaConfig(), o.seconds));
       layer[k].push_back(LayerGemmRate());
+      of_peak[k].push_back(layer[k].back() / (kernels[k] == nn::GemmKernel::kAvx2 ? Avx2FmaPeak() : FmaPeak()));
     }
   }
   nn::SetGemmKernel(active);
@@ -285,12 +286,11 @@ Table KernelTable(const NnBenchOptions& o, double peak, double avx2_peak, std::o
   for (size_t k = 0; k < kernels.size(); ++k) {
     const double f = Median(fca[k]), l = Median(layer[k]);
     const double f0 = Median(fca[0]), l0 = Median(layer[0]);
-    const double kernel_peak = kernels[k] == nn::GemmKernel::kAvx2 ? avx2_peak : peak;
     if (kernels[k] == active) *speedup = f / f0;
-    if (kernels[k] == nn::GemmKernel::kAvx2) *avx2_fraction = l / avx2_peak;
+    if (kernels[k] == nn::GemmKernel::kAvx2) *avx2_fraction = Median(of_peak[k]);
     t.AddRow({std::string(nn::Name(kernels[k])) + (kernels[k] == active ? " (active)" : ""),
               Format("%.0f [%.0f..%.0f]", f, Min(fca[k]), Max(fca[k])), Format("%.2f", f / f0),
-              Format("%.1f", l), Format("%.2f", l / l0), Format("%.2f", l / kernel_peak)});
+              Format("%.1f", l), Format("%.2f", l / l0), Format("%.2f", Median(of_peak[k]))});
   }
   return t;
 }
@@ -420,8 +420,6 @@ Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
 int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   log << "bench nn: GEMM rate ..." << std::endl;
   const double gemm = GemmRate();
-  const double peak = FmaPeak(), avx2_peak = Avx2FmaPeak(), bf16_peak = Bf16Peak();
-  const double layer_gemm = LayerGemmRate();
   const double fca_flops = IterationFlops(FcaConfig(), kObs * kHistory, kAct, kBatch);
   const double bc_flops = IterationFlops(BcConfig(), kObs * kHistory, kAct, kBatch);
 
@@ -446,10 +444,19 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   }
 
   // Alternate ours and PyTorch's best configuration.
-  std::vector<double> ours_fca, ours_bc, peer_fca, peer_bc;
+  // The peaks are measured in each repeat right before our FCA iteration, and the iteration's
+  // fraction of the fp32 peak is the median of the repeats' ratios: a VM's core can run the
+  // same register-only loop 1.5x faster or slower an hour later (docs/performance.md,
+  // 2026-12-24), so a peak measured once at the start is not the peak the iteration ran at.
+  std::vector<double> ours_fca, ours_bc, peer_fca, peer_bc, peaks, avx2_peaks, bf16_peaks, fca_of_peak,
+      layer_rates, layer_of_peak;
   for (int r = 0; r < o.repeats; ++r) {
     log << "bench nn: repeat " << r + 1 << "/" << o.repeats << " ..." << std::endl;
+    peaks.push_back(FmaPeak()), avx2_peaks.push_back(Avx2FmaPeak()), bf16_peaks.push_back(Bf16Peak());
     ours_fca.push_back(OursItersPerSecond(FcaConfig(), o.seconds));
+    fca_of_peak.push_back(ours_fca.back() * fca_flops / 1e9 / peaks.back());
+    layer_rates.push_back(LayerGemmRate());
+    layer_of_peak.push_back(layer_rates.back() / peaks.back());
     if (o.torch)
       peer_fca.push_back(
           TorchRun("fca", best_fca.threads, best_fca.unset_env, o.seconds, "iters_per_s", nullptr));
@@ -461,7 +468,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   double p50 = 0, p99 = 0;
   OursInference(o.seconds, &p50, &p99);
   double kernel_speedup = 1, avx2_fraction = 0;
-  const Table kernels = KernelTable(o, peak, avx2_peak, log, &kernel_speedup, &avx2_fraction);
+  const double peak = Median(peaks), avx2_peak = Median(avx2_peaks), bf16_peak = Median(bf16_peaks);
+  const Table kernels = KernelTable(o, log, &kernel_speedup, &avx2_fraction);
   std::vector<double> fp32_rates, bf16_rates;
   PrecisionRates(o, log, &fp32_rates, &bf16_rates);
   const bool has_bf16 = !bf16_rates.empty();
@@ -488,7 +496,7 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
            ? Format("%.1f [%.1f..%.1f] (%s)", tf, Min(peer_fca), Max(peer_fca), best_fca.Describe().c_str())
            : "-",
        o.torch ? Format("%.2f", fca / tf) : "-", Format("%.1f", fca_gflops),
-       Format("%.2f", fca_gflops / gemm), Format("%.2f", fca_gflops / peak),
+       Format("%.2f", fca_gflops / gemm), Format("%.2f", Median(fca_of_peak)),
        Format("%.1f", fca_flops / 1e6)});
   t.AddRow(
       {"BC-OH (E/F step)", Format("%.0f [%.0f..%.0f]", bc, Min(ours_bc), Max(ours_bc)),
@@ -500,9 +508,9 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   out << Format(
       "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The 300-wide layer's three products "
       "(forward, weight and input gradients, batch 64): %.1f GFLOP/s (%.2f of peak). Peaks "
-      "(register-only chains, one core): fp32 FMA %.1f GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps "
-      "%s.\n\n",
-      gemm, layer_gemm, layer_gemm / peak, peak, avx2_peak,
+      "(register-only chains, one core, measured before each of the %d FCA repeats: median [min..max]): "
+      "fp32 FMA %.1f [%.1f..%.1f] GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps %s.\n\n",
+      gemm, Median(layer_rates), Median(layer_of_peak), o.repeats, peak, Min(peaks), Max(peaks), avx2_peak,
       bf16_peak > 0 ? Format("%.1f", bf16_peak).c_str() : "- (no AVX512_BF16)");
   out << Format("Where the FCA iteration's time goes (nn/profile.h, %.0f it/s while tallied):\n\n",
                 profiled_rate)
@@ -536,7 +544,7 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
       "RESULT fca_peak_fraction=%.2f bf16_speedup=%.2f avx2_peak_fraction=%.2f fca_speedup_vs_torch=%.2f "
       "bf16_fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f kernel=%s "
       "kernel_speedup_vs_eigen=%.2f hscic_f32_speedup_vs_torch=%.2f\n",
-      fca_gflops / peak, bf16_speedup, avx2_fraction, o.torch ? fca / tf : 0.0,
+      Median(fca_of_peak), bf16_speedup, avx2_fraction, o.torch ? fca / tf : 0.0,
       o.torch && has_bf16 ? bf16_fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99,
       nn::Name(nn::ActiveGemmKernel()), kernel_speedup, hscic_speedup);
   return 0;

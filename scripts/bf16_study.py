@@ -2,7 +2,10 @@
 """The bf16 equivalence study's tables (docs/performance.md) from two runs of `copycat
 experiment --config config/experiments/bf16_study.yaml`, one per precision:
 
-  scripts/bf16_study.py RUNS_DIR   (reads RUNS_DIR/fp32 and RUNS_DIR/bf16: results.csv, claims.csv)
+  scripts/bf16_study.py RUNS_DIR [BF16_DIR]
+    reads RUNS_DIR/fp32 and RUNS_DIR/BF16_DIR (default bf16): results.csv, claims.csv;
+    docs/results/bf16_study holds both recipes' records: bf16 (the shipped one) and
+    bf16_all_products (the observation layer in bf16 too)
 
 Per robot and method: the mean over seeds of each measure in fp32 and in bf16 and the
 difference bf16 - fp32 with a 95% bootstrap interval (10000 resamples, the seeds of each
@@ -37,8 +40,12 @@ def bootstrap_diff(a, b, resamples=10000, seed=0):
 
 
 def main(argv):
+    if len(argv) not in (2, 3):
+        print(__doc__, file=sys.stderr)
+        return 2
     root = pathlib.Path(argv[1])
-    runs = {p: load(root / p / "results.csv") for p in ("fp32", "bf16")}
+    dirs = {"fp32": root / "fp32", "bf16": root / (argv[2] if len(argv) == 3 else "bf16")}
+    runs = {p: load(d / "results.csv") for p, d in dirs.items()}
     cells = {p: {(r["robot"], r["method"], r["seed"]): r for r in rows} for p, rows in runs.items()}
     missing = set(cells["fp32"]) ^ set(cells["bf16"])
     if missing:
@@ -72,7 +79,7 @@ def main(argv):
     print(f"Mean training rate over the cells (2 at once): fp32 {rates['fp32']:.0f} it/s, "
           f"bf16 {rates['bf16']:.0f} it/s.")
     print()
-    claims = {p: load(root / p / "claims.csv") for p in ("fp32", "bf16")}
+    claims = {p: load(d / "claims.csv") for p, d in dirs.items()}
     cols = list(claims["fp32"][0].keys())
     print("Claims (the experiments' own reports, claims.csv):")
     print()

@@ -17,6 +17,7 @@
 // (below) every product of the thread is that of the bf16-rounded operands, to fp32 rounding.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -63,9 +64,51 @@ class ScopedPrecision {
   Precision saved_;
 };
 
+// The bf16 copies of a weight matrix W (out x in) in the two layouts the bf16 kernel reads a
+// weight in: the panels of W, for the forward product W X, and W's columns as pairs, for the
+// input gradient (dY^T W, see MatMulTransA). A Linear layer keeps one, rebuilds it from W when
+// it is stale, and Adam rewrites it from the values it has just computed (Refresh, a block of
+// columns at a time, while they are in L1), so that the products do not read, round and
+// repack W in every call. The copies are exactly what the products would pack from W
+// themselves: the results are the same to the bit either way.
+//
+// Staleness: anything that writes W must call MarkStale. Layer::CollectParams hands out W for
+// writing, so it marks it stale (checkpoints, flat parameter vectors, initialisers); Adam,
+// which keeps its parameters, refreshes or marks it after each update.
+class Bf16Weights {
+ public:
+  bool fresh() const { return fresh_; }
+  void MarkStale() { fresh_ = false; }
+  // Whether Adam should rewrite the copies after each update (the layer's products run in
+  // bf16); when not, Adam marks them stale.
+  bool active() const { return active_; }
+  void set_active(bool on) { active_ = on; }
+  // The copies of all of w; then fresh.
+  void Rebuild(const Mat& w);
+  // The copies of w's columns [j0, j1), j0 a multiple of kRefreshColumns; the caller marks
+  // them fresh (MarkFresh) once every column is done. The buffers are sized to w's shape.
+  static constexpr Eigen::Index kRefreshColumns = 16;
+  void Refresh(const Mat& w, Eigen::Index j0, Eigen::Index j1);
+  void MarkFresh() { fresh_ = true; }
+
+  // For nn/gemm: the panels of W (forward_panel_rows() high) and W's columns.
+  const uint32_t* forward() const { return forward_.data(); }
+  const uint32_t* backward() const { return backward_.data(); }
+  int forward_panel_rows() const { return forward_rows_; }
+
+ private:
+  void Size(const Mat& w);
+  std::vector<uint32_t> forward_, backward_;
+  Eigen::Index rows_ = -1, cols_ = -1;
+  int forward_rows_ = 0;
+  bool fresh_ = false, active_ = false;
+};
+
 // *c = a * b [+ bias, a column of a.rows(), added to every column]; *c is resized to
-// (a.rows(), b.cols()). The own kernels start their accumulators from the bias.
-void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias = nullptr);
+// (a.rows(), b.cols()). The own kernels start their accumulators from the bias. Under kBf16,
+// a_bf16 (fresh copies of a, or nullptr) spares the bf16 kernel rounding a.
+void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias = nullptr,
+            const Bf16Weights* a_bf16 = nullptr);
 // *c = a * b^T; *c is resized to (a.rows(), b.rows()).
 void MatMulTransB(const Mat& a, const Mat& b, Mat* c);
 // *c = a^T * b. *c is resized to (a.cols(), b.cols()); `scratch` holds the transposed copies
@@ -73,7 +116,9 @@ void MatMulTransB(const Mat& a, const Mat& b, Mat* c);
 struct TransAScratch {
   Mat at, bt, ct;
 };
-void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch);
+// Under kBf16, a_bf16 (fresh copies of a, or nullptr) spares the bf16 kernel rounding a.
+void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch,
+                  const Bf16Weights* a_bf16 = nullptr);
 
 // *out = in^T (resized), in 8 x 8 register tiles where AVX is built in.
 void Transpose(const Mat& in, Mat* out);

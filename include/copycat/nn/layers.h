@@ -113,9 +113,12 @@ class Linear : public Layer {
   void set_fp32_products(bool on) { fp32_products_ = on; }
 
  private:
+  // Under kBf16, the fresh bf16 copies of W (rebuilt if stale); else nullptr.
+  const Bf16Weights* Copies(bool uses_kernel);
   bool fp32_products_ = false;
   Mat w_, b_, dw_, db_;
   TransAScratch scratch_;
+  Bf16Weights w_bf16_;
 };
 
 // ReLU, LeakyReLU(slope) and Tanh.

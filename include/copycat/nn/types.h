@@ -22,11 +22,15 @@ using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 enum class Mode { kTrain, kEval };
 
-// A trainable tensor and its gradient (same shape), owned by a layer.
+class Bf16Weights;  // nn/gemm.h
+
+// A trainable tensor and its gradient (same shape), owned by a layer; for a Linear layer's
+// weight also its bf16 copies, which whoever writes the value must refresh or mark stale.
 struct Param {
   std::string name;
   Mat* value = nullptr;
   Mat* grad = nullptr;
+  Bf16Weights* bf16 = nullptr;
 };
 
 // Resizes m only when the shape changes (no allocation in steady state).

@@ -8,7 +8,6 @@
 
 #include "copycat/common/check.h"
 #include "copycat/nn/profile.h"
-
 #include "gemm_kernels.h"
 
 #if !defined(COPYCAT_NN_DOUBLE)
@@ -180,7 +179,8 @@ bool Bf16Available() {
 #if defined(COPYCAT_NN_DOUBLE)
   return false;
 #else
-  return g_bf16_enabled.load(std::memory_order_relaxed) && detail::kGemmBf16 != nullptr && detail::CpuHasBf16();
+  return g_bf16_enabled.load(std::memory_order_relaxed) && detail::kGemmBf16 != nullptr &&
+         detail::CpuHasBf16();
 #endif
 }
 
@@ -199,7 +199,8 @@ ScopedPrecision::ScopedPrecision(Precision precision) : saved_(t_precision) {
               "time and AVX512_BF16 on the CPU); use fp32"
         : !g_bf16_enabled.load(std::memory_order_relaxed)
             ? "precision bf16: switched off in this process (nn::SetBf16Enabled); use fp32"
-            : "precision bf16: this CPU has no AVX512_BF16 (see the avx512_bf16 flag in /proc/cpuinfo); use fp32");
+            : "precision bf16: this CPU has no AVX512_BF16 (see the avx512_bf16 flag in /proc/cpuinfo); use "
+              "fp32");
 #endif
   }
   t_precision = precision;
@@ -221,12 +222,64 @@ void Transpose(const Mat& in, Mat* out) {
 #endif
 }
 
-void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias) {
+void Bf16Weights::Size(const Mat& w) {
+  if (w.rows() == rows_ && w.cols() == cols_) return;
+#if defined(COPYCAT_NN_DOUBLE)
+  throw FailedPrecondition("bf16 weight copies: not in the float64 build");
+#else
+  rows_ = w.rows(), cols_ = w.cols();
+  forward_rows_ = detail::Bf16PanelRows(rows_);
+  // Zero: the panels' rows beyond the matrix stay so.
+  forward_.assign(
+      static_cast<size_t>((rows_ + forward_rows_ - 1) / forward_rows_ * forward_rows_ * ((cols_ + 1) / 2)),
+      0);
+  backward_.assign(static_cast<size_t>(cols_ * ((rows_ + 1) / 2)), 0);
+  fresh_ = false;
+#endif
+}
+
+void Bf16Weights::Refresh(const Mat& w, Eigen::Index j0, Eigen::Index j1) {
+  Size(w);
+  if (j0 % kRefreshColumns != 0 || j0 < 0 || j1 > w.cols())
+    throw FailedPrecondition(StrCat("bf16 weight copies: columns [", j0, ", ", j1, ") of ", w.cols()));
+  if (j1 > j0) detail::PackBf16Weights(w.data(), rows_, cols_, j0, j1, forward_.data(), backward_.data());
+}
+
+void Bf16Weights::Rebuild(const Mat& w) {
+  Refresh(w, 0, w.cols());
+  fresh_ = true;
+}
+
+namespace {
+// The bf16 copies of a for a product of this shape, or nullptr: the thread runs bf16 and
+// the bf16 kernel takes the shape.
+const Bf16Weights* CopiesFor(const Bf16Weights* copies, Eigen::Index rows, Eigen::Index cols,
+                             Eigen::Index inner) {
+#if defined(COPYCAT_NN_DOUBLE)
+  (void)copies, (void)rows, (void)cols, (void)inner;
+  return nullptr;
+#else
+  if (copies == nullptr || t_precision != Precision::kBf16 ||
+      KernelFor(rows, cols, inner) != detail::kGemmBf16)
+    return nullptr;
+  if (!copies->fresh())
+    throw FailedPrecondition("bf16 weight copies: stale (rebuild them before the product)");
+  return copies;
+#endif
+}
+}  // namespace
+
+void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias, const Bf16Weights* a_bf16) {
   EnsureShape(*c, a.rows(), b.cols());
   const profile::Scope scope("product A B", a.rows(), b.cols(), a.cols());
   if (const detail::GemmFn gemm = KernelFor(a.rows(), b.cols(), a.cols())) {
-    gemm({a.rows(), b.cols(), a.cols(), a.data(), a.rows(), b.data(), 1, b.rows(), c->data(), 1, c->rows(),
-          bias != nullptr ? bias->data() : nullptr});
+    detail::GemmArgs args{a.rows(),  b.cols(), a.cols(),  a.data(),
+                          a.rows(),  b.data(), 1,         b.rows(),
+                          c->data(), 1,        c->rows(), bias != nullptr ? bias->data() : nullptr};
+    if (const Bf16Weights* w = CopiesFor(a_bf16, a.rows(), b.cols(), a.cols())) {
+      args.a_bf16 = w->forward(), args.a_bf16_rows = w->forward_panel_rows();
+    }
+    gemm(args);
     return;
   }
   // A with few rows (an output layer, 3 x 300 by 300 x 64): C^T = B^T A^T on the own kernel,
@@ -236,7 +289,8 @@ void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias) {
   if (flipped != nullptr) {
     thread_local Mat bt;
     Transpose(b, &bt);
-    flipped({b.cols(), a.rows(), a.cols(), bt.data(), bt.rows(), a.data(), a.rows(), 1, c->data(), c->rows(), 1});
+    flipped(
+        {b.cols(), a.rows(), a.cols(), bt.data(), bt.rows(), a.data(), a.rows(), 1, c->data(), c->rows(), 1});
     if (bias != nullptr) c->colwise() += bias->col(0);
     return;
   }
@@ -256,13 +310,14 @@ void MatMulTransB(const Mat& a, const Mat& b, Mat* c) {
   const detail::GemmFn flipped =
       a.rows() < kMinRows && a.rows() > 1 ? KernelFor(b.rows(), kMinCols, a.cols()) : nullptr;
   if (flipped != nullptr) {
-    flipped({b.rows(), a.rows(), a.cols(), b.data(), b.rows(), a.data(), a.rows(), 1, c->data(), c->rows(), 1});
+    flipped(
+        {b.rows(), a.rows(), a.cols(), b.data(), b.rows(), a.data(), a.rows(), 1, c->data(), c->rows(), 1});
     return;
   }
   c->noalias() = Operand(a, &t_round_a) * Operand(b, &t_round_b).transpose();
 }
 
-void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
+void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch, const Bf16Weights* a_bf16) {
   EnsureShape(*c, a.cols(), b.cols());
   const profile::Scope scope("product A^T B", a.cols(), b.cols(), a.rows());
   // Few inner terms (an output layer's input gradient, 300 x 64 from 3 x 300 and 3 x 64): A
@@ -286,8 +341,11 @@ void MatMulTransA(const Mat& a, const Mat& b, Mat* c, TransAScratch* scratch) {
   }
   Transpose(b, &scratch->bt);
   EnsureShape(scratch->ct, b.cols(), a.cols());
-  gemm({b.cols(), a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(), a.data(), 1, a.rows(),
-        scratch->ct.data(), 1, scratch->ct.rows()});
+  detail::GemmArgs args{b.cols(),          a.cols(), a.rows(), scratch->bt.data(), scratch->bt.rows(),
+                        a.data(),          1,        a.rows(), scratch->ct.data(), 1,
+                        scratch->ct.rows()};
+  if (const Bf16Weights* w = CopiesFor(a_bf16, b.cols(), a.cols(), a.rows())) args.b_bf16 = w->backward();
+  gemm(args);
   Transpose(scratch->ct, c);
 }
 

@@ -16,6 +16,7 @@
 // so the inline functions and templates they define keep the build's own target wherever
 // their out-of-line copies land; only this file's functions carry bf16 instructions.
 #include <cstdint>
+#include <stdexcept>
 
 #include "copycat/nn/profile.h"
 #include "gemm_kernels.h"
@@ -63,43 +64,58 @@ __m512i Pairs(__m512 lo, __m512 hi) {
   return _mm512_permutexvar_epi16(_mm512_load_si512(kInterleave), converted);
 }
 
+// Pairs kk in [kk0, kk1) of the R-row panels of A (M x K, A(i, k) = a[i + k lda]) into `out`
+// (panel p at p * KK * R words, KK = ceil(K / 2)).
+void PanelsOf(const float* a, Index lda, Index M, Index K, int R, Index kk0, Index kk1, uint32_t* out) {
+  const Index panels = (M + R - 1) / R, KK = (K + 1) / 2;
+  for (Index kk = kk0; kk < kk1; ++kk) {
+    const Index k0 = 2 * kk, k1 = 2 * kk + 1;
+    for (Index p = 0; p < panels; ++p) {
+      uint32_t* o = out + (p * KK + kk) * R;
+      for (int r = 0; r < R; r += 16) {
+        const Index i = p * R + r;
+        const __mmask16 m = FirstLanes(M - i);
+        const __m512 lo = _mm512_maskz_loadu_ps(m, a + i + k0 * lda);
+        const __m512 hi = k1 < K ? _mm512_maskz_loadu_ps(m, a + i + k1 * lda) : _mm512_setzero_ps();
+        _mm512_storeu_si512(o + r, Pairs(lo, hi));
+      }
+    }
+  }
+}
+
+// Columns [j0, j1) of B (K x N, B(k, j) = b[k + j ldb]) as pairs of inner terms in order:
+// column j at out + j KK, KK = ceil(K / 2), 32 inner terms (16 pairs) at a time.
+void ColumnsOf(const float* b, Index ldb, Index K, Index j0, Index j1, uint32_t* out) {
+  const Index KK = (K + 1) / 2;
+  for (Index j = j0; j < j1; ++j) {
+    const float* col = b + j * ldb;
+    uint32_t* o = out + j * KK;
+    for (Index k = 0; k < 2 * KK; k += 32) {
+      const __m512 lo = _mm512_maskz_loadu_ps(FirstLanes(K - k), col + k);
+      const __m512 hi = _mm512_maskz_loadu_ps(FirstLanes(K - k - 16), col + k + 16);
+      const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);  // inner terms in order
+      _mm512_mask_storeu_epi32(o + k / 2, FirstLanes(KK - k / 2), words);
+    }
+  }
+}
+
 // The R-row panels of A; returns the packed copy (panel p at p * KK * R words).
 const uint32_t* PackA(const GemmArgs& g, int R, Index KK) {
   const profile::Scope scope("bf16 packing");
   const Index panels = (g.M + R - 1) / R;
   uint32_t* out = t_a.Get(panels * KK * R);
-  uint32_t* o = out;
-  for (Index p = 0; p < panels; ++p) {
-    for (Index kk = 0; kk < KK; ++kk) {
-      const Index k0 = 2 * kk, k1 = 2 * kk + 1;
-      for (int r = 0; r < R; r += 16, o += 16) {
-        const Index i = p * R + r;
-        const __mmask16 m = FirstLanes(g.M - i);
-        const __m512 lo = _mm512_maskz_loadu_ps(m, g.a + i + k0 * g.lda);
-        const __m512 hi = k1 < g.K ? _mm512_maskz_loadu_ps(m, g.a + i + k1 * g.lda) : _mm512_setzero_ps();
-        _mm512_storeu_si512(o, Pairs(lo, hi));
-      }
-    }
-  }
+  PanelsOf(g.a, g.lda, g.M, g.K, R, 0, KK, out);
   return out;
 }
 
 // B's pairs; sets the strides at which the blocks read them (in words).
 const uint32_t* PackB(const GemmArgs& g, Index KK, Index* bsk, Index* bsj) {
   const profile::Scope scope("bf16 packing");
-  if (g.bsk == 1) {  // columns contiguous: [j][kk], 32 inner terms (16 pairs) at a time
-    uint32_t* out = t_b.Get(g.N * KK);
-    for (Index j = 0; j < g.N; ++j) {
-      const float* col = g.b + j * g.bsj;
-      uint32_t* o = out + j * KK;
-      for (Index k = 0; k < 2 * KK; k += 32) {
-        const __m512 lo = _mm512_maskz_loadu_ps(FirstLanes(g.K - k), col + k);
-        const __m512 hi = _mm512_maskz_loadu_ps(FirstLanes(g.K - k - 16), col + k + 16);
-        const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);  // inner terms in order
-        _mm512_mask_storeu_epi32(o + k / 2, FirstLanes(KK - k / 2), words);
-      }
-    }
+  if (g.bsk == 1) {  // columns contiguous: [j][kk]
     *bsk = 1, *bsj = KK;
+    if (g.b_bf16 != nullptr) return g.b_bf16;
+    uint32_t* out = t_b.Get(g.N * KK);
+    ColumnsOf(g.b, g.bsj, g.K, 0, g.N, out);
     return out;
   }
   // rows contiguous (bsj == 1; any other stride one entry at a time): [kk][j], 16 columns at a time
@@ -209,7 +225,7 @@ template <int MV, int NR>
 void TiledBf16(const GemmArgs& g) {
   constexpr int R = 16 * MV;
   const Index KK = (g.K + 1) / 2;
-  const uint32_t* ap = PackA(g, R, KK);
+  const uint32_t* ap = g.a_bf16 != nullptr ? g.a_bf16 : PackA(g, R, KK);
   Index bsk = 0, bsj = 0;
   const uint32_t* bp = PackB(g, KK, &bsk, &bsj);
   for (Index j0 = 0; j0 < g.N; j0 += NR) {
@@ -225,13 +241,23 @@ void TiledBf16(const GemmArgs& g) {
 }
 
 void GemmBf16(const GemmArgs& g) {
-  if (g.M % 64 == 0) return TiledBf16<4, 6>(g);
+  const int R = Bf16PanelRows(g.M);
+  if (g.a_bf16 != nullptr && g.a_bf16_rows != R)
+    throw std::logic_error("bf16 kernel: panels of the wrong height");
+  if (R == 64) return TiledBf16<4, 6>(g);
   TiledBf16<3, 8>(g);
 }
 
 }  // namespace
 
 const GemmFn kGemmBf16 = &GemmBf16;
+
+void PackBf16Weights(const float* w, Index rows, Index cols, Index j0, Index j1, uint32_t* forward,
+                     uint32_t* backward) {
+  // W's panels: pairs of columns, so the pairs [j0 / 2, ceil(j1 / 2)); W's columns in order.
+  PanelsOf(w, rows, rows, cols, Bf16PanelRows(rows), j0 / 2, (j1 + 1) / 2, forward);
+  ColumnsOf(w, rows, rows, j0, j1, backward);
+}
 
 }  // namespace copycat::nn::detail
 
@@ -245,5 +271,13 @@ bool CpuHasBf16() { return __builtin_cpu_supports("avx512bf16"); }
 namespace copycat::nn::detail {
 const GemmFn kGemmBf16 = nullptr;
 bool CpuHasBf16() { return false; }
+void PackBf16Weights(const KernelScalar*, Eigen::Index, Eigen::Index, Eigen::Index, Eigen::Index, uint32_t*,
+                     uint32_t*) {
+  throw std::logic_error("bf16 weight copies: no bf16 kernel in this build");
+}
 }  // namespace copycat::nn::detail
 #endif
+
+namespace copycat::nn::detail {
+int Bf16PanelRows(Eigen::Index M) { return M % 64 == 0 ? 64 : 48; }
+}  // namespace copycat::nn::detail

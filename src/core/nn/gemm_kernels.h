@@ -29,6 +29,13 @@ struct GemmArgs {
   KernelScalar* c;
   Eigen::Index csi, csj;
   const KernelScalar* bias = nullptr;
+  // bf16 kernel only: A already in its panels (Bf16PanelRows(M) rows each, as the kernel would
+  // pack a), or nullptr (a is then read and packed).
+  const uint32_t* a_bf16 = nullptr;
+  int a_bf16_rows = 0;
+  // bf16 kernel only, B as stored (bsk = 1): B's columns already as pairs in order, column j
+  // at b_bf16 + j ceil(K / 2), or nullptr.
+  const uint32_t* b_bf16 = nullptr;
 };
 using GemmFn = void (*)(const GemmArgs&);
 
@@ -41,5 +48,12 @@ extern const GemmFn kGemmAvx2;
 // nullptr where the compiler cannot build AVX512_BF16. Check CpuHasBf16() before calling.
 extern const GemmFn kGemmBf16;
 bool CpuHasBf16();
+// The height of the bf16 kernel's panels of an M-row A.
+int Bf16PanelRows(Eigen::Index M);
+// Columns [j0, j1) of W (rows x cols, j0 even) into `forward`, the panels of W (as A of W X),
+// and `backward`, W's columns as pairs (as B of dY^T W) (nn::Bf16Weights sizes them). Needs
+// kGemmBf16.
+void PackBf16Weights(const KernelScalar* w, Eigen::Index rows, Eigen::Index cols, Eigen::Index j0,
+                     Eigen::Index j1, uint32_t* forward, uint32_t* backward);
 
 }  // namespace copycat::nn::detail

@@ -46,10 +46,19 @@ Linear::Linear(const LayerSpec& spec, int in_dim, Rng& rng) : Layer(spec, in_dim
   }
 }
 
+// uses_kernel: the product takes the own kernel (the bf16 kernel under kBf16).
+const Bf16Weights* Linear::Copies(bool uses_kernel) {
+  const bool bf16 = !fp32_products_ && ThreadPrecision() == Precision::kBf16;
+  w_bf16_.set_active(bf16);
+  if (!bf16 || !uses_kernel) return nullptr;
+  if (!w_bf16_.fresh()) w_bf16_.Rebuild(w_);
+  return &w_bf16_;
+}
+
 const Mat& Linear::Forward(const Mat& x, Mode) {
   const ScopedPrecision precision(fp32_products_ ? Precision::kFp32 : ThreadPrecision());
   x_ = &x;
-  MatMul(w_, x, &y_, spec_.bias ? &b_ : nullptr);
+  MatMul(w_, x, &y_, spec_.bias ? &b_ : nullptr, Copies(UsesOwnKernel(w_.rows(), x.cols(), w_.cols())));
   return y_;
 }
 
@@ -62,7 +71,8 @@ const Mat& Linear::Backward(const Mat& dy, bool need_input_grad, bool need_param
       db_.noalias() = dy.rowwise().sum();
     }
   }
-  if (need_input_grad) MatMulTransA(w_, dy, &dx_, &scratch_);
+  if (need_input_grad)
+    MatMulTransA(w_, dy, &dx_, &scratch_, Copies(UsesOwnKernel(dy.cols(), w_.cols(), w_.rows())));
   return dx_;
 }
 
@@ -78,7 +88,8 @@ void Linear::Jvp(const Mat& dx, const std::vector<const Mat*>* dparams, size_t* 
 }
 
 void Linear::CollectParams(const std::string& prefix, std::vector<Param>* out) {
-  out->push_back({prefix + "weight", &w_, &dw_});
+  out->push_back({prefix + "weight", &w_, &dw_, &w_bf16_});
+  w_bf16_.MarkStale();  // handed out for writing
   if (spec_.bias) out->push_back({prefix + "bias", &b_, &db_});
 }
 

@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <tuple>
 #include <utility>
 #include <vector>
 
+#include "copycat/nn/adam.h"
+#include "copycat/nn/checkpoint.h"
 #include "copycat/nn/layers.h"
 #include "copycat/nn/mlp.h"
 #include "copycat/nn/random.h"
@@ -278,10 +281,13 @@ TEST(Bf16, EveryShapeIsTheProductOfTheRoundedOperands) {
   for (int m : {3, 16, 17, 47, 48, 64, 100, 300}) {
     for (int n : {1, 5, 8, 9, 64, 65}) {
       for (int k : {1, 7, 8, 9, 64, 103, 300}) {
-        const std::string shape = std::to_string(m) + "x" + std::to_string(n) + " (inner " + std::to_string(k) + ")";
-        const Mat a = RandomMat(m, k, 1), b = RandomMat(k, n, 2), bt = RandomMat(n, k, 3), at = RandomMat(k, m, 5);
+        const std::string shape =
+            std::to_string(m) + "x" + std::to_string(n) + " (inner " + std::to_string(k) + ")";
+        const Mat a = RandomMat(m, k, 1), b = RandomMat(k, n, 2), bt = RandomMat(n, k, 3),
+                  at = RandomMat(k, m, 5);
         const Mat bias = RandomMat(m, 1, 6);
-        const MatD ad = a.cast<double>(), bd = b.cast<double>(), btd = bt.cast<double>(), atd = at.cast<double>();
+        const MatD ad = a.cast<double>(), bd = b.cast<double>(), btd = bt.cast<double>(),
+                   atd = at.cast<double>();
         const MatD mag = ad.cwiseAbs() * bd.cwiseAbs();
         Mat c, again;
         MatMul(a, b, &c);
@@ -354,7 +360,8 @@ TEST(Bf16, TheInputLayerOfANetworkCanKeepFp32) {
   LayerSpec drop;
   drop.type = LayerType::kDropout;
   drop.p = 0;
-  const std::vector<LayerSpec> specs = {drop, LayerSpec{LayerType::kLinear, 64}, LayerSpec{LayerType::kLinear, 48}};
+  const std::vector<LayerSpec> specs = {drop, LayerSpec{LayerType::kLinear, 64},
+                                        LayerSpec{LayerType::kLinear, 48}};
   Rng r1(2), r2(2);
   Mlp fp32(specs, 40, r1), mixed(specs, 40, r2);
   mixed.KeepInputProductsFp32();
@@ -367,6 +374,95 @@ TEST(Bf16, TheInputLayerOfANetworkCanKeepFp32) {
   EXPECT_EQ(0, std::memcmp(first.data(), first32.data(), sizeof(Scalar) * first.size()));
   EXPECT_GT((out - out32).norm(), 0);
   EXPECT_LT((out - out32).norm(), 1e-2 * out32.norm());
+}
+
+}  // namespace
+}  // namespace copycat::nn
+
+namespace copycat::nn {
+namespace {
+
+// Bf16Weights: the products with a weight's bf16 copies give the bits of the products that
+// round and pack the weight themselves, for every panel height, column tail and odd size.
+TEST(Bf16, WeightCopiesGiveTheBitsOfPackingInEachProduct) {
+  if (!Bf16Available()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  const ScopedPrecision bf16(Precision::kBf16);
+  for (const auto& [rows, cols] : std::vector<std::pair<int, int>>{
+           {16, 8}, {17, 9}, {48, 47}, {64, 64}, {100, 103}, {128, 33}, {300, 300}, {200, 300}}) {
+    for (int n : {8, 64, 65}) {
+      const std::string what =
+          std::to_string(rows) + "x" + std::to_string(cols) + ", batch " + std::to_string(n);
+      const Mat w = RandomMat(rows, cols, 11), x = RandomMat(cols, n, 12), dy = RandomMat(rows, n, 13);
+      const Mat bias = RandomMat(rows, 1, 14);
+      Bf16Weights copies;
+      copies.Rebuild(w);
+      ASSERT_TRUE(copies.fresh());
+      Mat packed, copied;
+      MatMul(w, x, &packed, &bias);
+      MatMul(w, x, &copied, &bias, &copies);
+      EXPECT_EQ(0, std::memcmp(packed.data(), copied.data(), sizeof(Scalar) * packed.size()))
+          << "W X " << what;
+      TransAScratch s1, s2;
+      MatMulTransA(w, dy, &packed, &s1);
+      MatMulTransA(w, dy, &copied, &s2, &copies);
+      EXPECT_EQ(0, std::memcmp(packed.data(), copied.data(), sizeof(Scalar) * packed.size()))
+          << "W^T dY " << what;
+      // Refreshed a block of columns at a time (as Adam does) after a change: the same again.
+      Mat w2 = w * Scalar(0.5);
+      w2(rows - 1, cols - 1) = Scalar(3);
+      copies.MarkStale();
+      for (Eigen::Index j = 0; j < cols; j += Bf16Weights::kRefreshColumns)
+        copies.Refresh(w2, j, std::min<Eigen::Index>(cols, j + Bf16Weights::kRefreshColumns));
+      copies.MarkFresh();
+      MatMul(w2, x, &packed);
+      MatMul(w2, x, &copied, nullptr, &copies);
+      EXPECT_EQ(0, std::memcmp(packed.data(), copied.data(), sizeof(Scalar) * packed.size()))
+          << "W2 X " << what;
+      MatMulTransA(w2, dy, &packed, &s1);
+      MatMulTransA(w2, dy, &copied, &s2, &copies);
+      EXPECT_EQ(0, std::memcmp(packed.data(), copied.data(), sizeof(Scalar) * packed.size()))
+          << "W2^T dY " << what;
+      copies.MarkStale();
+      EXPECT_THROW(MatMul(w2, x, &copied, nullptr, &copies), FailedPrecondition) << what;
+    }
+  }
+}
+
+// Adam writes the copies of the weights it updates; CollectParams (checkpoints, flat vectors)
+// marks them stale. Training with them gives the bits of training where every product packs
+// its weight itself (the copies made stale before each step), and a checkpoint loaded over
+// fresh copies is what the next product uses.
+TEST(Bf16, AdamsWeightCopiesKeepTheBitsOfTrainingAndCheckpointsReplaceThem) {
+  if (!Bf16Available()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  const std::vector<LayerSpec> specs = PlainSpecs({70, 50}, 33, LayerType::kLeakyReLU);
+  Rng r1(4), r2(4);
+  Mlp kept(specs, 37, r1), repacked(specs, 37, r2);
+  Adam adam_kept(kept.Params(), AdamOptions{}), adam_repacked(repacked.Params(), AdamOptions{});
+  const Mat x = RandomMat(37, 64, 15), target = RandomMat(33, 64, 16);
+  const ScopedPrecision bf16(Precision::kBf16);
+  for (int step = 0; step < 6; ++step) {
+    for (auto [net, adam, stale] :
+         {std::tuple{&kept, &adam_kept, false}, {&repacked, &adam_repacked, true}}) {
+      if (stale) net->Params();  // hands the weights out: their copies are rebuilt in the products
+      const Mat dy = net->Forward(x, Mode::kTrain) - target;
+      net->Backward(dy, false, true);
+      adam->Step();
+    }
+  }
+  Vec a, b;
+  FlattenValues(kept.Params(), &a);
+  FlattenValues(repacked.Params(), &b);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(Scalar) * a.size()));
+  Rng r3(9);
+  Mlp other(specs, 37, r3);
+  const Mat before = other.Forward(x, Mode::kEval);  // its copies are fresh now
+  Checkpoint c;
+  c.AddAll(kept.Params());
+  c.LoadInto(other.Params());
+  const Mat want = kept.Forward(x, Mode::kEval), got = other.Forward(x, Mode::kEval);
+  EXPECT_GT((got - before).norm(), 0);
+  EXPECT_EQ(0, std::memcmp(want.data(), got.data(), sizeof(Scalar) * want.size()));
 }
 
 }  // namespace

@@ -195,7 +195,7 @@ install(TARGETS copycat_core copycat_render copycat_hdf5 copycat_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS copycat RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS copycat onednn_peer RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/copycat include/copycat_ros
   DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -260,8 +260,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(rl_tests test/gtest_main.cpp test/core/rl/trpo_test.cpp)
   target_link_libraries(rl_tests copycat_core)
 
-  catkin_add_gtest(nn_tests test/gtest_main.cpp test/core/nn/nn_test.cpp test/core/nn/gemm_test.cpp)
+  catkin_add_gtest(nn_tests test/gtest_main.cpp test/core/nn/nn_test.cpp test/core/nn/gemm_test.cpp
+                   test/core/nn/onednn_peer_test.cpp)
   target_link_libraries(nn_tests copycat_core)
+  add_dependencies(nn_tests onednn_peer)
 
   # Replaces the global operator new: its own binary.
   catkin_add_gtest(nn_alloc_tests test/gtest_main.cpp test/core/nn/no_alloc_test.cpp)

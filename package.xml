@@ -37,6 +37,8 @@
   <depend>urdfdom</depend>
   <depend>mujoco</depend>
   <depend>zlib</depend>
+  <!-- oneDNN: the reference matmul of copycat bench nn (bench/onednn_peer.cpp) -->
+  <depend>onednn</depend>
   <!-- src/core/render: MuJoCo's renderer on a headless EGL context (Mesa's llvmpipe without a GPU) -->
   <depend>libegl-dev</depend>
   <build_export_depend>message_runtime</build_export_depend>

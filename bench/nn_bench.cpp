@@ -1,6 +1,7 @@
 #include "nn_bench.h"
 
 #include <immintrin.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -258,16 +259,54 @@ Table Breakdown(const il::FcaOptions& options, double seconds, double peak, doub
   return t;
 }
 
+// The reference: oneDNN's matmul on the layer's three products (bench/onednn_peer.cpp, beside
+// this executable), one thread; GFLOP/s, 0 if it is not built or fails. *implementations gets
+// oneDNN's names of the primitives it chose.
+double OneDnnLayerRate(const std::string& isa, const std::string& precision, std::string* implementations) {
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n <= 0) return 0;
+  std::string dir(self, static_cast<size_t>(n));
+  dir = dir.substr(0, dir.rfind('/'));
+  const std::string peer = dir + "/onednn_peer";
+  if (::access(peer.c_str(), X_OK) != 0) return 0;
+  const std::string cmd =
+      "env OMP_NUM_THREADS=1 " + peer + " --isa " + isa + " --precision " + precision + " --seconds 0.6 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return 0;
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof(buf), p) != nullptr) text += buf;
+  pclose(p);
+  const auto value = [&](const std::string& key) {
+    const auto pos = text.find("\"" + key + "\": ");
+    if (pos == std::string::npos) return std::string();
+    size_t begin = pos + key.size() + 4;
+    if (text[begin] == '"') ++begin;
+    return text.substr(begin, text.find_first_of(",\"}", begin) - begin);
+  };
+  *implementations = value("implementations");
+  return std::atof(value("gflops").c_str());
+}
+
 // The FCA iteration and the layer's three products under each GEMM kernel built into this
 // binary, alternated `repeats` times (medians), the products against the peak of the
 // kernel's vectors (ymm for AVX2), measured right after them in each repeat (the median of
-// the repeats' ratios). Sets *speedup to the active kernel's FCA rate over Eigen's and
-// *avx2_fraction to the AVX2 kernel's layer products over the AVX2 peak (0 without it).
-// Leaves the active kernel as it found it.
-Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup, double* avx2_fraction) {
+// the repeats' ratios); then, in the same repeats, the bf16 kernel's products and oneDNN's
+// matmul on the same products (fp32, fp32 capped at AVX2, bf16) as the reference. Sets
+// *speedup to the active kernel's FCA rate over Eigen's and *avx2_fraction to the AVX2
+// kernel's layer products over the AVX2 peak (0 without it), and *vs_onednn[0, 1] to the
+// active kernel's and the AVX2 kernel's layer products over oneDNN's fp32 and fp32-on-AVX2
+// (0 where either is missing). Leaves the active kernel as it found it.
+Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup, double* avx2_fraction,
+                  double vs_onednn[2]) {
   const auto kernels = nn::AvailableGemmKernels();
   const nn::GemmKernel active = nn::ActiveGemmKernel();
   std::vector<std::vector<double>> fca(kernels.size()), layer(kernels.size()), of_peak(kernels.size());
+  // The references: [0] oneDNN fp32, [1] oneDNN fp32 capped at AVX2, [2] ours bf16, [3] oneDNN bf16.
+  const bool bf16 = nn::Bf16Available();
+  std::vector<double> ref[4], ref_of_peak[4];
+  std::string ref_impl[4];
   for (int r = 0; r < o.repeats; ++r) {
     for (size_t k = 0; k < kernels.size(); ++k) {
       log << "bench nn: GEMM kernel " << nn::Name(kernels[k]) << ", repeat " << r + 1 << "/" << o.repeats
@@ -275,10 +314,25 @@ Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup, d
       nn::SetGemmKernel(kernels[k]);
       fca[k].push_back(OursItersPerSecond(FcaConfig(), o.seconds));
       layer[k].push_back(LayerGemmRate());
-      of_peak[k].push_back(layer[k].back() / (kernels[k] == nn::GemmKernel::kAvx2 ? Avx2FmaPeak() : FmaPeak()));
+      of_peak[k].push_back(layer[k].back() /
+                           (kernels[k] == nn::GemmKernel::kAvx2 ? Avx2FmaPeak() : FmaPeak()));
+    }
+    nn::SetGemmKernel(active);
+    log << "bench nn: oneDNN matmul, repeat " << r + 1 << "/" << o.repeats << " ..." << std::endl;
+    for (int i = 0; i < 4; ++i) {
+      if (i >= 2 && !bf16) continue;
+      double rate = 0;
+      if (i == 2) {
+        const nn::ScopedPrecision scope(nn::Precision::kBf16);
+        rate = LayerGemmRate();
+      } else {
+        rate = OneDnnLayerRate(i == 1 ? "avx2" : "native", i == 3 ? "bf16" : "fp32", &ref_impl[i]);
+      }
+      if (rate <= 0) continue;
+      ref[i].push_back(rate);
+      ref_of_peak[i].push_back(rate / (i == 1 ? Avx2FmaPeak() : i >= 2 ? Bf16Peak() : FmaPeak()));
     }
   }
-  nn::SetGemmKernel(active);
   Table t({"GEMM kernel", "FCA it/s", "FCA vs eigen", "layer's products GFLOP/s", "layer vs eigen",
            "of the kernel's FMA peak"});
   *speedup = 1;
@@ -291,6 +345,28 @@ Table KernelTable(const NnBenchOptions& o, std::ostream& log, double* speedup, d
     t.AddRow({std::string(nn::Name(kernels[k])) + (kernels[k] == active ? " (active)" : ""),
               Format("%.0f [%.0f..%.0f]", f, Min(fca[k]), Max(fca[k])), Format("%.2f", f / f0),
               Format("%.1f", l), Format("%.2f", l / l0), Format("%.2f", Median(of_peak[k]))});
+  }
+  const char* names[4] = {
+      "oneDNN matmul, fp32 (reference)", "oneDNN matmul, fp32 capped at AVX2 (reference)",
+      "bf16 kernel (precision bf16, operands packed in each product), against the bf16 peak",
+      "oneDNN matmul, bf16 operands converted beforehand (reference)"};
+  const double l0 = Median(layer[0]);
+  vs_onednn[0] = vs_onednn[1] = 0;
+  for (size_t k = 0; k < kernels.size(); ++k) {
+    if (kernels[k] == active && !ref[0].empty()) vs_onednn[0] = Median(layer[k]) / Median(ref[0]);
+    if (kernels[k] == nn::GemmKernel::kAvx2 && !ref[1].empty())
+      vs_onednn[1] = Median(layer[k]) / Median(ref[1]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (i >= 2 && !bf16) continue;
+    if (ref[i].empty()) {
+      if (i != 2) t.AddRow({names[i], "-", "-", "failed: run onednn_peer by hand to see why", "-", "-"});
+      continue;
+    }
+    const double l = Median(ref[i]);
+    t.AddRow({ref_impl[i].empty() ? std::string(names[i]) : std::string(names[i]) + ": " + ref_impl[i], "-",
+              "-", Format("%.1f [%.1f..%.1f]", l, Min(ref[i]), Max(ref[i])), Format("%.2f", l / l0),
+              Format("%.2f", Median(ref_of_peak[i]))});
   }
   return t;
 }
@@ -467,18 +543,18 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   }
   double p50 = 0, p99 = 0;
   OursInference(o.seconds, &p50, &p99);
-  double kernel_speedup = 1, avx2_fraction = 0;
+  double kernel_speedup = 1, avx2_fraction = 0, vs_onednn[2] = {0, 0};
   const double peak = Median(peaks), avx2_peak = Median(avx2_peaks), bf16_peak = Median(bf16_peaks);
-  const Table kernels = KernelTable(o, log, &kernel_speedup, &avx2_fraction);
+  const Table kernels = KernelTable(o, log, &kernel_speedup, &avx2_fraction, vs_onednn);
   std::vector<double> fp32_rates, bf16_rates;
   PrecisionRates(o, log, &fp32_rates, &bf16_rates);
   const bool has_bf16 = !bf16_rates.empty();
   const double bf16_speedup = has_bf16 ? Median(bf16_rates) / Median(fp32_rates) : 0;
   double profiled_rate = 0, profiled_bf16 = 0;
   const Table breakdown = Breakdown(FcaConfig(), o.seconds, peak, &profiled_rate);
-  const Table breakdown_bf16 = has_bf16 ? Breakdown(FcaConfig(), o.seconds, bf16_peak, &profiled_bf16,
-                                                    nn::Precision::kBf16)
-                                        : Table({"bf16"});
+  const Table breakdown_bf16 =
+      has_bf16 ? Breakdown(FcaConfig(), o.seconds, bf16_peak, &profiled_bf16, nn::Precision::kBf16)
+               : Table({"bf16"});
   double hscic_speedup = 0;
   const Table hscic = o.hscic ? HscicTable(o, log, &hscic_speedup) : Table({"HSCIC"});
 
@@ -526,7 +602,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   } else {
     out << "bf16: not on this machine (no AVX512_BF16).\n\n";
   }
-  out << "The GEMM kernels built in (nn/gemm.h), same FCA iteration, alternated:\n\n"
+  out << "The GEMM kernels built in (nn/gemm.h), same FCA iteration, alternated; then oneDNN's matmul on the "
+         "layer's products (bench/onednn_peer.cpp, one thread) in the same repeats:\n\n"
       << kernels.ToMarkdown() << "\n";
   if (o.hscic)
     out << Format(
@@ -542,11 +619,13 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   const double bf16_fca = has_bf16 ? Median(bf16_rates) / Median(fp32_rates) * fca : 0;
   out << Format(
       "RESULT fca_peak_fraction=%.2f bf16_speedup=%.2f avx2_peak_fraction=%.2f fca_speedup_vs_torch=%.2f "
-      "bf16_fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f kernel=%s "
-      "kernel_speedup_vs_eigen=%.2f hscic_f32_speedup_vs_torch=%.2f\n",
+      "bf16_fca_speedup_vs_torch=%.2f bc_speedup_vs_torch=%.2f gemm_fraction=%.2f infer_p99_us=%.1f "
+      "kernel=%s "
+      "kernel_speedup_vs_eigen=%.2f layer_vs_onednn=%.2f avx2_layer_vs_onednn_avx2=%.2f "
+      "hscic_f32_speedup_vs_torch=%.2f\n",
       Median(fca_of_peak), bf16_speedup, avx2_fraction, o.torch ? fca / tf : 0.0,
       o.torch && has_bf16 ? bf16_fca / tf : 0.0, o.torch ? bc / tb : 0.0, fca_gflops / gemm, p99,
-      nn::Name(nn::ActiveGemmKernel()), kernel_speedup, hscic_speedup);
+      nn::Name(nn::ActiveGemmKernel()), kernel_speedup, vs_onednn[0], vs_onednn[1], hscic_speedup);
   return 0;
 }
 

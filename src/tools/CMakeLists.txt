@@ -23,3 +23,11 @@ add_executable(copycat
 target_include_directories(copycat PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(copycat PRIVATE copycat_core copycat_render copycat_hdf5 copycat_ros ${catkin_LIBRARIES})
 add_dependencies(copycat ${PROJECT_NAME}_generate_messages_cpp)
+
+# oneDNN's matmul on the same products: the reference `copycat bench nn` runs next to the own
+# kernels (bench/onednn_peer.cpp), in its own process so that its ISA can be capped at AVX2.
+# Debian's libdnnl-dev (package.xml; scripts/setup.sh installs it).
+find_package(dnnl CONFIG REQUIRED)
+add_executable(onednn_peer ${PROJECT_SOURCE_DIR}/bench/onednn_peer.cpp)
+target_link_libraries(onednn_peer PRIVATE DNNL::dnnl)
+add_dependencies(copycat onednn_peer)

@@ -150,14 +150,21 @@ void Tiled(const GemmArgs& g) {
       }
       bj = b_panel.data(), bk = NR, bc = 1;
     }
-    for (Eigen::Index i0 = 0; i0 < g.M; i0 += R) {
-      const int rows = static_cast<int>(std::min<Eigen::Index>(R, g.M - i0));
+    // The rows' vectors are dealt out evenly over the blocks of a column panel (300 rows in
+    // 48-row blocks: 3,3,3,3,3,2,2 vectors, not 3,3,3,3,3,3,1, whose 8 accumulators could not
+    // hide the FMA latency). Which block computes a row does not change its sums: same bits.
+    // Packed panels keep whole R-row blocks.
+    const Eigen::Index vectors = (g.M + L - 1) / L, blocks = (vectors + MV - 1) / MV;
+    for (Eigen::Index q = 0, i0 = 0; i0 < g.M; ++q) {
+      const Eigen::Index share = panels != nullptr ? MV : vectors / blocks + (q < vectors % blocks ? 1 : 0);
+      const int rows = static_cast<int>(std::min<Eigen::Index>(L * share, g.M - i0));
       const int mv = (rows + L - 1) / L;
       const int in_last = rows - L * (mv - 1);
       const float* ai = panels != nullptr ? panels + (i0 / R) * R * g.K : g.a + i0;
       RunBlock<Isa, MV, NR>(mv, nr, in_last, g.K, ai, panels != nullptr ? R : g.lda, bj, bk, bc,
                             g.c + i0 * g.csi + j0 * g.csj, g.csi, g.csj,
                             g.bias != nullptr ? g.bias + i0 : nullptr);
+      i0 += rows;
     }
   }
 }

@@ -91,16 +91,14 @@ class Bf16Weights {
   void Refresh(const Mat& w, Eigen::Index j0, Eigen::Index j1);
   void MarkFresh() { fresh_ = true; }
 
-  // For nn/gemm: the panels of W (forward_panel_rows() high) and W's columns.
+  // For nn/gemm: the panels of W and W's columns.
   const uint32_t* forward() const { return forward_.data(); }
   const uint32_t* backward() const { return backward_.data(); }
-  int forward_panel_rows() const { return forward_rows_; }
 
  private:
   void Size(const Mat& w);
   std::vector<uint32_t> forward_, backward_;
   Eigen::Index rows_ = -1, cols_ = -1;
-  int forward_rows_ = 0;
   bool fresh_ = false, active_ = false;
 };
 

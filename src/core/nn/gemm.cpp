@@ -228,11 +228,8 @@ void Bf16Weights::Size(const Mat& w) {
   throw FailedPrecondition("bf16 weight copies: not in the float64 build");
 #else
   rows_ = w.rows(), cols_ = w.cols();
-  forward_rows_ = detail::Bf16PanelRows(rows_);
   // Zero: the panels' rows beyond the matrix stay so.
-  forward_.assign(
-      static_cast<size_t>((rows_ + forward_rows_ - 1) / forward_rows_ * forward_rows_ * ((cols_ + 1) / 2)),
-      0);
+  forward_.assign(static_cast<size_t>(detail::Bf16PanelWords(rows_, cols_)), 0);
   backward_.assign(static_cast<size_t>(cols_ * ((rows_ + 1) / 2)), 0);
   fresh_ = false;
 #endif
@@ -277,7 +274,7 @@ void MatMul(const Mat& a, const Mat& b, Mat* c, const Mat* bias, const Bf16Weigh
                           a.rows(),  b.data(), 1,         b.rows(),
                           c->data(), 1,        c->rows(), bias != nullptr ? bias->data() : nullptr};
     if (const Bf16Weights* w = CopiesFor(a_bf16, a.rows(), b.cols(), a.cols())) {
-      args.a_bf16 = w->forward(), args.a_bf16_rows = w->forward_panel_rows();
+      args.a_bf16 = w->forward();
     }
     gemm(args);
     return;

@@ -64,16 +64,37 @@ __m512i Pairs(__m512 lo, __m512 hi) {
   return _mm512_permutexvar_epi16(_mm512_load_si512(kInterleave), converted);
 }
 
-// Pairs kk in [kk0, kk1) of the R-row panels of A (M x K, A(i, k) = a[i + k lda]) into `out`
-// (panel p at p * KK * R words, KK = ceil(K / 2)).
-void PanelsOf(const float* a, Index lda, Index M, Index K, int R, Index kk0, Index kk1, uint32_t* out) {
-  const Index panels = (M + R - 1) / R, KK = (K + 1) / 2;
+// The row panels of an M-row A, one per block of up to MV vectors of 16 rows, the vectors
+// dealt out evenly (as the fp32 kernel's blocks, gemm_block.h: 300 rows as 3,3,3,3,3,2,2
+// vectors, not a last block of one). Panel q holds rows [Start(q), Start(q) + 16 Vectors(q)),
+// the last reaching past M (zero there), and starts at word Start(q) KK of the packed copy.
+struct Panels {
+  Index vectors, count, base, extra;
+  Panels(Index M, int MV)
+      : vectors((M + 15) / 16),
+        count((vectors + MV - 1) / MV),
+        base(vectors / count),
+        extra(vectors % count) {}
+  Index Vectors(Index q) const { return base + (q < extra ? 1 : 0); }
+  Index Start(Index q) const { return 16 * (q * base + (q < extra ? q : extra)); }
+};
+
+// Blocks of MV vectors for an M-row A (as GemmBf16 chooses them).
+int PanelVectors(Index M) { return M % 64 == 0 ? 4 : 3; }
+
+// Pairs kk in [kk0, kk1) of the panels of A (M x K, A(i, k) = a[i + k lda]) into `out`: in
+// panel q, pair kk's 16 Vectors(q) words (one a row: A(i, 2kk) and A(i, 2kk + 1)) at
+// Start(q) KK + kk 16 Vectors(q), KK = ceil(K / 2).
+void PanelsOf(const float* a, Index lda, Index M, Index K, int MV, Index kk0, Index kk1, uint32_t* out) {
+  const Panels panels(M, MV);
+  const Index KK = (K + 1) / 2;
   for (Index kk = kk0; kk < kk1; ++kk) {
     const Index k0 = 2 * kk, k1 = 2 * kk + 1;
-    for (Index p = 0; p < panels; ++p) {
-      uint32_t* o = out + (p * KK + kk) * R;
-      for (int r = 0; r < R; r += 16) {
-        const Index i = p * R + r;
+    for (Index q = 0; q < panels.count; ++q) {
+      const Index i0 = panels.Start(q), height = 16 * panels.Vectors(q);
+      uint32_t* o = out + i0 * KK + kk * height;
+      for (Index r = 0; r < height; r += 16) {
+        const Index i = i0 + r;
         const __mmask16 m = FirstLanes(M - i);
         const __m512 lo = _mm512_maskz_loadu_ps(m, a + i + k0 * lda);
         const __m512 hi = k1 < K ? _mm512_maskz_loadu_ps(m, a + i + k1 * lda) : _mm512_setzero_ps();
@@ -99,12 +120,11 @@ void ColumnsOf(const float* b, Index ldb, Index K, Index j0, Index j1, uint32_t*
   }
 }
 
-// The R-row panels of A; returns the packed copy (panel p at p * KK * R words).
-const uint32_t* PackA(const GemmArgs& g, int R, Index KK) {
+// The panels of A; returns the packed copy.
+const uint32_t* PackA(const GemmArgs& g, int MV, Index KK) {
   const profile::Scope scope("bf16 packing");
-  const Index panels = (g.M + R - 1) / R;
-  uint32_t* out = t_a.Get(panels * KK * R);
-  PanelsOf(g.a, g.lda, g.M, g.K, R, 0, KK, out);
+  uint32_t* out = t_a.Get((g.M + 15) / 16 * 16 * KK);
+  PanelsOf(g.a, g.lda, g.M, g.K, MV, 0, KK, out);
   return out;
 }
 
@@ -223,28 +243,26 @@ void RunBlockBf16(int mv, int nr, int last_rows, Index KK, const uint32_t* a, In
 
 template <int MV, int NR>
 void TiledBf16(const GemmArgs& g) {
-  constexpr int R = 16 * MV;
   const Index KK = (g.K + 1) / 2;
-  const uint32_t* ap = g.a_bf16 != nullptr ? g.a_bf16 : PackA(g, R, KK);
+  const uint32_t* ap = g.a_bf16 != nullptr ? g.a_bf16 : PackA(g, MV, KK);
   Index bsk = 0, bsj = 0;
   const uint32_t* bp = PackB(g, KK, &bsk, &bsj);
+  const Panels panels(g.M, MV);
   for (Index j0 = 0; j0 < g.N; j0 += NR) {
     const int nr = static_cast<int>(g.N - j0 < NR ? g.N - j0 : NR);
-    for (Index i0 = 0; i0 < g.M; i0 += R) {
-      const int rows = static_cast<int>(g.M - i0 < R ? g.M - i0 : R);
+    for (Index q = 0; q < panels.count; ++q) {
+      const Index i0 = panels.Start(q), height = 16 * panels.Vectors(q);
+      const int rows = static_cast<int>(g.M - i0 < height ? g.M - i0 : height);
       const int mv = (rows + 15) / 16;
-      RunBlockBf16<MV, NR>(mv, nr, rows - 16 * (mv - 1), KK, ap + (i0 / R) * KK * R, R, bp + j0 * bsj, bsk,
-                           bsj, g.c + i0 * g.csi + j0 * g.csj, g.csi, g.csj,
+      RunBlockBf16<MV, NR>(mv, nr, rows - 16 * (mv - 1), KK, ap + i0 * KK, height, bp + j0 * bsj, bsk, bsj,
+                           g.c + i0 * g.csi + j0 * g.csj, g.csi, g.csj,
                            g.bias != nullptr ? g.bias + i0 : nullptr);
     }
   }
 }
 
 void GemmBf16(const GemmArgs& g) {
-  const int R = Bf16PanelRows(g.M);
-  if (g.a_bf16 != nullptr && g.a_bf16_rows != R)
-    throw std::logic_error("bf16 kernel: panels of the wrong height");
-  if (R == 64) return TiledBf16<4, 6>(g);
+  if (PanelVectors(g.M) == 4) return TiledBf16<4, 6>(g);
   TiledBf16<3, 8>(g);
 }
 
@@ -255,7 +273,7 @@ const GemmFn kGemmBf16 = &GemmBf16;
 void PackBf16Weights(const float* w, Index rows, Index cols, Index j0, Index j1, uint32_t* forward,
                      uint32_t* backward) {
   // W's panels: pairs of columns, so the pairs [j0 / 2, ceil(j1 / 2)); W's columns in order.
-  PanelsOf(w, rows, rows, cols, Bf16PanelRows(rows), j0 / 2, (j1 + 1) / 2, forward);
+  PanelsOf(w, rows, rows, cols, PanelVectors(rows), j0 / 2, (j1 + 1) / 2, forward);
   ColumnsOf(w, rows, rows, j0, j1, backward);
 }
 
@@ -279,5 +297,5 @@ void PackBf16Weights(const KernelScalar*, Eigen::Index, Eigen::Index, Eigen::Ind
 #endif
 
 namespace copycat::nn::detail {
-int Bf16PanelRows(Eigen::Index M) { return M % 64 == 0 ? 64 : 48; }
+Eigen::Index Bf16PanelWords(Eigen::Index M, Eigen::Index K) { return (M + 15) / 16 * 16 * ((K + 1) / 2); }
 }  // namespace copycat::nn::detail

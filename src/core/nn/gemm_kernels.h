@@ -29,10 +29,9 @@ struct GemmArgs {
   KernelScalar* c;
   Eigen::Index csi, csj;
   const KernelScalar* bias = nullptr;
-  // bf16 kernel only: A already in its panels (Bf16PanelRows(M) rows each, as the kernel would
-  // pack a), or nullptr (a is then read and packed).
+  // bf16 kernel only: A already in its panels (as the kernel would pack a: PackBf16Weights), or
+  // nullptr (a is then read and packed).
   const uint32_t* a_bf16 = nullptr;
-  int a_bf16_rows = 0;
   // bf16 kernel only, B as stored (bsk = 1): B's columns already as pairs in order, column j
   // at b_bf16 + j ceil(K / 2), or nullptr.
   const uint32_t* b_bf16 = nullptr;
@@ -48,8 +47,8 @@ extern const GemmFn kGemmAvx2;
 // nullptr where the compiler cannot build AVX512_BF16. Check CpuHasBf16() before calling.
 extern const GemmFn kGemmBf16;
 bool CpuHasBf16();
-// The height of the bf16 kernel's panels of an M-row A.
-int Bf16PanelRows(Eigen::Index M);
+// The size in words of the bf16 kernel's panels of an M x K A.
+Eigen::Index Bf16PanelWords(Eigen::Index M, Eigen::Index K);
 // Columns [j0, j1) of W (rows x cols, j0 even) into `forward`, the panels of W (as A of W X),
 // and `backward`, W's columns as pairs (as B of dY^T W) (nn::Bf16Weights sizes them). Needs
 // kGemmBf16.

@@ -259,34 +259,41 @@ Table Breakdown(const il::FcaOptions& options, double seconds, double peak, doub
   return t;
 }
 
+// What `cmd` (run by the shell) prints, "" if it cannot start.
+std::string CommandOutput(const std::string& cmd) {
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return "";
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof(buf), p) != nullptr) text += buf;
+  pclose(p);
+  return text;
+}
+
+// The value of "key" in a peer's JSON line, without quotes; "" if it has none.
+std::string JsonField(const std::string& text, const std::string& key) {
+  const auto pos = text.find("\"" + key + "\":");
+  if (pos == std::string::npos) return "";
+  size_t begin = text.find_first_not_of(' ', pos + key.size() + 3);
+  if (begin == std::string::npos) return "";
+  if (text[begin] == '"') ++begin;
+  return text.substr(begin, text.find_first_of(",\"}\n", begin) - begin);
+}
+
 // The reference: oneDNN's matmul on the layer's three products (bench/onednn_peer.cpp, beside
-// this executable), one thread; GFLOP/s, 0 if it is not built or fails. *implementations gets
-// oneDNN's names of the primitives it chose.
+// this executable), one thread; GFLOP/s, 0 if it fails. *implementations gets oneDNN's names
+// of the primitives it chose.
 double OneDnnLayerRate(const std::string& isa, const std::string& precision, std::string* implementations) {
   char self[4096];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
   if (n <= 0) return 0;
   std::string dir(self, static_cast<size_t>(n));
-  dir = dir.substr(0, dir.rfind('/'));
-  const std::string peer = dir + "/onednn_peer";
+  const std::string peer = dir.substr(0, dir.rfind('/')) + "/onednn_peer";
   if (::access(peer.c_str(), X_OK) != 0) return 0;
-  const std::string cmd =
-      "env OMP_NUM_THREADS=1 " + peer + " --isa " + isa + " --precision " + precision + " --seconds 0.6 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return 0;
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof(buf), p) != nullptr) text += buf;
-  pclose(p);
-  const auto value = [&](const std::string& key) {
-    const auto pos = text.find("\"" + key + "\": ");
-    if (pos == std::string::npos) return std::string();
-    size_t begin = pos + key.size() + 4;
-    if (text[begin] == '"') ++begin;
-    return text.substr(begin, text.find_first_of(",\"}", begin) - begin);
-  };
-  *implementations = value("implementations");
-  return std::atof(value("gflops").c_str());
+  const std::string text = CommandOutput("env OMP_NUM_THREADS=1 " + peer + " --isa " + isa + " --precision " +
+                                         precision + " --seconds 0.6 2>&1");
+  *implementations = JsonField(text, "implementations");
+  return std::atof(JsonField(text, "gflops").c_str());
 }
 
 // The FCA iteration and the layer's three products under each GEMM kernel built into this
@@ -434,16 +441,9 @@ double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, d
   std::string cmd = unset_openblas_env ? "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " : "";
   cmd += "/usr/bin/python3 " + script + " --mode " + mode + " --threads " + std::to_string(threads) +
          " --seconds " + std::to_string(seconds) + " " + extra_args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return 0;
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof(buf), p) != nullptr) text += buf;
-  pclose(p);
+  const std::string text = CommandOutput(cmd);
   if (json != nullptr) *json = text;
-  const auto pos = text.find("\"" + key + "\":");
-  if (pos == std::string::npos) return 0;
-  return std::atof(text.c_str() + pos + key.size() + 3);
+  return std::atof(JsonField(text, key).c_str());
 }
 
 struct TorchConfig {

@@ -239,7 +239,9 @@ void Bf16Weights::Refresh(const Mat& w, Eigen::Index j0, Eigen::Index j1) {
   Size(w);
   if (j0 % kRefreshColumns != 0 || j0 < 0 || j1 > w.cols())
     throw FailedPrecondition(StrCat("bf16 weight copies: columns [", j0, ", ", j1, ") of ", w.cols()));
+#if !defined(COPYCAT_NN_DOUBLE)  // (Size has thrown in the float64 build, which has no bf16 kernel)
   if (j1 > j0) detail::PackBf16Weights(w.data(), rows_, cols_, j0, j1, forward_.data(), backward_.data());
+#endif
 }
 
 void Bf16Weights::Rebuild(const Mat& w) {

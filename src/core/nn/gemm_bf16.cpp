@@ -64,34 +64,20 @@ __m512i Pairs(__m512 lo, __m512 hi) {
   return _mm512_permutexvar_epi16(_mm512_load_si512(kInterleave), converted);
 }
 
-// The row panels of an M-row A, one per block of up to MV vectors of 16 rows, the vectors
-// dealt out evenly (as the fp32 kernel's blocks, gemm_block.h: 300 rows as 3,3,3,3,3,2,2
-// vectors, not a last block of one). Panel q holds rows [Start(q), Start(q) + 16 Vectors(q)),
-// the last reaching past M (zero there), and starts at word Start(q) KK of the packed copy.
-struct Panels {
-  Index vectors, count, base, extra;
-  Panels(Index M, int MV)
-      : vectors((M + 15) / 16),
-        count((vectors + MV - 1) / MV),
-        base(vectors / count),
-        extra(vectors % count) {}
-  Index Vectors(Index q) const { return base + (q < extra ? 1 : 0); }
-  Index Start(Index q) const { return 16 * (q * base + (q < extra ? q : extra)); }
-};
-
 // Blocks of MV vectors for an M-row A (as GemmBf16 chooses them).
 int PanelVectors(Index M) { return M % 64 == 0 ? 4 : 3; }
 
-// Pairs kk in [kk0, kk1) of the panels of A (M x K, A(i, k) = a[i + k lda]) into `out`: in
-// panel q, pair kk's 16 Vectors(q) words (one a row: A(i, 2kk) and A(i, 2kk + 1)) at
-// Start(q) KK + kk 16 Vectors(q), KK = ceil(K / 2).
+// Pairs kk in [kk0, kk1) of the panels of A (M x K, A(i, k) = a[i + k lda]) into `out`, one
+// panel per row block (RowBlocks of 16-row vectors, as the blocks read them): in block q's
+// panel, pair kk's Height(q) words (one a row: A(i, 2kk) and A(i, 2kk + 1)) at
+// Start(q) KK + kk Height(q), KK = ceil(K / 2); rows past M zero.
 void PanelsOf(const float* a, Index lda, Index M, Index K, int MV, Index kk0, Index kk1, uint32_t* out) {
-  const Panels panels(M, MV);
+  const RowBlocks blocks(M, 16, MV);
   const Index KK = (K + 1) / 2;
   for (Index kk = kk0; kk < kk1; ++kk) {
     const Index k0 = 2 * kk, k1 = 2 * kk + 1;
-    for (Index q = 0; q < panels.count; ++q) {
-      const Index i0 = panels.Start(q), height = 16 * panels.Vectors(q);
+    for (Index q = 0; q < blocks.count; ++q) {
+      const Index i0 = blocks.Start(q), height = blocks.Height(q);
       uint32_t* o = out + i0 * KK + kk * height;
       for (Index r = 0; r < height; r += 16) {
         const Index i = i0 + r;
@@ -247,11 +233,11 @@ void TiledBf16(const GemmArgs& g) {
   const uint32_t* ap = g.a_bf16 != nullptr ? g.a_bf16 : PackA(g, MV, KK);
   Index bsk = 0, bsj = 0;
   const uint32_t* bp = PackB(g, KK, &bsk, &bsj);
-  const Panels panels(g.M, MV);
+  const RowBlocks blocks(g.M, 16, MV);
   for (Index j0 = 0; j0 < g.N; j0 += NR) {
     const int nr = static_cast<int>(g.N - j0 < NR ? g.N - j0 : NR);
-    for (Index q = 0; q < panels.count; ++q) {
-      const Index i0 = panels.Start(q), height = 16 * panels.Vectors(q);
+    for (Index q = 0; q < blocks.count && blocks.Start(q) < g.M; ++q) {
+      const Index i0 = blocks.Start(q), height = blocks.Height(q);
       const int rows = static_cast<int>(g.M - i0 < height ? g.M - i0 : height);
       const int mv = (rows + 15) / 16;
       RunBlockBf16<MV, NR>(mv, nr, rows - 16 * (mv - 1), KK, ap + i0 * KK, height, bp + j0 * bsj, bsk, bsj,

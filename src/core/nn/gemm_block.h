@@ -104,25 +104,28 @@ void RunBlock(int mv, int nr, int last_rows, Eigen::Index K, const float* a, Eig
 
 // A block reads its MV x L rows of A in place, one column of A per step of K. With A's columns
 // 4 KB or more apart (lda >= 1024 floats: HSCIC's n x n products) every step lands on another
-// page (and likewise for B's rows in A B^T, below). Such an A is first copied into panels of
-// MV x L rows by K, each column's rows contiguous and zero below M, which the blocks then read
+// page (and likewise for B's rows in A B^T, below). Such an A is first copied into panels, one
+// per row block by K, each column's rows contiguous and zero below M, which the blocks then read
 // in order: 1024^3 went from 47 to 90-95 GFLOP/s on the AVX2 EPYC VM (docs/performance.md).
 // The FMAs and their order are unchanged, so the result is the same to the bit.
 constexpr Eigen::Index kPackStride = 1024;
 
-// The panels of A for Tiled: panel p holds rows [p R, p R + R) with R = MV x L, column k at
-// offset k R. The buffer is the calling thread's, kept from one product to the next.
-const float* PackedPanels(Eigen::Index M, Eigen::Index K, const float* a, Eigen::Index lda, int R) {
+// The panels of A for Tiled, one per row block: block q's rows [Start(q), Start(q) + Height(q))
+// at Start(q) K, column k at offset k Height(q), zero below M. The buffer is the calling
+// thread's, kept from one product to the next.
+const float* PackedPanels(Eigen::Index M, Eigen::Index K, const float* a, Eigen::Index lda,
+                          const RowBlocks& blocks) {
   thread_local std::vector<float> panels;
-  const Eigen::Index count = (M + R - 1) / R;
-  if (static_cast<Eigen::Index>(panels.size()) < count * R * K) panels.resize(count * R * K);
-  for (Eigen::Index p = 0; p < count; ++p) {
-    const Eigen::Index rows = std::min<Eigen::Index>(R, M - p * R);
-    float* out = panels.data() + p * R * K;
-    for (Eigen::Index k = 0; k < K; ++k, out += R) {
-      const float* in = a + p * R + k * lda;
+  const Eigen::Index size = blocks.lanes * blocks.vectors * K;
+  if (static_cast<Eigen::Index>(panels.size()) < size) panels.resize(size);
+  for (Eigen::Index q = 0; q < blocks.count; ++q) {
+    const Eigen::Index i0 = blocks.Start(q), height = blocks.Height(q);
+    const Eigen::Index rows = std::min<Eigen::Index>(height, M - i0);
+    float* out = panels.data() + i0 * K;
+    for (Eigen::Index k = 0; k < K; ++k, out += height) {
+      const float* in = a + i0 + k * lda;
       std::copy(in, in + rows, out);
-      std::fill(out + rows, out + R, 0.0f);
+      std::fill(out + rows, out + height, 0.0f);
     }
   }
   return panels.data();
@@ -134,8 +137,8 @@ const float* PackedPanels(Eigen::Index M, Eigen::Index K, const float* a, Eigen:
 template <class Isa, int MV, int NR>
 void Tiled(const GemmArgs& g) {
   constexpr int L = Isa::kLanes;
-  constexpr int R = MV * L;
-  const float* panels = g.lda >= kPackStride ? PackedPanels(g.M, g.K, g.a, g.lda, R) : nullptr;
+  const RowBlocks blocks(g.M, L, MV);
+  const float* panels = g.lda >= kPackStride ? PackedPanels(g.M, g.K, g.a, g.lda, blocks) : nullptr;
   // B read with its rows 4 KB or more apart (B^T stored: A B^T of n x n matrices) is copied
   // too, one column panel at a time: K x NR, each row's NR entries contiguous.
   thread_local std::vector<float> b_panel;
@@ -150,21 +153,15 @@ void Tiled(const GemmArgs& g) {
       }
       bj = b_panel.data(), bk = NR, bc = 1;
     }
-    // The rows' vectors are dealt out evenly over the blocks of a column panel (300 rows in
-    // 48-row blocks: 3,3,3,3,3,2,2 vectors, not 3,3,3,3,3,3,1, whose 8 accumulators could not
-    // hide the FMA latency). Which block computes a row does not change its sums: same bits.
-    // Packed panels keep whole R-row blocks.
-    const Eigen::Index vectors = (g.M + L - 1) / L, blocks = (vectors + MV - 1) / MV;
-    for (Eigen::Index q = 0, i0 = 0; i0 < g.M; ++q) {
-      const Eigen::Index share = panels != nullptr ? MV : vectors / blocks + (q < vectors % blocks ? 1 : 0);
-      const int rows = static_cast<int>(std::min<Eigen::Index>(L * share, g.M - i0));
+    for (Eigen::Index q = 0; q < blocks.count && blocks.Start(q) < g.M; ++q) {
+      const Eigen::Index i0 = blocks.Start(q), height = blocks.Height(q);
+      const int rows = static_cast<int>(std::min<Eigen::Index>(height, g.M - i0));
       const int mv = (rows + L - 1) / L;
       const int in_last = rows - L * (mv - 1);
-      const float* ai = panels != nullptr ? panels + (i0 / R) * R * g.K : g.a + i0;
-      RunBlock<Isa, MV, NR>(mv, nr, in_last, g.K, ai, panels != nullptr ? R : g.lda, bj, bk, bc,
+      const float* ai = panels != nullptr ? panels + i0 * g.K : g.a + i0;
+      RunBlock<Isa, MV, NR>(mv, nr, in_last, g.K, ai, panels != nullptr ? height : g.lda, bj, bk, bc,
                             g.c + i0 * g.csi + j0 * g.csj, g.csi, g.csj,
                             g.bias != nullptr ? g.bias + i0 : nullptr);
-      i0 += rows;
     }
   }
 }

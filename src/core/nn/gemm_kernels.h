@@ -38,6 +38,26 @@ struct GemmArgs {
 };
 using GemmFn = void (*)(const GemmArgs&);
 
+namespace {
+// The row blocks of an M-row A for blocks of up to MV vectors of L rows, the vectors dealt out
+// evenly: 300 rows in 48-row blocks as 3,3,3,3,3,2,2 vectors, not 3,3,3,3,3,3,1, whose last
+// block's few accumulators could not hide the FMA latency. Block q holds rows [Start(q),
+// Start(q) + Height(q)), the last one reaching past M. Which block computes a row does not
+// change its sums. (Internal linkage, as everything the kernels' translation units share:
+// each is built with other instruction-set flags.)
+struct RowBlocks {
+  Eigen::Index lanes, vectors, count, base, extra;
+  RowBlocks(Eigen::Index M, int L, int MV)
+      : lanes(L),
+        vectors((M + L - 1) / L),
+        count(vectors > MV ? (vectors + MV - 1) / MV : 1),
+        base(vectors / count),
+        extra(vectors % count) {}
+  Eigen::Index Start(Eigen::Index q) const { return lanes * (q * base + (q < extra ? q : extra)); }
+  Eigen::Index Height(Eigen::Index q) const { return lanes * (base + (q < extra ? 1 : 0)); }
+};
+}  // namespace
+
 // Each is built only where its instruction set is: nullptr otherwise (see gemm.cpp).
 extern const GemmFn kGemmAvx512;
 extern const GemmFn kGemmAvx2;

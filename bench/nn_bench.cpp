@@ -572,7 +572,8 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
            ? Format("%.1f [%.1f..%.1f] (%s)", tf, Min(peer_fca), Max(peer_fca), best_fca.Describe().c_str())
            : "-",
        o.torch ? Format("%.2f", fca / tf) : "-", Format("%.1f", fca_gflops),
-       Format("%.2f", fca_gflops / gemm), Format("%.2f", Median(fca_of_peak)),
+       Format("%.2f", fca_gflops / gemm),
+       Format("%.2f [%.2f..%.2f]", Median(fca_of_peak), Min(fca_of_peak), Max(fca_of_peak)),
        Format("%.1f", fca_flops / 1e6)});
   t.AddRow(
       {"BC-OH (E/F step)", Format("%.0f [%.0f..%.0f]", bc, Min(ours_bc), Max(ours_bc)),

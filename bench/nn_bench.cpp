@@ -1,7 +1,6 @@
 #include "nn_bench.h"
 
 #include <immintrin.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +10,7 @@
 
 #include "bench_util.h"
 #include "copycat/common/paths.h"
+#include "copycat/common/subprocess.h"
 #include "copycat/common/table.h"
 #include "copycat/il/fca.h"
 #include "copycat/nn/gemm.h"
@@ -259,17 +259,6 @@ Table Breakdown(const il::FcaOptions& options, double seconds, double peak, doub
   return t;
 }
 
-// What `cmd` (run by the shell) prints, "" if it cannot start.
-std::string CommandOutput(const std::string& cmd) {
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return "";
-  std::string text;
-  char buf[512];
-  while (fgets(buf, sizeof(buf), p) != nullptr) text += buf;
-  pclose(p);
-  return text;
-}
-
 // The value of "key" in a peer's JSON line, without quotes; "" if it has none.
 std::string JsonField(const std::string& text, const std::string& key) {
   const auto pos = text.find("\"" + key + "\":");
@@ -284,14 +273,13 @@ std::string JsonField(const std::string& text, const std::string& key) {
 // this executable), one thread; GFLOP/s, 0 if it fails. *implementations gets oneDNN's names
 // of the primitives it chose.
 double OneDnnLayerRate(const std::string& isa, const std::string& precision, std::string* implementations) {
-  char self[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return 0;
-  std::string dir(self, static_cast<size_t>(n));
-  const std::string peer = dir.substr(0, dir.rfind('/')) + "/onednn_peer";
-  if (::access(peer.c_str(), X_OK) != 0) return 0;
-  const std::string text = CommandOutput("env OMP_NUM_THREADS=1 " + peer + " --isa " + isa + " --precision " +
-                                         precision + " --seconds 0.6 2>&1");
+  const std::string self = ExecutablePath();
+  const std::string peer = self.substr(0, self.rfind('/')) + "/onednn_peer";
+  std::string text;
+  if (RunProcessCapture(
+          {"env", "OMP_NUM_THREADS=1", peer, "--isa", isa, "--precision", precision, "--seconds", "0.6"},
+          &text) != 0)
+    return 0;
   *implementations = JsonField(text, "implementations");
   return std::atof(JsonField(text, "gflops").c_str());
 }
@@ -436,13 +424,14 @@ double OursHscicPerSecond(bool double_precision, bool keep_buffers, double secon
 
 // One PyTorch peer run; returns the number after `key` in its JSON line (0 on failure).
 double TorchRun(const std::string& mode, int threads, bool unset_openblas_env, double seconds,
-                const std::string& key, std::string* json, const std::string& extra_args = "") {
-  const std::string script = FindDataFile("bench/torch_peer.py");
-  std::string cmd = unset_openblas_env ? "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " : "";
-  cmd += "/usr/bin/python3 " + script + " --mode " + mode + " --threads " + std::to_string(threads) +
-         " --seconds " + std::to_string(seconds) + " " + extra_args + " 2>/dev/null";
-  const std::string text = CommandOutput(cmd);
-  if (json != nullptr) *json = text;
+                const std::string& key, const std::vector<std::string>& extra_args = {}) {
+  std::vector<std::string> argv = {"env"};
+  if (unset_openblas_env) argv.insert(argv.end(), {"-u", "OPENBLAS_CORETYPE", "-u", "OPENBLAS_L2_SIZE"});
+  argv.insert(argv.end(), {"/usr/bin/python3", FindDataFile("bench/torch_peer.py"), "--mode", mode,
+                           "--threads", std::to_string(threads), "--seconds", std::to_string(seconds)});
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  std::string text;
+  if (RunProcessCapture(argv, &text) != 0) return 0;
   return std::atof(JsonField(text, key).c_str());
 }
 
@@ -459,8 +448,8 @@ struct TorchConfig {
 // both precisions, alternated `repeats` times (medians). Sets *speedup to ours over PyTorch
 // in float32 (PALR's precision), 0 without the peer.
 Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
-  const std::string extra =
-      "--batch " + std::to_string(kHscicBatch) + " --emb 100 --act " + std::to_string(kAct);
+  const std::vector<std::string> extra = {"--batch", std::to_string(kHscicBatch), "--emb", "100",
+                                          "--act",   std::to_string(kAct)};
   std::vector<double> ours[2], fresh[2], peer[2], merged[2], unmerged[2];  // [0] float32, [1] float64
   for (int r = 0; r < o.repeats; ++r) {
     log << "bench nn: HSCIC at n = " << kHscicBatch << ", repeat " << r + 1 << "/" << o.repeats << " ..."
@@ -470,9 +459,11 @@ Table HscicTable(const NnBenchOptions& o, std::ostream& log, double* speedup) {
       fresh[d].push_back(OursHscicPerSecond(d == 1, false, o.seconds));
       merged[d].push_back(OursHscicPerSecond(d == 1, true, o.seconds, kHscicFrom, true));
       unmerged[d].push_back(OursHscicPerSecond(d == 1, true, o.seconds, kHscicFrom, false));
-      if (o.torch)
-        peer[d].push_back(TorchRun("hscic", 1, false, o.seconds, "evals_per_s", nullptr,
-                                   extra + (d == 1 ? " --dtype float64" : " --dtype float32")));
+      if (o.torch) {
+        std::vector<std::string> args = extra;
+        args.insert(args.end(), {"--dtype", d == 1 ? "float64" : "float32"});
+        peer[d].push_back(TorchRun("hscic", 1, false, o.seconds, "evals_per_s", args));
+      }
     }
   }
   Table t({"precision", "ours eval+grad/s", "ours, buffers allocated per call", "kept vs per call",
@@ -507,10 +498,10 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   if (o.torch) {
     for (const auto& c : configs) {
       log << "bench nn: PyTorch peer, " << c.Describe() << " ..." << std::endl;
-      const double f = TorchRun("fca", c.threads, c.unset_env, o.seconds, "iters_per_s", nullptr);
-      const double b = TorchRun("bc_oh", c.threads, c.unset_env, o.seconds, "iters_per_s", nullptr);
-      const double p99 = TorchRun("infer", c.threads, c.unset_env, o.seconds, "p99_us", nullptr);
-      const double p50 = TorchRun("infer", c.threads, c.unset_env, 1.0, "p50_us", nullptr);
+      const double f = TorchRun("fca", c.threads, c.unset_env, o.seconds, "iters_per_s");
+      const double b = TorchRun("bc_oh", c.threads, c.unset_env, o.seconds, "iters_per_s");
+      const double p99 = TorchRun("infer", c.threads, c.unset_env, o.seconds, "p99_us");
+      const double p50 = TorchRun("infer", c.threads, c.unset_env, 1.0, "p50_us");
       torch_table.AddRow(
           {c.Describe(), Format("%.1f", f), Format("%.1f", b), Format("%.0f", p50), Format("%.0f", p99)});
       if (f > torch_fca) torch_fca = f, best_fca = c;
@@ -534,12 +525,10 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
     layer_rates.push_back(LayerGemmRate());
     layer_of_peak.push_back(layer_rates.back() / peaks.back());
     if (o.torch)
-      peer_fca.push_back(
-          TorchRun("fca", best_fca.threads, best_fca.unset_env, o.seconds, "iters_per_s", nullptr));
+      peer_fca.push_back(TorchRun("fca", best_fca.threads, best_fca.unset_env, o.seconds, "iters_per_s"));
     ours_bc.push_back(OursItersPerSecond(BcConfig(), o.seconds));
     if (o.torch)
-      peer_bc.push_back(
-          TorchRun("bc_oh", best_bc.threads, best_bc.unset_env, o.seconds, "iters_per_s", nullptr));
+      peer_bc.push_back(TorchRun("bc_oh", best_bc.threads, best_bc.unset_env, o.seconds, "iters_per_s"));
   }
   double p50 = 0, p99 = 0;
   OursInference(o.seconds, &p50, &p99);

@@ -7,14 +7,13 @@
 //   onednn_peer --isa native|avx2 --precision fp32|bf16 --seconds S
 //
 // --isa avx2 caps oneDNN at AVX2 (dnnl::set_max_cpu_isa, before anything else runs), as on
-// a machine without AVX-512. --precision bf16 gives oneDNN bf16 operands converted before
-// the clock starts (its best case; the own kernel rounds and packs inside each product) and
+// a machine without AVX-512. --precision bf16 gives oneDNN bf16 operands converted (by its
+// reorder) before the clock starts (its best case; the own kernel rounds and packs inside each product) and
 // an fp32 result. Prints one JSON line: {"gflops": X, "isa": "<oneDNN's effective ISA>",
 // "implementations": "<the three primitives' oneDNN names>", ...}.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -108,19 +107,14 @@ int main(int argc, char** argv) {
     for (const Product& p : products) {
       memory a(p.src, engine), bm(p.weights, engine), c(p.dst, engine);
       for (memory* m : {&a, &bm}) {  // values in [-1, 1], as the own kernel's bench uses
-        const size_t count = m->get_desc().get_size() / (in_type == f32 ? 4 : 2);
-        std::vector<float> v(count);
-        for (size_t i = 0; i < count; ++i) v[i] = static_cast<float>(std::rand()) / RAND_MAX * 2.0f - 1.0f;
-        if (in_type == f32) {
-          std::memcpy(m->get_data_handle(), v.data(), count * 4);
-        } else {
-          auto* out = static_cast<uint16_t*>(m->get_data_handle());
-          for (size_t i = 0; i < count; ++i) {  // round to nearest even
-            uint32_t u;
-            std::memcpy(&u, &v[i], 4);
-            out[i] = static_cast<uint16_t>((u + 0x7FFFu + ((u >> 16) & 1u)) >> 16);
-          }
-        }
+        // Filled in f32, then converted to the operand's type by oneDNN's own reorder.
+        const memory::desc f32_desc(m->get_desc().dims(), f32, memory::format_tag::ab);
+        memory values(f32_desc, engine);
+        auto* v = static_cast<float*>(values.get_data_handle());
+        for (size_t i = 0; i < f32_desc.get_size() / sizeof(float); ++i)
+          v[i] = static_cast<float>(std::rand()) / RAND_MAX * 2.0f - 1.0f;
+        dnnl::reorder(values, *m).execute(stream, values, *m);
+        stream.wait();
       }
       const dnnl::matmul::primitive_desc pd(dnnl::matmul::desc(p.src, p.weights, p.dst), engine);
       const dnnl::matmul matmul(pd);

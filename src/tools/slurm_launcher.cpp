@@ -28,14 +28,6 @@ std::string Absolute(const std::string& path) {
   return resolved;
 }
 
-// This executable, which the tasks run (on a cluster: a path every node sees).
-std::string SelfPath() {
-  char buffer[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  COPYCAT_CHECK_ARG(n > 0, "copycat experiment: cannot find its own executable (/proc/self/exe)");
-  return std::string(buffer, static_cast<size_t>(n));
-}
-
 std::string Submit(std::vector<std::string> cmd) {
   std::string output;
   const int rc = RunProcessCapture(cmd, &output);
@@ -107,7 +99,7 @@ int LaunchSlurm(const experiment::ExperimentOptions& o, const std::string& out_a
                   "slurm options");
 
   experiment::SlurmOptions s;
-  s.copycat = SelfPath();
+  s.copycat = ExecutablePath();  // what the tasks run (on a cluster: a path every node sees)
   s.config = dir + "/experiment.yaml";
   s.out = out;
   s.max_parallel = static_cast<int>(args.GetInt("max-parallel"));

@@ -14,6 +14,10 @@ std::string FindDataFile(const std::string& relative);
 
 bool FileExists(const std::string& path);
 
+// This process's executable (/proc/self/exe, links resolved); throws InvalidArgument if it
+// cannot be read.
+std::string ExecutablePath();
+
 // mkdir -p of `dir`, and of the directory part of `path`.
 void MakeDirs(const std::string& dir);
 void MakeParentDirs(const std::string& path);

@@ -49,14 +49,14 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes, const st
   if (::close(fd) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
-    throw InvalidArgument(StrCat(what, " '", path, "': write failed at close (", std::strerror(err), "); '", path,
-                                 "' is unchanged and the temporary file was removed"));
+    throw InvalidArgument(StrCat(what, " '", path, "': write failed at close (", std::strerror(err), "); '",
+                                 path, "' is unchanged and the temporary file was removed"));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
-    throw InvalidArgument(StrCat(what, " '", path, "': cannot move '", tmp, "' into place (", std::strerror(err),
-                                 "); the temporary file was removed"));
+    throw InvalidArgument(StrCat(what, " '", path, "': cannot move '", tmp, "' into place (",
+                                 std::strerror(err), "); the temporary file was removed"));
   }
 }
 
@@ -69,6 +69,13 @@ void CheckWritableFile(const std::string& path, const std::string& what) {
   COPYCAT_CHECK_ARG(fd >= 0, what, " '", path, "' cannot be written (", std::strerror(errno), ")");
   ::close(fd);
   ::unlink(probe.c_str());
+}
+
+std::string ExecutablePath() {
+  char buffer[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  COPYCAT_CHECK_ARG(n > 0, "cannot find this program's own executable (/proc/self/exe)");
+  return std::string(buffer, static_cast<size_t>(n));
 }
 
 bool FileExists(const std::string& path) {

@@ -8,13 +8,15 @@
 #include <cstdlib>
 #include <string>
 
+#include "copycat/common/paths.h"
+
 namespace {
 
+using copycat::ExecutablePath;
+
 std::string PeerPath() {
-  char self[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
-  std::string dir(self, static_cast<size_t>(n > 0 ? n : 0));
-  return dir.substr(0, dir.rfind('/')) + "/onednn_peer";
+  const std::string self = ExecutablePath();  // the peer is built beside the tests
+  return self.substr(0, self.rfind('/')) + "/onednn_peer";
 }
 
 // The peer's output (stdout and stderr) and exit status.

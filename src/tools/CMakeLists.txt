@@ -31,3 +31,8 @@ find_package(dnnl CONFIG REQUIRED)
 add_executable(onednn_peer ${PROJECT_SOURCE_DIR}/bench/onednn_peer.cpp)
 target_link_libraries(onednn_peer PRIVATE DNNL::dnnl)
 add_dependencies(copycat onednn_peer)
+
+# What bounds Adam's step, arithmetic or memory traffic (bench/adam_bound.cpp; docs/performance.md).
+# Compiled as nn/adam.cpp is, with -fno-math-errno, so that its update loop is the same code.
+add_executable(adam_bound ${PROJECT_SOURCE_DIR}/bench/adam_bound.cpp)
+target_compile_options(adam_bound PRIVATE -fno-math-errno)

@@ -24,6 +24,10 @@ using nn::Mat;
 
 // Hopper: positions observation 5, history 2, 3 actions; batch 64 (DESIGN §5).
 constexpr int kObs = 5, kHistory = 2, kAct = 3, kBatch = 64, kData = 4096;
+// The register-only peak loop's length: 20M steps of 16 chains, about 50 ms at 3.4 GHz; 4M
+// (about 10 ms) before each kSliceSeconds of an iteration that is paired with it.
+constexpr long kPeakIters = 20000000, kSlicePeakIters = 4000000;
+constexpr double kSliceSeconds = 0.1;
 
 il::FcaOptions FcaConfig() { return il::FcaOptions{}; }
 il::FcaOptions BcConfig() {
@@ -81,7 +85,24 @@ struct Data {
   }
 };
 
-double OursItersPerSecond(const il::FcaOptions& options, double seconds) {
+double FmaPeak(long iters = kPeakIters);
+
+// The fp32 peak sampled next to the iteration: GFLOP the peak would have done in the time the
+// iteration ran, from a short peak measurement before each slice of it.
+struct PeakPairing {
+  double available_gflop = 0;
+  long iterations = 0;
+  double min_peak = 1e30, max_peak = 0;  // over the slices
+  // The run's fraction of the peak, at `flops` an iteration.
+  double Fraction(double flops) const {
+    return static_cast<double>(iterations) * flops / 1e9 / available_gflop;
+  }
+};
+
+// Iterations per second of `options`' training step. With `pairing`, the run is cut into
+// slices of kSliceSeconds, each preceded by a short peak measurement (off the clock): on this
+// VM kind the core's speed moves within seconds (docs/performance.md, 2026-12-24 evening).
+double OursItersPerSecond(const il::FcaOptions& options, double seconds, PeakPairing* pairing = nullptr) {
   il::FcaModel model(kObs * kHistory, kAct, options, 0);
   Data data;
   for (int i = 0; i < 20; ++i) {
@@ -89,17 +110,29 @@ double OursItersPerSecond(const il::FcaOptions& options, double seconds) {
     model.TrainStep(data.bx, data.ba, data.bp);
   }
   int iters = 0;
-  const double start = NowSeconds();
-  double now = start;
-  while (now - start < seconds) {
-    for (int k = 0; k < 10; ++k) {
-      data.Sample();
-      model.TrainStep(data.bx, data.ba, data.bp);
+  double elapsed = 0;
+  while (elapsed < seconds) {
+    const double peak = pairing != nullptr ? FmaPeak(kSlicePeakIters) : 0;
+    const double slice = pairing != nullptr ? kSliceSeconds : seconds;
+    const double start = NowSeconds();
+    double now = start;
+    while (now - start < slice && elapsed + (now - start) < seconds) {
+      for (int k = 0; k < 10; ++k) {
+        data.Sample();
+        model.TrainStep(data.bx, data.ba, data.bp);
+      }
+      iters += 10;
+      now = NowSeconds();
     }
-    iters += 10;
-    now = NowSeconds();
+    elapsed += now - start;
+    if (pairing != nullptr) {
+      pairing->available_gflop += peak * (now - start);
+      pairing->min_peak = std::min(pairing->min_peak, peak),
+      pairing->max_peak = std::max(pairing->max_peak, peak);
+    }
   }
-  return iters / (now - start);
+  if (pairing != nullptr) pairing->iterations = iters;
+  return iters / elapsed;
 }
 
 void OursInference(double seconds, double* p50, double* p99) {
@@ -138,16 +171,16 @@ double GemmRate() {
 // six were pinned: GCC merged the other six into one, ran 7 of the 12 counted FMAs and reported 1.36x the
 // real peak; docs/performance.md.) `step(acc, b, c)` is one instruction doing `flops_per_instruction`.
 template <class V, class Step>
-double ChainPeak(V (*make)(float), Step step, double flops_per_instruction, float b_value = 0.9999999f) {
+double ChainPeak(V (*make)(float), Step step, double flops_per_instruction, float b_value = 0.9999999f,
+                 long iters = kPeakIters) {
   // (Named variables, not an array: an array pinned by asm lives in memory.)
   V a0 = make(1.00f), a1 = make(1.01f), a2 = make(1.02f), a3 = make(1.03f), a4 = make(1.04f),
     a5 = make(1.05f), a6 = make(1.06f), a7 = make(1.07f), a8 = make(1.08f), a9 = make(1.09f),
     a10 = make(1.10f), a11 = make(1.11f), a12 = make(1.12f), a13 = make(1.13f), a14 = make(1.14f),
     a15 = make(1.15f);
   const V b = make(b_value), c = make(1e-8f);
-  constexpr long kIters = 20000000;
   const double t0 = NowSeconds();
-  for (long k = 0; k < kIters; ++k) {
+  for (long k = 0; k < iters; ++k) {
     a0 = step(a0, b, c), a1 = step(a1, b, c), a2 = step(a2, b, c), a3 = step(a3, b, c);
     a4 = step(a4, b, c), a5 = step(a5, b, c), a6 = step(a6, b, c), a7 = step(a7, b, c);
     a8 = step(a8, b, c), a9 = step(a9, b, c), a10 = step(a10, b, c), a11 = step(a11, b, c);
@@ -163,26 +196,28 @@ double ChainPeak(V (*make)(float), Step step, double flops_per_instruction, floa
     std::memcpy(&lane, &v, sizeof(lane));
     sink = sink + lane;
   }
-  return 16 * flops_per_instruction * kIters / s / 1e9;
+  return 16 * flops_per_instruction * static_cast<double>(iters) / s / 1e9;
 }
 
 // The AVX2 kernel's peak: ymm FMAs.
-double Avx2FmaPeak() {
+double Avx2FmaPeak(long iters = kPeakIters) {
 #if defined(__FMA__)
   return ChainPeak<__m256>([](float x) { return _mm256_set1_ps(x); },
-                           [](__m256 a, __m256 b, __m256 c) { return _mm256_fmadd_ps(a, b, c); }, 2.0 * 8);
+                           [](__m256 a, __m256 b, __m256 c) { return _mm256_fmadd_ps(a, b, c); }, 2.0 * 8,
+                           0.9999999f, iters);
 #else
   return 0;
 #endif
 }
 
 // fp32 FMA peak of the widest vectors the own kernel uses (zmm with AVX-512, else ymm).
-double FmaPeak() {
+double FmaPeak(long iters) {
 #if defined(__AVX512F__)
   return ChainPeak<__m512>([](float x) { return _mm512_set1_ps(x); },
-                           [](__m512 a, __m512 b, __m512 c) { return _mm512_fmadd_ps(a, b, c); }, 2.0 * 16);
+                           [](__m512 a, __m512 b, __m512 c) { return _mm512_fmadd_ps(a, b, c); }, 2.0 * 16,
+                           0.9999999f, iters);
 #elif defined(__FMA__)
-  return Avx2FmaPeak();
+  return Avx2FmaPeak(iters);
 #else
   return 0;
 #endif
@@ -511,17 +546,24 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
   }
 
   // Alternate ours and PyTorch's best configuration.
-  // The peaks are measured in each repeat right before our FCA iteration, and the iteration's
-  // fraction of the fp32 peak is the median of the repeats' ratios: a VM's core can run the
-  // same register-only loop 1.5x faster or slower an hour later (docs/performance.md,
-  // 2026-12-24), so a peak measured once at the start is not the peak the iteration ran at.
+  // The FCA iteration's fraction of the fp32 peak is the median of the repeats' fractions, and
+  // each repeat's peak is sampled before every 0.1 s slice of its run (PeakPairing): a VM's core
+  // can run the same register-only loop 1.4x faster or slower an hour later, and its samples
+  // moved 5-6 % within one 2 s run (docs/performance.md, 2026-12-24), so a peak measured once
+  // at the start is not quite the peak the iteration ran at. The peaks measured once before each
+  // repeat are kept, and so is the fraction against them, for comparison.
   std::vector<double> ours_fca, ours_bc, peer_fca, peer_bc, peaks, avx2_peaks, bf16_peaks, fca_of_peak,
-      layer_rates, layer_of_peak;
+      fca_of_peak_before, layer_rates, layer_of_peak;
+  double slice_peak_min = 1e30, slice_peak_max = 0;
   for (int r = 0; r < o.repeats; ++r) {
     log << "bench nn: repeat " << r + 1 << "/" << o.repeats << " ..." << std::endl;
     peaks.push_back(FmaPeak()), avx2_peaks.push_back(Avx2FmaPeak()), bf16_peaks.push_back(Bf16Peak());
-    ours_fca.push_back(OursItersPerSecond(FcaConfig(), o.seconds));
-    fca_of_peak.push_back(ours_fca.back() * fca_flops / 1e9 / peaks.back());
+    PeakPairing pairing;
+    ours_fca.push_back(OursItersPerSecond(FcaConfig(), o.seconds, &pairing));
+    fca_of_peak.push_back(pairing.Fraction(fca_flops));
+    slice_peak_min = std::min(slice_peak_min, pairing.min_peak);
+    slice_peak_max = std::max(slice_peak_max, pairing.max_peak);
+    fca_of_peak_before.push_back(ours_fca.back() * fca_flops / 1e9 / peaks.back());
     layer_rates.push_back(LayerGemmRate());
     layer_of_peak.push_back(layer_rates.back() / peaks.back());
     if (o.torch)
@@ -575,9 +617,13 @@ int RunNnBench(const NnBenchOptions& o, std::ostream& out, std::ostream& log) {
       "Single-core GEMM rate (Eigen, 1024^3 float): %.1f GFLOP/s. The 300-wide layer's three products "
       "(forward, weight and input gradients, batch 64): %.1f GFLOP/s (%.2f of peak). Peaks "
       "(register-only chains, one core, measured before each of the %d FCA repeats: median [min..max]): "
-      "fp32 FMA %.1f [%.1f..%.1f] GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps %s.\n\n",
+      "fp32 FMA %.1f [%.1f..%.1f] GFLOP/s, AVX2 (ymm) FMA %.1f, bf16 vdpbf16ps %s. The FCA row's fraction "
+      "of FMA peak is against the fp32 peak sampled before each %.1f s slice of its runs (%.1f..%.1f "
+      "GFLOP/s over the slices); against the peak measured once before each run it is %.2f "
+      "[%.2f..%.2f].\n\n",
       gemm, Median(layer_rates), Median(layer_of_peak), o.repeats, peak, Min(peaks), Max(peaks), avx2_peak,
-      bf16_peak > 0 ? Format("%.1f", bf16_peak).c_str() : "- (no AVX512_BF16)");
+      bf16_peak > 0 ? Format("%.1f", bf16_peak).c_str() : "- (no AVX512_BF16)", kSliceSeconds, slice_peak_min,
+      slice_peak_max, Median(fca_of_peak_before), Min(fca_of_peak_before), Max(fca_of_peak_before));
   out << Format("Where the FCA iteration's time goes (nn/profile.h, %.0f it/s while tallied):\n\n",
                 profiled_rate)
       << breakdown.ToMarkdown() << "\n";

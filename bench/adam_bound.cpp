@@ -7,8 +7,8 @@
 //   traffic  the same loads and stores with one add an entry.
 // Prints the best time of each as cycles per 16 entries (one zmm vector), at the clock that a
 // chain of dependent integer adds measures, and as microseconds per 303k entries.
-// Built beside copycat (devel/lib/copycat_imitation/adam_bound); docs/performance.md, "What bounds
-// Adam", has its readings.
+// Built beside copycat (devel/lib/copycat_imitation/adam_bound); docs/performance.md has its
+// readings (issue 41, the evening of 2026-12-24: "What bounds Adam").
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,46 +27,32 @@ struct Coefficients {
         inv_sqrt_bc2 = 1.02f, eps = 1e-8f;
 };
 
-__attribute__((noinline)) void Adam(const Arrays& a, const Coefficients& c) {
+enum class Loop { kAdam, kNoRoot, kTraffic };
+
+// The three loops of the header: adam, no root, traffic.
+template <Loop kLoop>
+__attribute__((noinline)) void Run(const Arrays& a, const Coefficients& c) {
   float* __restrict p = a.p;
   const float* __restrict g = a.g;
   float* __restrict m = a.m;
   float* __restrict v = a.v;
   for (long k = 0; k < a.n; ++k) {
     const float gk = g[k];
+    if constexpr (kLoop == Loop::kTraffic) {
+      m[k] += gk;
+      v[k] += gk;
+      p[k] -= gk;
+      continue;
+    }
     const float mk = c.b1 * m[k] + c.one_minus_b1 * gk;
     const float vk = c.b2 * v[k] + c.one_minus_b2 * gk * gk;
     m[k] = mk;
     v[k] = vk;
-    p[k] -= c.step * mk / (std::sqrt(vk) * c.inv_sqrt_bc2 + c.eps);
-  }
-}
-
-__attribute__((noinline)) void NoRoot(const Arrays& a, const Coefficients& c) {
-  float* __restrict p = a.p;
-  const float* __restrict g = a.g;
-  float* __restrict m = a.m;
-  float* __restrict v = a.v;
-  for (long k = 0; k < a.n; ++k) {
-    const float gk = g[k];
-    const float mk = c.b1 * m[k] + c.one_minus_b1 * gk;
-    const float vk = c.b2 * v[k] + c.one_minus_b2 * gk * gk;
-    m[k] = mk;
-    v[k] = vk;
-    p[k] -= c.step * mk * (vk * c.inv_sqrt_bc2 + c.eps);
-  }
-}
-
-__attribute__((noinline)) void Traffic(const Arrays& a, const Coefficients&) {
-  float* __restrict p = a.p;
-  const float* __restrict g = a.g;
-  float* __restrict m = a.m;
-  float* __restrict v = a.v;
-  for (long k = 0; k < a.n; ++k) {
-    const float gk = g[k];
-    m[k] += gk;
-    v[k] += gk;
-    p[k] -= gk;
+    if constexpr (kLoop == Loop::kAdam) {
+      p[k] -= c.step * mk / (std::sqrt(vk) * c.inv_sqrt_bc2 + c.eps);
+    } else {
+      p[k] -= c.step * mk * (vk * c.inv_sqrt_bc2 + c.eps);
+    }
   }
 }
 
@@ -96,8 +82,8 @@ int main() {
   std::printf("| entries | working set | adam cycles/16 | no root | traffic | adam us per 303k |\n");
   std::printf("| --- | --- | --- | --- | --- | --- |\n");
   const Coefficients c;
-  using Loop = void (*)(const Arrays&, const Coefficients&);
-  const Loop loops[] = {Adam, NoRoot, Traffic};
+  void (*const loops[])(const Arrays&, const Coefficients&) = {Run<Loop::kAdam>, Run<Loop::kNoRoot>,
+                                                               Run<Loop::kTraffic>};
   for (long n : {2048L, 32768L, 303104L}) {
     Arrays a{Aligned(n, 1.0f), Aligned(n, 0.01f), Aligned(n, 0.0f), Aligned(n, 0.0f), n};
     const long reps = std::max(20L, 60000000L / n);

@@ -76,7 +76,14 @@ float* Aligned(long n, float value) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1) {
+    std::fprintf(stderr,
+                 "adam_bound: takes no arguments, got '%s'. It prints what bounds Adam's update loop "
+                 "(bench/adam_bound.cpp says how).\n",
+                 argv[1]);
+    return 2;
+  }
   const double ghz = ClockGhz();
   std::printf("clock (dependent adds): %.2f GHz\n", ghz);
   std::printf("| entries | working set | adam cycles/16 | no root | traffic | adam us per 303k |\n");

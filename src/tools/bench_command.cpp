@@ -1,5 +1,8 @@
 // `copycat bench <name>`: the benchmarks (bench/), each ending with one RESULT line.
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "cli_args.h"
 #include "commands.h"
@@ -12,6 +15,29 @@
 
 namespace copycat::cli {
 
+namespace {
+// The options each benchmark takes: one given to a benchmark that does not use it is an error,
+// not silently ignored.
+struct BenchOptions {
+  const char* name;
+  std::vector<std::string> options;
+};
+const BenchOptions kBenchOptions[] = {
+    {"envs", {"seconds", "repeats", "seed", "robots"}},
+    {"nn", {"seconds", "repeats", "no-torch", "no-hscic"}},
+    {"trpo", {"gym-steps", "minutes"}},
+    {"train", {"iterations", "rates-out", "precision"}},
+    {"ros", {"seconds", "realtime-priority"}},
+};
+
+// A duration option, > 0 (0 or a negative duration would measure nothing, or never end).
+double PositiveDuration(const Args& args, const std::string& option) {
+  const double x = args.GetDouble(option);
+  COPYCAT_CHECK_ARG(x > 0, "copycat bench: --", option, " is ", x, "; expected > 0");
+  return x;
+}
+}  // namespace
+
 int RunBench(const std::vector<std::string>& argv) {
   Args args(
       "bench",
@@ -19,18 +45,23 @@ int RunBench(const std::vector<std::string>& argv) {
       "nn (the paper's networks vs PyTorch from bench/torch_peer.py, GEMM fraction),\n"
       "trpo (TRPO on Hopper: steps/s, minutes to the paper's expert row; gym-protocol curves vs\n"
       "Baselines),\n"
+      "train (the offline methods' training rates, alone and two at once; one Table-1 row's hours),\n"
       "ros (the control loop: lock-step and 1 kHz real time, two processes and one; reaction times).\n"
+      "Each option below says which benchmarks take it.\n"
       "Progress goes to stderr; tables and the final RESULT line to stdout.",
-      {{"seconds", "target seconds per measured side and repeat (envs 0.5, nn 2)", true, ""},
+      {{"seconds", "envs, nn, ros: target seconds per measured side and repeat (envs 0.5, nn 2, ros 5)", true,
+        ""},
        {"no-torch", "nn: skip the PyTorch peer", false, ""},
        {"no-hscic", "nn: skip PALR's penalty", false, ""},
-       {"repeats", "alternating A/B repeats (median is reported)", true, "5"},
-       {"robots", "comma-separated robots (default: all)", true, ""},
-       {"seed", "random seed", true, "0"},
+       {"repeats", "envs, nn: alternating A/B repeats, the median reported (envs 5, nn 3)", true, ""},
+       {"robots", "envs: comma-separated robots (default: all)", true, ""},
+       {"seed", "envs: random seed", true, "0"},
        {"gym-steps", "trpo: env steps of each gym-protocol curve (0: skip them)", true, "1000000"},
        {"minutes", "trpo: wall-time budget for the Hopper recipe", true, "15"},
        {"realtime-priority", "ros: SCHED_FIFO priority of the sims and policies (0: normal)", true, "0"},
-       {"rates-out", "train: also write the rates for experiment --launcher slurm --rates to this file", true, ""},
+       {"iterations", "train: iterations per measurement", true, "3000"},
+       {"rates-out", "train: also write the rates for experiment --launcher slurm --rates to this file", true,
+        ""},
        {"precision", "train: every training's train.precision (fp32 or bf16)", true, ""}});
   args.Parse(argv);
   if (args.help() || args.positional().empty()) {
@@ -38,17 +69,29 @@ int RunBench(const std::vector<std::string>& argv) {
     return args.help() ? 0 : 2;
   }
   const std::string name = args.positional()[0];
+  COPYCAT_CHECK_ARG(args.positional().size() == 1, "copycat bench: one benchmark at a time; got '", name,
+                    "' and '", args.positional()[1], "'");
+  for (const BenchOptions& b : kBenchOptions) {
+    if (name != b.name) continue;
+    std::string takes;
+    for (const std::string& o : b.options) takes += (takes.empty() ? "--" : ", --") + o;
+    for (const std::string& option : args.Given()) {
+      COPYCAT_CHECK_ARG(std::find(b.options.begin(), b.options.end(), option) != b.options.end(),
+                        "copycat bench: --", option, " is not an option of benchmark ", name, "; ", name,
+                        " takes ", takes);
+    }
+  }
   if (name == "envs") {
     bench::EnvBenchOptions o;
-    if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
-    o.repeats = static_cast<int>(args.GetInt("repeats"));
+    if (args.Has("seconds")) o.seconds = PositiveDuration(args, "seconds");
+    if (args.Has("repeats")) o.repeats = static_cast<int>(args.GetInt("repeats"));
     o.seed = static_cast<uint64_t>(args.GetInt("seed"));
     o.robots = args.Get("robots");
     return bench::RunEnvBench(o, std::cout, std::cerr);
   }
   if (name == "nn") {
     bench::NnBenchOptions o;
-    if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
+    if (args.Has("seconds")) o.seconds = PositiveDuration(args, "seconds");
     if (args.Has("repeats")) o.repeats = static_cast<int>(args.GetInt("repeats"));
     o.torch = !args.Has("no-torch");
     o.hscic = !args.Has("no-hscic");
@@ -57,7 +100,7 @@ int RunBench(const std::vector<std::string>& argv) {
   if (name == "trpo") {
     bench::TrpoBenchOptions o;
     if (args.Has("gym-steps")) o.gym_curve_steps = args.GetInt("gym-steps");
-    if (args.Has("minutes")) o.max_minutes = args.GetDouble("minutes");
+    if (args.Has("minutes")) o.max_minutes = PositiveDuration(args, "minutes");
     return bench::RunTrpoBench(o, std::cout, std::cerr);
   }
   if (name == "train") {
@@ -70,13 +113,13 @@ int RunBench(const std::vector<std::string>& argv) {
   }
   if (name == "ros") {
     bench::RosBenchOptions o;
-    if (args.Has("seconds")) o.seconds = args.GetDouble("seconds");
+    if (args.Has("seconds")) o.seconds = PositiveDuration(args, "seconds");
     if (args.Has("realtime-priority"))
       o.realtime_priority = static_cast<int>(args.GetInt("realtime-priority"));
     return bench::RunRosBench(o, std::cout, std::cerr);
   }
   throw InvalidArgument(
-      StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo, ros, train"));
+      StrCat("copycat bench: unknown benchmark '", name, "'; expected: envs, nn, trpo, train, ros"));
 }
 
 }  // namespace copycat::cli

@@ -31,7 +31,7 @@ constexpr Range kRanges[] = {
     {"steps", 1, kBillion},
     {"total-steps", 1, 1000 * kBillion},
     {"rounds", 1, 10000},
-    {"gym-steps", 1, 1000 * kBillion},
+    {"gym-steps", 0, 1000 * kBillion},  // 0: no gym-protocol curves (bench trpo)
     {"repeats", 1, 10000},
     {"frame-skip", 0, 10000},  // 0: the robot's own
     {"fps", 1, 1000},
@@ -112,12 +112,17 @@ std::string Args::Get(const std::string& name) const {
   return it != values_.end() ? it->second : Find(name).default_value;
 }
 
+std::vector<std::string> Args::Given() const {
+  std::vector<std::string> out;
+  for (const auto& [name, value] : values_) out.push_back(name);
+  return out;
+}
+
 std::vector<std::string> Args::GetAll(const std::string& name) const {
   Find(name);
   const auto it = all_values_.find(name);
   return it != all_values_.end() ? it->second : std::vector<std::string>{};
 }
-
 
 long Args::GetInt(const std::string& name) const {
   const std::string v = Get(name);
@@ -130,17 +135,18 @@ long Args::GetInt(const std::string& name) const {
   } catch (const std::exception&) {
   }
   if (!ok) {
-    throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v,
-                                 "'; expected an integer (at most 19 digits)"));
+    throw InvalidArgument(
+        StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected an integer (at most 19 digits)"));
   }
   // Seeds: any value >= 0 (they are mixed into 64 bits).
   if (IsSeed(name)) {
-    if (x < 0) throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is ", x, "; expected >= 0"));
+    if (x < 0)
+      throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is ", x, "; expected >= 0"));
   }
   for (const Range& r : kRanges) {
     if (name == r.name && (x < r.lo || x > r.hi)) {
-      throw InvalidArgument(
-          StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer in ", r.lo, "..", r.hi));
+      throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is ", x, "; expected an integer in ",
+                                   r.lo, "..", r.hi));
     }
   }
   return x;
@@ -154,7 +160,8 @@ double Args::GetDouble(const std::string& name) const {
     if (used == v.size() && std::isfinite(x)) return x;
   } catch (const std::exception&) {
   }
-  throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected a finite number"));
+  throw InvalidArgument(
+      StrCat("copycat ", command_, ": --", name, " is '", v, "'; expected a finite number"));
 }
 
 std::string Args::Usage() const {
@@ -167,7 +174,7 @@ std::string Args::Usage() const {
     if (!s.default_value.empty()) os << " (default: " << s.default_value << ")";
     os << "\n";
   }
-  os << "  --help                       show this help\n";
+  os << std::string("  --help").append(28 - 8, ' ') << " show this help\n";
   return os.str();
 }
 

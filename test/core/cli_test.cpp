@@ -164,7 +164,8 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   // checkpoints) is refused before any work, here before the bag is even read.
   for (const char* huge : {"3000000000000000", "1000000001"}) {
     const CliRun t = Copycat(std::string("train --method bc_oh --demos /nonexistent.bag --out /tmp/x.ckpt "
-                                         "--iterations ") + huge);
+                                         "--iterations ") +
+                             huge);
     EXPECT_EQ(t.code, 1);
     EXPECT_NE(t.err.find(std::string("copycat train: error: --iterations is ") + huge +
                          "; expected an integer in 1..1000000000"),
@@ -187,6 +188,36 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
   EXPECT_NE(robot.err.find("unknown robot 'hopperx'; expected one of"), std::string::npos) << robot.err;
   const CliRun source = Copycat("pipeline --env hopperx");
   EXPECT_NE(source.err.find("unknown robot 'hopperx'"), std::string::npos) << source.err;
+}
+
+// A benchmark refuses, before it measures anything, an option it would ignore (another
+// benchmark's), a duration that would measure nothing or never end, and out-of-range counts;
+// trpo's documented --gym-steps 0 (no curves) is accepted.
+TEST(Cli, BenchRefusesOptionsItWouldIgnoreAndEmptyDurations) {
+  const struct {
+    const char* args;
+    const char* error;
+  } cases[] = {
+      {"bench nn --robots hopper",
+       "--robots is not an option of benchmark nn; nn takes --seconds, --repeats, --no-torch, --no-hscic"},
+      {"bench ros --repeats 3", "--repeats is not an option of benchmark ros; ros takes --seconds"},
+      {"bench envs --minutes 3", "--minutes is not an option of benchmark envs"},
+      {"bench nn --seconds 0", "copycat bench: error: --seconds is 0; expected > 0"},
+      {"bench envs --seconds -0.5", "--seconds is -0.5; expected > 0"},
+      {"bench trpo --gym-steps -1", "--gym-steps is -1; expected an integer in 0..1000000000000"},
+      // --gym-steps 0 passes; the error is the next option's.
+      {"bench trpo --gym-steps 0 --minutes 0", "--minutes is 0; expected > 0"},
+      {"bench train --iterations 0", "--iterations is 0; expected an integer in 1..1000000000"},
+      {"bench nn --repeats 0", "--repeats is 0; expected an integer in 1..10000"},
+      {"bench nn envs", "one benchmark at a time; got 'nn' and 'envs'"},
+      {"bench nnx", "unknown benchmark 'nnx'; expected: envs, nn, trpo, train, ros"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = Copycat(c.args);
+    EXPECT_EQ(r.code, 1) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.error), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << c.args;  // nothing measured
+  }
 }
 
 // The cells of the markdown row whose first cell is `first` (trimmed), or none.
@@ -563,8 +594,9 @@ TEST(Cli, RobotInitWritesAFileThatCheckReadsBack) {
   }
   r = Copycat("robot check --robot " + dir + "/typo.yaml");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("robot.observe[0]: the model has no joint 'shouldr'; its hinge and slide joints: shoulder"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("robot.observe[0]: the model has no joint 'shouldr'; its hinge and slide joints: shoulder"),
+      std::string::npos)
       << r.err;
   std::filesystem::remove_all(dir);
 }
@@ -578,17 +610,23 @@ TEST(Cli, TrainExpertRecordTrainEvaluateOnARobotFile) {
   const std::string reach = data + "three_link_arm_reach.yaml";
   CliRun r = Copycat("train-expert --robot " + reach + " --out " + dir + "/expert --total-steps 32000");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("trained three_link_arm_reach: 2 iterations, 32000 env steps"), std::string::npos) << r.out;
-  r = Copycat("record --robot " + reach + " --expert " + dir + "/expert/expert.ckpt --transitions 1000 --out " + dir +
-              "/demos.bag");
+  EXPECT_NE(r.out.find("trained three_link_arm_reach: 2 iterations, 32000 env steps"), std::string::npos)
+      << r.out;
+  r = Copycat("record --robot " + reach + " --expert " + dir +
+              "/expert/expert.ckpt --transitions 1000 --out " + dir + "/demos.bag");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("recorded three_link_arm_reach: 5 episodes, 1000 transitions"), std::string::npos) << r.out;
-  r = Copycat("train --method bc_oh --demos " + dir + "/demos.bag --iterations 200 --out " + dir + "/bc.ckpt");
+  EXPECT_NE(r.out.find("recorded three_link_arm_reach: 5 episodes, 1000 transitions"), std::string::npos)
+      << r.out;
+  r = Copycat("train --method bc_oh --demos " + dir + "/demos.bag --iterations 200 --out " + dir +
+              "/bc.ckpt");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Copycat("evaluate --robot " + reach + " --policy " + dir + "/bc.ckpt --demos " + dir + "/demos.bag --json");
+  r = Copycat("evaluate --robot " + reach + " --policy " + dir + "/bc.ckpt --demos " + dir +
+              "/demos.bag --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* key : {"\"policy_rmse\": ", "\"zero_rmse\": ", "\"replay_rmse\": 0,", "\"policy_return\": "}) {
-    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;  // a recording of the sim replays exactly
+  for (const char* key :
+       {"\"policy_rmse\": ", "\"zero_rmse\": ", "\"replay_rmse\": 0,", "\"policy_return\": "}) {
+    EXPECT_NE(r.out.find(key), std::string::npos)
+        << key << " in " << r.out;  // a recording of the sim replays exactly
   }
   // What cannot work says why: returns of a robot file's policy without its file, no task, no
   // expert, an expert of another robot.
@@ -608,7 +646,8 @@ TEST(Cli, TrainExpertRecordTrainEvaluateOnARobotFile) {
   EXPECT_NE(r.err.find("is for 'three_link_arm_reach', not 'three_link_arm'"), std::string::npos) << r.err;
   r = Copycat("record --robot " + reach + " --env hopper --expert x");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("one of --env (a gym robot) or --robot (a robot file) is required"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("one of --env (a gym robot) or --robot (a robot file) is required"), std::string::npos)
+      << r.err;
   std::filesystem::remove_all(dir);
 }
 

@@ -1,5 +1,4 @@
 // `copycat bench <name>`: the benchmarks (bench/), each ending with one RESULT line.
-#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -72,14 +71,7 @@ int RunBench(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.positional().size() == 1, "copycat bench: one benchmark at a time; got '", name,
                     "' and '", args.positional()[1], "'");
   for (const BenchOptions& b : kBenchOptions) {
-    if (name != b.name) continue;
-    std::string takes;
-    for (const std::string& o : b.options) takes += (takes.empty() ? "--" : ", --") + o;
-    for (const std::string& option : args.Given()) {
-      COPYCAT_CHECK_ARG(std::find(b.options.begin(), b.options.end(), option) != b.options.end(),
-                        "copycat bench: --", option, " is not an option of benchmark ", name, "; ", name,
-                        " takes ", takes);
-    }
+    if (name == b.name) args.OnlyThese(StrCat("benchmark ", name), b.options);
   }
   if (name == "envs") {
     bench::EnvBenchOptions o;

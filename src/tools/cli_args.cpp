@@ -1,5 +1,6 @@
 #include "cli_args.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -112,10 +113,14 @@ std::string Args::Get(const std::string& name) const {
   return it != values_.end() ? it->second : Find(name).default_value;
 }
 
-std::vector<std::string> Args::Given() const {
-  std::vector<std::string> out;
-  for (const auto& [name, value] : values_) out.push_back(name);
-  return out;
+void Args::OnlyThese(const std::string& what, const std::vector<std::string>& allowed) const {
+  for (const auto& [name, value] : values_) {
+    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+    std::string takes;
+    for (const std::string& a : allowed) takes += (takes.empty() ? "--" : ", --") + a;
+    throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " is not an option of ", what, "; ",
+                                 what, " takes ", takes.empty() ? "no options" : takes));
+  }
 }
 
 std::vector<std::string> Args::GetAll(const std::string& name) const {

@@ -30,7 +30,9 @@ class Args {
   std::string Usage() const;
 
   bool Has(const std::string& name) const { return values_.count(name) > 0; }
-  std::vector<std::string> Given() const;          // the options on the command line, by name
+  // Throws copycat::InvalidArgument naming the first option given that is not in `allowed`
+  // (an option that `what`, e.g. "benchmark nn" or "--check", would ignore), and what it takes.
+  void OnlyThese(const std::string& what, const std::vector<std::string>& allowed) const;
   std::string Get(const std::string& name) const;  // value (the last one given) or the spec's default
   std::vector<std::string> GetAll(const std::string& name) const;  // every value given, in order
   long GetInt(const std::string& name) const;

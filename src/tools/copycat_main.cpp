@@ -39,7 +39,7 @@ const Command kCommands[] = {
     {"render", "tiled MP4 (or PNG frames) of policies' rollouts, headless", &copycat::cli::RunRender},
     {"robot", "robot files for any MuJoCo robot: init (a starting file from a model), check",
      &copycat::cli::RunRobot},
-    {"bench", "run a benchmark (envs); ends with one RESULT line", &copycat::cli::RunBench},
+    {"bench", "run a benchmark (envs, nn, trpo, train, ros); ends with one RESULT line", &copycat::cli::RunBench},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -169,6 +169,14 @@ int RunEnvs(const std::vector<std::string>& argv) {
   if (!args.ParseOrPrintHelp(argv)) return 0;
   COPYCAT_CHECK_ARG(args.positional().empty(), "copycat envs: unexpected argument '",
                     args.positional().empty() ? "" : args.positional()[0], "'");
+  // One mode at a time, and no option the mode would ignore.
+  const int modes = args.Has("urdf") + args.Has("rollout") + args.Has("check");
+  COPYCAT_CHECK_ARG(modes <= 1, "copycat envs: --check, --rollout and --urdf are separate modes; give one");
+  if (args.Has("urdf")) args.OnlyThese("--urdf", {"urdf"});
+  if (args.Has("rollout"))
+    args.OnlyThese("--rollout", {"rollout", "protocol", "frame-skip", "steps", "seed"});
+  if (args.Has("check")) args.OnlyThese("--check", {"check", "steps", "seed"});
+  if (modes == 0) args.OnlyThese("the robot table (no --check, --rollout or --urdf)", {});
   const int steps = static_cast<int>(args.GetInt("steps"));
   COPYCAT_CHECK_ARG(steps >= 1, "copycat envs: --steps is ", steps, "; expected >= 1");
   const uint64_t seed = static_cast<uint64_t>(args.GetInt("seed"));

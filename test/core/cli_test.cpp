@@ -192,15 +192,17 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
 
 // A benchmark refuses, before it measures anything, an option it would ignore (another
 // benchmark's), a duration that would measure nothing or never end, and out-of-range counts;
-// trpo's documented --gym-steps 0 (no curves) is accepted.
+// trpo's documented --gym-steps 0 (no curves) is accepted. `envs` refuses the options its mode
+// would ignore.
 TEST(Cli, BenchRefusesOptionsItWouldIgnoreAndEmptyDurations) {
   const struct {
     const char* args;
     const char* error;
   } cases[] = {
       {"bench nn --robots hopper",
-       "--robots is not an option of benchmark nn; nn takes --seconds, --repeats, --no-torch, --no-hscic"},
-      {"bench ros --repeats 3", "--repeats is not an option of benchmark ros; ros takes --seconds"},
+       "--robots is not an option of benchmark nn; benchmark nn takes --seconds, --repeats, --no-torch, "
+       "--no-hscic"},
+      {"bench ros --repeats 3", "--repeats is not an option of benchmark ros; benchmark ros takes --seconds"},
       {"bench envs --minutes 3", "--minutes is not an option of benchmark envs"},
       {"bench nn --seconds 0", "copycat bench: error: --seconds is 0; expected > 0"},
       {"bench envs --seconds -0.5", "--seconds is -0.5; expected > 0"},
@@ -211,6 +213,13 @@ TEST(Cli, BenchRefusesOptionsItWouldIgnoreAndEmptyDurations) {
       {"bench nn --repeats 0", "--repeats is 0; expected an integer in 1..10000"},
       {"bench nn envs", "one benchmark at a time; got 'nn' and 'envs'"},
       {"bench nnx", "unknown benchmark 'nnx'; expected: envs, nn, trpo, train, ros"},
+      // The same for envs' modes.
+      {"envs --steps 100",
+       "copycat envs: error: --steps is not an option of the robot table (no --check, --rollout or --urdf)"},
+      {"envs --check --protocol gym",
+       "--protocol is not an option of --check; --check takes --check, --steps"},
+      {"envs --urdf hopper --seed 3", "--seed is not an option of --urdf"},
+      {"envs --check --rollout hopper", "--check, --rollout and --urdf are separate modes; give one"},
   };
   for (const auto& c : cases) {
     const CliRun r = Copycat(c.args);

@@ -193,8 +193,8 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
 // A benchmark refuses, before it measures anything, an option it would ignore (another
 // benchmark's), a duration that would measure nothing or never end, and out-of-range counts;
 // trpo's documented --gym-steps 0 (no curves) is accepted. `envs` refuses the options its mode
-// would ignore.
-TEST(Cli, BenchRefusesOptionsItWouldIgnoreAndEmptyDurations) {
+// would ignore, and `experiment` the Slurm launcher's options without --launcher slurm.
+TEST(Cli, OptionsThatWouldBeIgnoredAndEmptyDurationsAreRefused) {
   const struct {
     const char* args;
     const char* error;
@@ -220,6 +220,11 @@ TEST(Cli, BenchRefusesOptionsItWouldIgnoreAndEmptyDurations) {
        "--protocol is not an option of --check; --check takes --check, --steps"},
       {"envs --urdf hopper --seed 3", "--seed is not an option of --urdf"},
       {"envs --check --rollout hopper", "--check, --rollout and --urdf are separate modes; give one"},
+      // And for experiment's Slurm launcher.
+      {"experiment --partition short --list",
+       "copycat experiment: error: --partition goes with --launcher slurm"},
+      {"experiment --dry-run --list", "--dry-run goes with --launcher slurm"},
+      {"experiment --launcher slurm --poll 3 --dry-run", "--poll goes with --wait"},
   };
   for (const auto& c : cases) {
     const CliRun r = Copycat(c.args);

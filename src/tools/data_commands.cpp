@@ -239,7 +239,13 @@ int RunImportBag(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(args.Has("in") && (args.Has("env") != args.Has("robot")),
                     "copycat import-bag: --in and one of --robot (a recording of standard topics) or --env (of the "
                     "package's topics) are required");
-  if (args.Has("robot")) return ImportStandardRecording(args);
+  // Each source's options only: the other's would be ignored.
+  if (args.Has("robot")) {
+    args.OnlyThese("--robot", {"in", "robot", "state-topic", "command-topic", "marker-topic", "align",
+                               "max-gap-s", "max-jitter-s", "command-delay-s", "history", "out"});
+    return ImportStandardRecording(args);
+  }
+  args.OnlyThese("--env", {"in", "env", "protocol", "expert", "out"});
   const sim::EnvOptions env = EnvFromFlags(args, "import-bag");  // an unknown robot is named here
   copycat_ros::BagReadReport report;
   data::DemoSet set = copycat_ros::ReadDemoBag(args.Get("in"), &report, &env);
@@ -344,6 +350,16 @@ int RunTrain(const std::vector<std::string>& argv) {
   const std::string method = args.Get("method");
   std::optional<nn::Precision> precision;  // checked before the bag is read
   if (args.Has("precision")) precision = EnumFromString<nn::Precision>(args.Get("precision"), "--precision");
+  // Options the method would ignore: DAgger's for an offline method, and the offline trainer's
+  // for DAgger (its learner's training comes from its config).
+  if (method == "dagger") {
+    args.OnlyThese("--method dagger", {"method", "demos", "config", "out", "iterations", "seed", "queries",
+                                       "learner", "expert"});
+  } else {
+    for (const char* option : {"queries", "learner", "expert"}) {
+      COPYCAT_CHECK_ARG(!args.Has(option), "copycat train: --", option, " goes with --method dagger");
+    }
+  }
   if (method != "dagger") {  // the method and --out before the bag is read
     il::FcaOptions probe;
     il::ApplyMethod(method, &probe);

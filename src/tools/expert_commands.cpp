@@ -331,8 +331,15 @@ int RunEvaluate(const std::vector<std::string>& argv) {
         "joint-position observation, the action, reward, done (scripts/plot_trace.py draws them)",
         true, ""}});
   if (!args.ParseOrPrintHelp(argv)) return 0;
-  if (args.Has("robot")) return EvaluateTrackingCommand(args);
+  if (args.Has("robot")) {
+    args.OnlyThese("--robot (tracking)", {"robot", "policy", "demos", "all-demos", "seed", "json", "trace"});
+    return EvaluateTrackingCommand(args);
+  }
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
+  for (const char* option : {"demos", "all-demos"}) {
+    COPYCAT_CHECK_ARG(!args.Has(option), "copycat evaluate: --", option,
+                      " goes with --robot (tracking the demonstrations of a robot file)");
+  }
   COPYCAT_CHECK_ARG(!args.Has("predictability-seed") || args.Has("predictability"),
                     "copycat evaluate: --predictability-seed needs --predictability");
   COPYCAT_CHECK_ARG(!args.Has("probe-standardize") || args.Has("probe"),

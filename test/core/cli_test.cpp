@@ -193,7 +193,8 @@ TEST(Cli, CountsMustBePositiveAndRobotsKnown) {
 // A benchmark refuses, before it measures anything, an option it would ignore (another
 // benchmark's), a duration that would measure nothing or never end, and out-of-range counts;
 // trpo's documented --gym-steps 0 (no curves) is accepted. `envs` refuses the options its mode
-// would ignore, and `experiment` the Slurm launcher's options without --launcher slurm.
+// would ignore, `experiment` the Slurm launcher's options without --launcher slurm, and the
+// data and training commands the options of another source, mode or method.
 TEST(Cli, OptionsThatWouldBeIgnoredAndEmptyDurationsAreRefused) {
   const struct {
     const char* args;
@@ -225,6 +226,17 @@ TEST(Cli, OptionsThatWouldBeIgnoredAndEmptyDurationsAreRefused) {
        "copycat experiment: error: --partition goes with --launcher slurm"},
       {"experiment --dry-run --list", "--dry-run goes with --launcher slurm"},
       {"experiment --launcher slurm --poll 3 --dry-run", "--poll goes with --wait"},
+      // A source's, a mode's or a method's options with another (refused before any file is read).
+      {"evaluate --robot r.yaml --policy p.ckpt --demos d.bag --episodes 5",
+       "--episodes is not an option of --robot (tracking)"},
+      {"evaluate --policy p.ckpt --all-demos", "--all-demos goes with --robot"},
+      {"import-bag --robot r.yaml --in y.bag --protocol gym", "--protocol is not an option of --robot"},
+      {"import-bag --env hopper --in y.bag --align linear",
+       "--align is not an option of --env; --env takes --in, --env, --protocol, --expert, --out"},
+      {"train --method bc_oh --demos x.bag --queries 5", "--queries goes with --method dagger"},
+      {"train --method dagger --demos x.bag --precision bf16",
+       "--precision is not an option of --method dagger"},
+      {"record --robot r.yaml --expert e.ckpt --protocol gym", "--protocol goes with --env (a gym robot)"},
   };
   for (const auto& c : cases) {
     const CliRun r = Copycat(c.args);

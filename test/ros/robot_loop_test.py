@@ -15,6 +15,7 @@ import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import tempfile
 import threading
@@ -132,6 +133,7 @@ class RobotLoop(unittest.TestCase):
         return node, began, ended
 
     def test_record_import_train_and_drive(self):
+        print("files of this run (kept if it fails): " + self.dir)
         sim = self.start(rosrun("sim_node", "loop_sim", robot_config=ROBOT, mode="realtime", rate_hz=100,
                                 publish_tf="false", wait_for_subscribers=0, publish_clock="false"))
         self.wait_for("joint_states", lambda: len(self.states) > 0)
@@ -192,6 +194,9 @@ class RobotLoop(unittest.TestCase):
                          ((late[0] - last_state) if late else 0))
         print("joint_states stopped at %.3f; last command %.3f s after it" %
               (stopped, self.commands[-1][0] - last_state))
+        # Passed: the bags and checkpoints (about 20 MB) go. A failed run keeps them in self.dir,
+        # named at the start, to drive its policies again.
+        shutil.rmtree(self.dir)
 
 
 if __name__ == "__main__":

@@ -172,14 +172,15 @@ double Args::GetDouble(const std::string& name) const {
 std::string Args::Usage() const {
   std::ostringstream os;
   os << "usage: copycat " << command_ << " [options]\n\n" << summary_ << "\n\noptions:\n";
-  for (const auto& s : specs_) {
+  std::vector<Spec> lines = specs_;
+  lines.push_back({"help", "show this help", false, ""});
+  for (const auto& s : lines) {
     std::string left = "  --" + s.name + (s.takes_value ? " VALUE" : "");
     if (left.size() < 28) left.resize(28, ' ');
     os << left << " " << s.help;
     if (!s.default_value.empty()) os << " (default: " << s.default_value << ")";
     os << "\n";
   }
-  os << std::string("  --help").append(28 - 8, ' ') << " show this help\n";
   return os.str();
 }
 

@@ -160,7 +160,11 @@ class RobotLoop(unittest.TestCase):
         self.assertEqual(int(m.group(3)), 0, out)
 
         policies = {}
-        for method, iterations in (("bc_oh", 3000), ("fca", 3000)):
+        # bc_oh at 10k iterations: at 3k, some recordings gave a policy that in the live loop now and
+        # then settled far from the posture (5 recordings, 2026-12-24: 3 of 43 episodes beyond the
+        # bar below, up to 2.2 from the posture; at 10k none of 45, at most 0.15). fca only has to
+        # command within the limits and stop.
+        for method, iterations in (("bc_oh", 10000), ("fca", 3000)):
             policies[method] = os.path.join(self.dir, method + ".ckpt")
             self.run_copycat("train", "--method", method, "--demos", demos, "--iterations", str(iterations),
                              "--out", policies[method])

@@ -123,6 +123,12 @@ void Args::OnlyThese(const std::string& what, const std::vector<std::string>& al
   }
 }
 
+void Args::GoesWith(const std::vector<std::string>& options, const std::string& what) const {
+  for (const std::string& name : options) {
+    if (Has(name)) throw InvalidArgument(StrCat("copycat ", command_, ": --", name, " goes with ", what));
+  }
+}
+
 std::vector<std::string> Args::GetAll(const std::string& name) const {
   Find(name);
   const auto it = all_values_.find(name);

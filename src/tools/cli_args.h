@@ -33,6 +33,9 @@ class Args {
   // Throws copycat::InvalidArgument naming the first option given that is not in `allowed`
   // (an option that `what`, e.g. "benchmark nn" or "--check", would ignore), and what it takes.
   void OnlyThese(const std::string& what, const std::vector<std::string>& allowed) const;
+  // The same for options that only one mode takes, given without it: throws naming the first of
+  // `options` given ("--partition goes with --launcher slurm").
+  void GoesWith(const std::vector<std::string>& options, const std::string& what) const;
   std::string Get(const std::string& name) const;  // value (the last one given) or the spec's default
   std::vector<std::string> GetAll(const std::string& name) const;  // every value given, in order
   long GetInt(const std::string& name) const;

@@ -356,9 +356,7 @@ int RunTrain(const std::vector<std::string>& argv) {
     args.OnlyThese("--method dagger", {"method", "demos", "config", "out", "iterations", "seed", "queries",
                                        "learner", "expert"});
   } else {
-    for (const char* option : {"queries", "learner", "expert"}) {
-      COPYCAT_CHECK_ARG(!args.Has(option), "copycat train: --", option, " goes with --method dagger");
-    }
+    args.GoesWith({"queries", "learner", "expert"}, "--method dagger");
   }
   if (method != "dagger") {  // the method and --out before the bag is read
     il::FcaOptions probe;

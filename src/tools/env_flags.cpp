@@ -17,8 +17,7 @@ sim::EnvOptions EnvFromFlags(const Args& args, const std::string& command) {
   sim::EnvOptions env;
   env.clip_actions = true;
   if (args.Has("robot")) {
-    COPYCAT_CHECK_ARG(!args.Has("protocol"), "copycat ", command,
-                      ": --protocol goes with --env (a gym robot); a robot file sets its own control rate");
+    args.GoesWith({"protocol"}, "--env (a gym robot); a robot file sets its own control rate");
     env.robot_file = args.Get("robot");
   } else {
     env.robot = args.Get("env");

@@ -168,12 +168,11 @@ int RunExperiment(const std::vector<std::string>& argv) {
   COPYCAT_CHECK_ARG(launcher == "local" || launcher == "slurm", "copycat experiment: --launcher '", launcher,
                     "'; expected local or slurm");
   if (launcher != "slurm") {  // the slurm launcher's options would be ignored
-    for (const char* option : {"max-parallel", "partition", "account", "mem", "sbatch-arg", "time-per-cell",
-                               "rates", "dry-run", "wait"}) {
-      COPYCAT_CHECK_ARG(!args.Has(option), "copycat experiment: --", option, " goes with --launcher slurm");
-    }
+    args.GoesWith({"max-parallel", "partition", "account", "mem", "sbatch-arg", "time-per-cell", "rates",
+                   "dry-run", "wait"},
+                  "--launcher slurm");
   }
-  COPYCAT_CHECK_ARG(!args.Has("poll") || args.Has("wait"), "copycat experiment: --poll goes with --wait");
+  if (!args.Has("wait")) args.GoesWith({"poll"}, "--wait");
   int modes = 0;
   for (const char* m : {"report", "list", "status", "prepare", "cell", "shard"}) modes += args.Has(m);
   COPYCAT_CHECK_ARG(modes <= 1 && (launcher == "local" || modes == 0),

@@ -336,10 +336,7 @@ int RunEvaluate(const std::vector<std::string>& argv) {
     return EvaluateTrackingCommand(args);
   }
   COPYCAT_CHECK_ARG(args.Has("policy"), "copycat evaluate: --policy is required");
-  for (const char* option : {"demos", "all-demos"}) {
-    COPYCAT_CHECK_ARG(!args.Has(option), "copycat evaluate: --", option,
-                      " goes with --robot (tracking the demonstrations of a robot file)");
-  }
+  args.GoesWith({"demos", "all-demos"}, "--robot (tracking the demonstrations of a robot file)");
   COPYCAT_CHECK_ARG(!args.Has("predictability-seed") || args.Has("predictability"),
                     "copycat evaluate: --predictability-seed needs --predictability");
   COPYCAT_CHECK_ARG(!args.Has("probe-standardize") || args.Has("probe"),
